@@ -1,0 +1,10 @@
+#pragma once
+// Each subcommand lives in its own file and adds itself to the CLI here.
+#include <CLI/CLI.hpp>
+
+namespace heatnet::cli {
+
+void add_devices_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+
+}  // namespace heatnet::cli

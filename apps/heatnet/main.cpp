@@ -1,0 +1,41 @@
+// heatnet: day and night semantic segmentation from RGB and thermal images, on Vulkan.
+// Exit status: 0 success, 1 failure (device, numerics, I/O), 2 bad usage or bad input.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "commands.hpp"
+#include "heatnet/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"heatnet: HeatNet (RGB-thermal day/night segmentation) on Vulkan compute.\n"
+               "Environment: HEATNET_DEVICE=<index|name> picks the device, HEATNET_VALIDATE=1\n"
+               "turns on the Vulkan validation layers, HEATNET_PROFILE=1 times every dispatch.",
+               "heatnet"};
+  app.set_version_flag("--version", std::string("heatnet ") + HEATNET_VERSION);
+  app.require_subcommand(1);
+  heatnet::cli::add_devices_command(app);
+  heatnet::cli::add_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "heatnet: error: %s (see heatnet --help)\n", e.what());
+    return 2;
+  } catch (const heatnet::UsageError& e) {
+    std::fprintf(stderr, "heatnet: error: %s\n", e.what());
+    return 2;
+  } catch (const heatnet::InputError& e) {
+    std::fprintf(stderr, "heatnet: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "heatnet: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,27 @@
+# One Catch2 executable per layer folder (tests/<layer>/*.cpp -> test_<layer>); every test
+# case is its own ctest entry. tests/support holds the shared main and helpers.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+file(GLOB HEATNET_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(heatnet_test_support STATIC ${HEATNET_TEST_SUPPORT})
+target_link_libraries(heatnet_test_support PUBLIC heatnet Catch2::Catch2)
+target_include_directories(heatnet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+file(GLOB layers LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS layers)
+  get_filename_component(layer ${dir} NAME)
+  if(NOT IS_DIRECTORY ${dir} OR layer STREQUAL "support")
+    continue()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  add_executable(test_${layer} ${sources})
+  target_link_libraries(test_${layer} PRIVATE heatnet_test_support)
+  catch_discover_tests(test_${layer}
+    TEST_PREFIX "${layer}: "
+    PROPERTIES ENVIRONMENT "HEATNET_VALIDATE=1;MESA_SHADER_CACHE_DISABLE=true"
+               TIMEOUT 600)
+endforeach()
