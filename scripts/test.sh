@@ -4,6 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-export HEATNET_VALIDATE=1 MESA_SHADER_CACHE_DISABLE=true
+export HEATNET_VALIDATE=1 HEATNET_POISON=1 MESA_SHADER_CACHE_DISABLE=true
 cd build
 ctest -j"$(nproc)" --output-on-failure --timeout 900 "$@"

@@ -22,6 +22,6 @@ foreach(dir IN LISTS layers)
   target_link_libraries(test_${layer} PRIVATE heatnet_test_support)
   catch_discover_tests(test_${layer}
     TEST_PREFIX "${layer}: "
-    PROPERTIES ENVIRONMENT "HEATNET_VALIDATE=1;MESA_SHADER_CACHE_DISABLE=true"
+    PROPERTIES ENVIRONMENT "HEATNET_VALIDATE=1;HEATNET_POISON=1;MESA_SHADER_CACHE_DISABLE=true"
                TIMEOUT 600)
 endforeach()

@@ -178,7 +178,12 @@ AllocatorStats Allocator::stats() const {
 // Buffer ---------------------------------------------------------------------------------
 
 Buffer::Buffer(Device& device, size_t bytes, MemoryKind kind)
-    : device_(&device), bytes_(bytes), alloc_(device.allocator().allocate(bytes, kind)) {}
+    : device_(&device), bytes_(bytes), alloc_(device.allocator().allocate(bytes, kind)) {
+  // Quiet-NaN bits in every word: a kernel that leaves an output element unwritten fails the
+  // tests' comparisons instead of passing on stale zeros.
+  if (device.poison_enabled() && kind == MemoryKind::Device && bytes >= 4)
+    device.stream().fill(BufferSpan(*this, 0, bytes / 4 * 4), 0x7fc00000u);
+}
 
 Buffer::~Buffer() { device_->allocator().release(alloc_); }
 

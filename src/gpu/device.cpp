@@ -31,6 +31,7 @@ DeviceOptions DeviceOptions::from_environment() {
   o.validation = env_flag("HEATNET_VALIDATE");
   o.profile = env_flag("HEATNET_PROFILE");
   o.force_staging = env_flag("HEATNET_FORCE_STAGING");
+  o.poison = env_flag("HEATNET_POISON");
   return o;
 }
 

@@ -65,6 +65,7 @@ struct DeviceOptions {
   bool validation = false;
   bool profile = false;
   bool force_staging = false;  // HEATNET_FORCE_STAGING=1: never map device memory (tests the GPU path)
+  bool poison = false;  // HEATNET_POISON=1: fill new device buffers with NaN so unwritten outputs show
   static DeviceOptions from_environment();  // HEATNET_DEVICE, HEATNET_VALIDATE, HEATNET_PROFILE
 };
 
@@ -83,6 +84,7 @@ class Device {
   const DeviceProfile& profile() const { return profile_; }
   bool validation_enabled() const { return options_.validation; }
   bool profiling_enabled() const { return options_.profile; }
+  bool poison_enabled() const { return options_.poison; }
 
   VkInstance instance() const { return instance_; }
   VkPhysicalDevice physical() const { return physical_; }
