@@ -19,7 +19,10 @@ foreach(dir IN LISTS layers)
     continue()
   endif()
   add_executable(test_${layer} ${sources})
-  target_link_libraries(test_${layer} PRIVATE heatnet_test_support)
+  target_link_libraries(test_${layer} PRIVATE heatnet_test_support nlohmann_json::nlohmann_json)
+  # Command-line tests run the real executable.
+  target_compile_definitions(test_${layer} PRIVATE HEATNET_CLI="$<TARGET_FILE:heatnet_cli>")
+  add_dependencies(test_${layer} heatnet_cli)
   catch_discover_tests(test_${layer}
     TEST_PREFIX "${layer}: "
     PROPERTIES ENVIRONMENT "HEATNET_VALIDATE=1;HEATNET_POISON=1;MESA_SHADER_CACHE_DISABLE=true"

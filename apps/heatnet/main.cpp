@@ -16,6 +16,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   heatnet::cli::add_devices_command(app);
   heatnet::cli::add_bench_command(app);
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      known |= sub->get_name() == argv[1];
+    if (!known) {
+      std::fprintf(stderr, "heatnet: error: unknown command '%s' (see heatnet --help)\n", argv[1]);
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
