@@ -1,0 +1,1 @@
+heatnet_shader(NAME autograd/add SOURCE add.comp)
