@@ -99,7 +99,7 @@ TEST_CASE("no_grad records nothing") {
   CHECK(live_nodes() == before + 1);
 }
 
-TEST_CASE("a frozen leaf gets no gradient; the others still do") {
+TEST_CASE("a frozen leaf gets no gradient, the others still do") {
   Var w(dev({2}, {3, 4}), true, "w"), x(dev({2}, {5, 6}), true, "x");
   w.set_requires_grad(false);
   backward(sum(mul(w, x)));

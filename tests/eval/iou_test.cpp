@@ -10,7 +10,7 @@
 
 using namespace heatnet::eval;
 
-TEST_CASE("IoU counts TP / (TP + FP + FN) over the whole split; ignore labels are skipped") {
+TEST_CASE("IoU counts TP / (TP + FP + FN) over the whole split, ignore labels are skipped") {
   ConfusionMatrix m(3);
   std::vector<int32_t> truth{0, 0, 1, 1, 2, 7, 0};
   std::vector<int32_t> pred{0, 1, 1, 1, 0, 2, 0};  // label 7 = ignore: its prediction does not count

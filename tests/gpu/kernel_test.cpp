@@ -94,7 +94,7 @@ TEST_CASE("an unknown shader name is a clear error") {
   REQUIRE_THROWS_WITH(Device::global().kernels().get("runtime/nope"), Contains("no shader named 'runtime/nope'"));
 }
 
-TEST_CASE("specialization constants set the workgroup size and values; the cache keys on them") {
+TEST_CASE("specialization constants set the workgroup size and values, the cache keys on them") {
   Device& device = Device::global();
   Stream& stream = device.stream();
   size_t cached = device.kernels().size();

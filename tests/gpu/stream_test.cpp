@@ -36,7 +36,7 @@ TEST_CASE("1000 dependent dispatches in one command buffer give the exact result
   for (int32_t v : values) REQUIRE(v == int32_t(n * (n + 1) / 2));
 }
 
-TEST_CASE("dispatches on disjoint ranges need no barrier; overlapping ones do") {
+TEST_CASE("dispatches on disjoint ranges need no barrier, overlapping ones do") {
   Device& device = Device::global();
   Stream& stream = device.stream();
   Kernel& add = device.kernels().get("runtime/add_scalar");

@@ -54,7 +54,7 @@ TEST_CASE("parameters and buffers carry PyTorch-style dotted names in registrati
   CHECK(net.parameter_count() == 72 + 8 + 6);
 }
 
-TEST_CASE("train/eval reach the whole tree; freezing removes parameters from the learnable count") {
+TEST_CASE("train/eval reach the whole tree, freezing removes parameters from the learnable count") {
   TinyNet net;
   net.eval();
   CHECK_FALSE(net.conv->bn->training());

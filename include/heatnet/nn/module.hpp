@@ -52,6 +52,13 @@ class Module {
   };
   LoadReport load_state_dict(const StateDict& state, bool strict = true, const std::string& source = "state dict");
 
+  // Adds a child from outside (containers such as the PSP stages), as torch's add_module.
+  template <class M>
+  std::shared_ptr<M> add_module(const std::string& name, std::shared_ptr<M> child) {
+    add_child(name, child);
+    return child;
+  }
+
  protected:
   autograd::Var& register_parameter(const std::string& name, Tensor value, bool learnable = true);
   Tensor& register_buffer(const std::string& name, Tensor value);

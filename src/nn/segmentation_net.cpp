@@ -1,0 +1,91 @@
+#include "heatnet/nn/segmentation_net.hpp"
+
+#include "heatnet/error.hpp"
+
+namespace heatnet::nn {
+
+const char* modality_name(Modality m) {
+  switch (m) {
+    case Modality::Rgb: return "rgb";
+    case Modality::Thermal: return "thermal";
+    case Modality::RgbtLateFusion: return "rgbt-late";
+    case Modality::RgbtEarlyFusion: return "rgbt-early";
+  }
+  return "?";
+}
+
+int64_t modality_channels(Modality m) {
+  switch (m) {
+    case Modality::Rgb: return 3;
+    case Modality::Thermal: return 1;
+    case Modality::RgbtLateFusion: return 4;
+    case Modality::RgbtEarlyFusion: return 4;
+  }
+  return 0;
+}
+
+static Conv2dOptions conv(int64_t in, int64_t out, int64_t k, bool bias, int64_t stride = 1, int64_t padding = -1) {
+  Conv2dOptions o;
+  o.in = in, o.out = out, o.kernel = k, o.stride = stride, o.bias = bias;
+  o.padding = padding >= 0 ? padding : k / 2;
+  return o;
+}
+
+LateFusionEncoder::LateFusionEncoder(const ResNetConfig& c, Init& init) : config(c) {
+  Stem rgb = make_stem(3, c.width, init), thermal = make_stem(1, c.width, init);
+  conv1 = register_module("conv1", rgb.conv);
+  bn1 = register_module("bn1", rgb.bn);
+  conv1_2 = register_module("conv1_2", thermal.conv);
+  bn1_2 = register_module("bn1_2", thermal.bn);
+  layer1 = register_module("layer1", std::make_shared<ResNetLayer>(c, 0, c.width, init));
+  layer1_2 = register_module("layer1_2", std::make_shared<ResNetLayer>(c, 0, c.width, init));
+  layer2 = register_module("layer2", std::make_shared<ResNetLayer>(c, 1, c.out_channels(0), init));
+  layer2_2 = register_module("layer2_2", std::make_shared<ResNetLayer>(c, 1, c.out_channels(0), init));
+  layer3 = register_module("layer3", std::make_shared<ResNetLayer>(c, 2, 2 * c.out_channels(1), init));
+  layer4 = register_module("layer4", std::make_shared<ResNetLayer>(c, 3, c.out_channels(2), init));
+}
+
+PyramidPooling::PyramidPooling(int64_t in, const HeadConfig& h, Init& init) : bins(h.bins) {
+  auto stages = register_module("stages", std::make_shared<Module>());
+  for (size_t i = 0; i < bins.size(); ++i) {
+    // stages.i.0 is the parameter-free pool; only stages.i.1 (the conv) holds weights.
+    auto stage = std::make_shared<Sequential>();
+    stage->add(std::make_shared<Module>());
+    stage_convs.push_back(stage->add(std::make_shared<Conv2d>(conv(in, in, 1, false), init)));
+    stages->add_module(std::to_string(i), stage);
+  }
+  bottleneck = register_module("bottleneck",
+                               std::make_shared<Conv2d>(conv(in * static_cast<int64_t>(bins.size() + 1), h.bottleneck, 1, true), init));
+}
+
+UpsampleBlock::UpsampleBlock(int64_t in, int64_t out, Init& init) {
+  auto seq = register_module("conv", std::make_shared<Sequential>());
+  conv3x3 = seq->add(std::make_shared<Conv2d>(conv(in, out, 3, true), init));
+  bn = seq->add(std::make_shared<BatchNorm2d>(out, init));
+  prelu = seq->add(std::make_shared<PReLU>(1));
+}
+
+SegmentationNet::SegmentationNet(const SegmentationConfig& c, Init& init) : config(c) {
+  if (c.modality == Modality::RgbtLateFusion) late = register_module("feats", std::make_shared<LateFusionEncoder>(c.backbone, init));
+  else resnet = register_module("feats", std::make_shared<ResNet>(c.backbone, modality_channels(c.modality), init));
+  int64_t features = c.backbone.out_channels(3);
+  psp = register_module("psp", std::make_shared<PyramidPooling>(features, c.head, init));
+  int64_t in = c.head.bottleneck;
+  for (int i = 0; i < 3; ++i) {
+    up[static_cast<size_t>(i)] = register_module("up_" + std::to_string(i + 1),
+                                                 std::make_shared<UpsampleBlock>(in, c.head.up[static_cast<size_t>(i)], init));
+    in = c.head.up[static_cast<size_t>(i)];
+  }
+  auto final_seq = register_module("final", std::make_shared<Sequential>());
+  final_conv = final_seq->add(std::make_shared<Conv2d>(conv(in, c.classes, 1, true), init));
+}
+
+FCDiscriminator::FCDiscriminator(int64_t classes, Init& init, int64_t ndf) {
+  const int64_t channels[] = {classes, ndf, ndf * 2, ndf * 4, ndf * 8, 1};
+  const char* names[] = {"conv1", "conv2", "conv3", "conv4", "classifier"};
+  for (int i = 0; i < 5; ++i)
+    convs[static_cast<size_t>(i)] =
+        register_module(names[i], std::make_shared<Conv2d>(conv(channels[i], channels[i + 1], 4, true, 2, 1), init));
+}
+
+}  // namespace heatnet::nn

@@ -1,0 +1,95 @@
+// The networks are the authors' networks, parameter for parameter: every name and shape of
+// the reference state dicts, and the published learnable-parameter counts.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "heatnet/nn/segmentation_net.hpp"
+
+using namespace heatnet;
+using namespace heatnet::nn;
+
+namespace {
+
+// "name [d0, d1, ...]" lines of a reference listing whose names start with `prefix`.
+std::map<std::string, Shape> reference(const std::string& file, const std::string& prefix) {
+  std::ifstream in(std::string(HEATNET_SHARED_DIR) + "/reference/" + file);
+  REQUIRE(in.good());
+  std::map<std::string, Shape> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind(prefix, 0) != 0) continue;
+    std::string name = line.substr(prefix.size(), line.find(' ') - prefix.size());
+    Shape shape;
+    std::string dims = line.substr(line.find('[') + 1);
+    std::stringstream ss(dims);
+    int64_t d;
+    char sep;
+    while (ss >> d) {
+      shape.push_back(d);
+      ss >> sep;
+    }
+    out[name] = shape;
+  }
+  return out;
+}
+
+std::map<std::string, Shape> ours(Module& m) {
+  std::map<std::string, Shape> out;
+  for (const auto& [name, t] : m.state_dict()) out[name] = t.shape();
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("heatnet-r50 has every name and shape of the authors' late-fusion network") {
+  Init init;
+  SegmentationConfig c;  // defaults: ResNet-50, output stride 8, late fusion, 13 classes
+  SegmentationNet net(c, init);
+  auto want = reference("heatnet_reference_state_dict.txt", "trgb_segnet.");
+  auto have = ours(net);
+  for (const auto& [name, shape] : want) {
+    INFO(name);
+    REQUIRE(have.count(name));
+    CHECK(have[name] == shape);
+  }
+  CHECK(have.size() == want.size());
+  CHECK(net.learnable_parameter_count() == 54361040);
+}
+
+TEST_CASE("fcdisc on 13 classes matches AdaptSegNet's discriminator") {
+  Init init;
+  FCDiscriminator d(13, init);
+  auto want = reference("heatnet_reference_state_dict.txt", "critics.0.");
+  CHECK(ours(d) == want);
+  CHECK(d.learnable_parameter_count() == 2774977);
+}
+
+TEST_CASE("the ResNet-50 backbone carries torchvision's names (without fc)") {
+  Init init;
+  ResNet r(ResNetConfig::resnet(50), 3, init);
+  auto want = reference("resnet50_torchvision_state_dict.txt", "");
+  want.erase("fc.weight");
+  want.erase("fc.bias");
+  CHECK(ours(r) == want);
+}
+
+TEST_CASE("output stride and the two dilation conventions") {
+  ResNetConfig c = ResNetConfig::resnet(50);
+  c.output_stride = 8;
+  CHECK(c.stride(2) == 1);
+  CHECK(c.stride(3) == 1);
+  CHECK(c.dilation(2, 0) == 1);  // the authors' block 0
+  CHECK(c.dilation(2, 1) == 2);
+  CHECK(c.dilation(3, 2) == 4);
+  c.convention = DilationConvention::AllBlocks;
+  CHECK(c.dilation(3, 0) == 4);
+  c.output_stride = 16;
+  CHECK(c.stride(2) == 2);
+  CHECK(c.dilation(3, 1) == 2);
+  c.output_stride = 32;
+  CHECK(c.stride(3) == 2);
+  CHECK(c.dilation(3, 1) == 1);
+}
