@@ -42,23 +42,40 @@ struct PushAdd {
   uint32_t count, value;
 };
 
+// A command pool, one primary command buffer and a fence, outside heatnet's Stream.
+struct RawCommands {
+  VkDevice device;
+  VkCommandPool pool = VK_NULL_HANDLE;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  VkFence fence = VK_NULL_HANDLE;
+  explicit RawCommands(gpu::Device& dev) : device(dev.handle()) {
+    VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pi.queueFamilyIndex = dev.queue_family();
+    check(vkCreateCommandPool(device, &pi, nullptr, &pool), "vkCreateCommandPool");
+    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    ai.commandPool = pool;
+    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ai.commandBufferCount = 1;
+    check(vkAllocateCommandBuffers(device, &ai, &cmd), "vkAllocateCommandBuffers");
+    VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    check(vkCreateFence(device, &fi, nullptr, &fence), "vkCreateFence");
+  }
+  ~RawCommands() {
+    if (fence) vkDestroyFence(device, fence, nullptr);
+    if (pool) vkDestroyCommandPool(device, pool, nullptr);
+  }
+  RawCommands(const RawCommands&) = delete;
+  RawCommands& operator=(const RawCommands&) = delete;
+};
+
 // N dependent dispatches of runtime/add_scalar in one command buffer, recorded with raw
 // Vulkan calls: the floor the Stream is measured against.
 double bare_dispatch_seconds(gpu::Device& dev, gpu::Kernel& k, gpu::Buffer& buf, int n) {
-  VkDevice d = dev.handle();
-  VkCommandPool pool;
-  VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-  pi.queueFamilyIndex = dev.queue_family();
-  check(vkCreateCommandPool(d, &pi, nullptr, &pool), "vkCreateCommandPool");
-  VkCommandBuffer cmd;
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = pool;
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  check(vkAllocateCommandBuffers(d, &ai, &cmd), "vkAllocateCommandBuffers");
-  VkFence fence;
-  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  check(vkCreateFence(d, &fi, nullptr, &fence), "vkCreateFence");
+  RawCommands raw(dev);
+  VkDevice d = raw.device;
+  VkCommandPool pool = raw.pool;
+  VkCommandBuffer cmd = raw.cmd;
+  VkFence fence = raw.fence;
   double seconds = best_of(3, [&] {
     check(vkResetCommandPool(d, pool, 0), "vkResetCommandPool");
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
@@ -88,29 +105,17 @@ double bare_dispatch_seconds(gpu::Device& dev, gpu::Kernel& k, gpu::Buffer& buf,
     check(vkWaitForFences(d, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
     vkResetFences(d, 1, &fence);
   });
-  vkDestroyFence(d, fence, nullptr);
-  vkDestroyCommandPool(d, pool, nullptr);
   return seconds;
 }
 
 double submit_round_trip_seconds(gpu::Device& dev, int n) {
-  VkDevice d = dev.handle();
-  VkCommandPool pool;
-  VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-  pi.queueFamilyIndex = dev.queue_family();
-  check(vkCreateCommandPool(d, &pi, nullptr, &pool), "vkCreateCommandPool");
-  VkCommandBuffer cmd;
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = pool;
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  check(vkAllocateCommandBuffers(d, &ai, &cmd), "vkAllocateCommandBuffers");
+  RawCommands raw(dev);
+  VkDevice d = raw.device;
+  VkCommandBuffer cmd = raw.cmd;
+  VkFence fence = raw.fence;
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   vkBeginCommandBuffer(cmd, &bi);
   vkEndCommandBuffer(cmd);
-  VkFence fence;
-  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  check(vkCreateFence(d, &fi, nullptr, &fence), "vkCreateFence");
   double seconds = best_of(3, [&] {
     for (int i = 0; i < n; ++i) {
       VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -121,8 +126,6 @@ double submit_round_trip_seconds(gpu::Device& dev, int n) {
       vkResetFences(d, 1, &fence);
     }
   });
-  vkDestroyFence(d, fence, nullptr);
-  vkDestroyCommandPool(d, pool, nullptr);
   return seconds / n;
 }
 

@@ -390,8 +390,10 @@ void Stream::flush() {
   in_flight_.push_back(std::move(current_));
   current_ = Batch{};
   ++stats_.submits;
-  // Recycle finished command buffers.
-  uint64_t done = device_.completed_serial();
+  recycle(device_.completed_serial());
+}
+
+void Stream::recycle(uint64_t done) {
   for (auto it = in_flight_.begin(); it != in_flight_.end();) {
     if (it->serial <= done) {
       collect_timings(*it);
@@ -407,15 +409,7 @@ void Stream::wait_for(uint64_t serial) {
   if (serial == 0) return;
   if (serial > submitted_) flush();
   device_.wait_serial(serial);
-  for (auto it = in_flight_.begin(); it != in_flight_.end();) {
-    if (it->serial <= serial) {
-      collect_timings(*it);
-      spare_.push_back(std::move(*it));
-      it = in_flight_.erase(it);
-    } else {
-      ++it;
-    }
-  }
+  recycle(serial);
 }
 
 void Stream::sync() {

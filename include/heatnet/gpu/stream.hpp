@@ -108,6 +108,7 @@ class Stream {
   void touch(const BufferSpan& span, bool reads, bool writes);
   void barrier();
   void collect_timings(Batch& b);
+  void recycle(uint64_t done);  // finished command buffers back to the spare list
   VkBufferView texel_view(const BufferSpan& span, VkFormat format);
 
   Device& device_;
