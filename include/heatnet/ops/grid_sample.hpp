@@ -1,0 +1,20 @@
+#pragma once
+// torch.nn.functional.grid_sample(input, grid, mode='bilinear', padding_mode='zeros',
+// align_corners) for float32 NCHW input and an (N, Hout, Wout, 2) grid of (x, y) in [-1, 1],
+// with both gradients. Deterministic: no float atomics. The gradient to the input is a
+// gather: each input pixel lists the (output pixel, corner) pairs that sample it (integer
+// atomics count and place them, a per-pixel sort puts each list in a fixed order), then sums
+// weight * grad_out over its list in that order, so the bits never change from run to run.
+#include "heatnet/tensor/tensor.hpp"
+
+namespace heatnet::ops {
+
+Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align_corners = false);
+// d/d input: (N, C, H, W) with H, W the input's (passed as the shape, the values are not needed).
+Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, const Shape& input_shape,
+                                  bool align_corners = false);
+// d/d grid: (N, Hout, Wout, 2).
+Tensor grid_sample_backward_grid(const Tensor& grad_out, const Tensor& input, const Tensor& grid,
+                                 bool align_corners = false);
+
+}  // namespace heatnet::ops

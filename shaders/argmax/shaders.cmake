@@ -1,0 +1,1 @@
+heatnet_shader(NAME argmax/argmax SOURCE argmax.comp)

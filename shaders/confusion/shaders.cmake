@@ -1,0 +1,1 @@
+heatnet_shader(NAME confusion/accumulate SOURCE accumulate.comp)

@@ -1,0 +1,93 @@
+#include "heatnet/ops/grid_sample.hpp"
+
+#include "launch.hpp"
+
+namespace heatnet::ops {
+namespace {
+
+// bilinear.glsl's push block.
+struct Push {
+  uint32_t N, C, Hin, Win, Hout, Wout, align_corners, count;
+};
+struct ScanPush {
+  uint32_t T, blocks;
+};
+struct SortPush {
+  uint32_t T;
+};
+constexpr uint64_t kScanBlock = 256;  // BLOCK in scan.comp
+
+Push check(const Shape& input, const Tensor& grid, bool align, const char* op) {
+  detail::check_dtype(grid, DType::F32, op, "grid");
+  detail::require(input.size() == 4, op, "input must be (N, C, H, W), got " + shape_string(input));
+  detail::require(grid.rank() == 4 && grid.dim(3) == 2 && grid.dim(0) == input[0], op,
+                  "grid must be (N, Hout, Wout, 2) with the input's N, got " + shape_string(grid.shape()) +
+                      " for input " + shape_string(input));
+  detail::require(shape_numel(input) == 0 || (input[2] > 0 && input[3] > 0) || grid.numel() == 0, op,
+                  "input has an empty image");
+  detail::require(uint64_t(grid.dim(1)) * uint64_t(grid.dim(2)) * 4 < (uint64_t(1) << 32), op,
+                  "output image too large for the gradient's 32-bit keys");
+  return {detail::u32(input[0]), detail::u32(input[1]), detail::u32(input[2]), detail::u32(input[3]),
+          detail::u32(grid.dim(1)), detail::u32(grid.dim(2)), align, detail::u32(grid.dim(0) * grid.dim(1) * grid.dim(2))};
+}
+
+Shape out_shape(const Push& p) { return {p.N, p.C, p.Hout, p.Wout}; }
+
+void check_grad_out(const Tensor& g, const Push& p, const char* op) {
+  detail::check_dtype(g, DType::F32, op, "grad_out");
+  detail::require(g.shape() == out_shape(p), op,
+                  "grad_out must be " + shape_string(out_shape(p)) + ", got " + shape_string(g.shape()));
+}
+
+}  // namespace
+
+Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
+  const char* op = "grid_sample";
+  detail::check_dtype(input, DType::F32, op, "input");
+  Push push = check(input.shape(), grid, align, op);
+  Tensor out(detail::device_of(input), out_shape(push));
+  if (push.C) detail::launch(input, "grid_sample/forward", {input.span(), grid.span(), out.span()}, push, push.count);
+  return out;
+}
+
+Tensor grid_sample_backward_grid(const Tensor& grad_out, const Tensor& input, const Tensor& grid, bool align) {
+  const char* op = "grid_sample_backward_grid";
+  detail::check_dtype(input, DType::F32, op, "input");
+  Push push = check(input.shape(), grid, align, op);
+  check_grad_out(grad_out, push, op);
+  Tensor gg(detail::device_of(grid), grid.shape());
+  detail::launch(grid, "grid_sample/backward_grid", {grad_out.span(), input.span(), grid.span(), gg.span()}, push,
+                 push.count);
+  return gg;
+}
+
+Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, const Shape& input_shape, bool align) {
+  const char* op = "grid_sample_backward_input";
+  Push push = check(input_shape, grid, align, op);
+  check_grad_out(grad_out, push, op);
+  gpu::Device& dev = detail::device_of(grid);
+  gpu::Stream& s = dev.stream();
+  Tensor gin(dev, input_shape);
+  if (shape_numel(input_shape) == 0) return gin;
+  // Lists of (output pixel, corner) per input pixel t = (n, y, x): count, scan, place, sort, gather.
+  uint64_t T = uint64_t(push.N) * push.Hin * push.Win, blocks = (T + kScanBlock - 1) / kScanBlock;
+  Tensor cnt(dev, {int64_t(T)}, DType::I32), offset(dev, {int64_t(T + 1)}, DType::I32);
+  Tensor block_sum(dev, {int64_t(blocks)}, DType::I32);
+  Tensor keys(dev, {std::max<int64_t>(int64_t(push.count) * 4, 1)}, DType::I32);
+  s.fill(cnt.span(), 0);
+  detail::launch(grid, "grid_sample/bucket_count", {grid.span(), cnt.span()}, push, push.count);
+  ScanPush sp{detail::u32(int64_t(T)), detail::u32(int64_t(blocks))};
+  detail::launch(grid, "grid_sample/scan_sums", {cnt.span(), block_sum.span()}, sp, blocks);
+  detail::launch(grid, "grid_sample/scan_top", {cnt.span(), block_sum.span()}, sp, 1);
+  detail::launch(grid, "grid_sample/scan_apply", {cnt.span(), block_sum.span(), offset.span()}, sp, blocks);
+  detail::launch(grid, "grid_sample/bucket_place", {grid.span(), cnt.span(), offset.span(), keys.span()}, push,
+                 push.count);
+  detail::launch(grid, "grid_sample/bucket_sort", {offset.span(), keys.span()}, SortPush{sp.T}, T);
+  Push gp = push;
+  gp.count = detail::u32(shape_numel(input_shape));
+  detail::launch(grid, "grid_sample/gather_input", {grad_out.span(), grid.span(), offset.span(), keys.span(), gin.span()},
+                 gp, gp.count);
+  return gin;
+}
+
+}  // namespace heatnet::ops

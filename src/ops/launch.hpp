@@ -1,0 +1,92 @@
+#pragma once
+// Private helpers shared by the op host files: shape checks with heatnet::Error messages and
+// a one-call dispatch over a flat element count on the tensor's own device stream.
+#include <initializer_list>
+#include <string>
+
+#include "heatnet/error.hpp"
+#include "heatnet/gpu/device.hpp"
+#include "heatnet/gpu/kernel.hpp"
+#include "heatnet/gpu/stream.hpp"
+#include "heatnet/tensor/tensor.hpp"
+
+namespace heatnet::ops::detail {
+
+// Bindings may not exceed maxStorageBufferRange (128 MiB on lavapipe).
+inline void check_binding_size(const Tensor& t, const char* op, const char* what) {
+  uint64_t limit = t.storage()->device().profile().max_storage_range;
+  if (t.bytes() > limit)
+    throw Error(std::string(op) + ": " + what + " of shape " + shape_string(t.shape()) +
+                " exceeds one binding (" + std::to_string(limit >> 20) + " MiB); split the batch");
+}
+
+inline void require(bool ok, const char* op, const std::string& what) {
+  if (!ok) throw Error(std::string(op) + ": " + what);
+}
+
+inline void check_dtype(const Tensor& t, DType want, const char* op, const char* what) {
+  require(t.defined(), op, std::string(what) + " is undefined");
+  require(t.dtype() == want, op,
+          std::string(what) + " must be " + dtype_name(want) + ", got " + dtype_name(t.dtype()));
+  check_binding_size(t, op, what);
+}
+
+inline void check_rank(const Tensor& t, int rank, const char* op, const char* what) {
+  require(t.rank() == rank, op,
+          std::string(what) + " must have rank " + std::to_string(rank) + ", got " + shape_string(t.shape()));
+}
+
+inline void check_same_shape(const Tensor& a, const Tensor& b, const char* op, const char* wa, const char* wb) {
+  require(a.shape() == b.shape(), op,
+          std::string(wa) + " " + shape_string(a.shape()) + " and " + wb + " " + shape_string(b.shape()) +
+              " must have the same shape");
+}
+
+inline gpu::Device& device_of(const Tensor& t) { return t.storage()->device(); }
+inline gpu::Stream& stream_of(const Tensor& t) { return device_of(t).stream(); }
+
+// One dispatch of `shader` covering `count` invocations (nothing when count is 0).
+template <class Push>
+void launch(const Tensor& on, const char* shader, std::initializer_list<gpu::Arg> args, const Push& push,
+            uint64_t count) {
+  if (count == 0) return;
+  gpu::Device& dev = device_of(on);
+  gpu::Kernel& k = dev.kernels().get(shader);
+  dev.stream().dispatch(k, args, push, dev.stream().groups_for(k, count));
+}
+
+inline void launch(const Tensor& on, const char* shader, std::initializer_list<gpu::Arg> args, uint64_t count) {
+  if (count == 0) return;
+  gpu::Device& dev = device_of(on);
+  gpu::Kernel& k = dev.kernels().get(shader);
+  dev.stream().dispatch(k, args, dev.stream().groups_for(k, count));
+}
+
+inline uint32_t u32(int64_t v) { return static_cast<uint32_t>(v); }
+
+}  // namespace heatnet::ops::detail
+
+namespace heatnet::ops::detail {
+// scale * sum of x (or of x squared) over all elements, as a deterministic tree: {1} (reduce.cpp).
+Tensor reduce_flat(const Tensor& x, bool square, double scale);
+}  // namespace heatnet::ops::detail
+
+namespace heatnet::ops::detail {
+// An (N, C, ...) tensor seen as N * inner pixels of C channels each (the channel shaders).
+struct ChannelLayout {
+  uint32_t C, inner, pixels;
+};
+inline ChannelLayout channel_layout(const Tensor& x, const char* op, const char* what) {
+  require(x.rank() >= 2, op, std::string(what) + " must be (N, C, ...), got " + shape_string(x.shape()));
+  int64_t C = x.dim(1), inner = 1;
+  for (int i = 2; i < x.rank(); ++i) inner *= x.dim(i);
+  require(C > 0 || x.numel() == 0, op, std::string(what) + " has no channels");
+  return {u32(C), u32(inner), u32(x.dim(0) * inner)};
+}
+// The (N, ...) shape of per-pixel values for an (N, C, ...) tensor.
+inline Shape pixel_shape(const Tensor& x) {
+  Shape s = x.shape();
+  s.erase(s.begin() + 1);
+  return s;
+}
+}  // namespace heatnet::ops::detail

@@ -1,0 +1,152 @@
+#include "heatnet/ops/loss.hpp"
+
+#include "heatnet/ops/reduce.hpp"
+#include "launch.hpp"
+
+namespace heatnet::ops {
+namespace {
+
+struct CePush {
+  uint32_t C, inner, pixels;
+  int32_t ignore_index;
+  uint32_t mode;
+};
+struct SoftPush {
+  uint32_t C, inner, pixels;
+  float inv_pixels;
+};
+struct MsePush {
+  uint32_t count;
+  float target, scale;
+};
+
+CePush check_hard(const Tensor& logits, const Tensor& labels, const CrossEntropyOptions& o, const Tensor& weights,
+                  const char* op) {
+  detail::check_dtype(logits, DType::F32, op, "logits");
+  detail::check_rank(logits, 4, op, "logits");
+  detail::check_dtype(labels, DType::I32, op, "labels");
+  detail::require(labels.shape() == detail::pixel_shape(logits), op,
+                  "labels " + shape_string(labels.shape()) + " must be (N, H, W) of logits " +
+                      shape_string(logits.shape()));
+  if (weights.defined()) {
+    detail::check_dtype(weights, DType::F32, op, "weights");
+    detail::check_same_shape(weights, labels, op, "weights", "labels");
+  }
+  auto lay = detail::channel_layout(logits, op, "logits");
+  return {lay.C, lay.inner, lay.pixels, o.ignore_index, uint32_t(o.normalize)};
+}
+
+// Per-pixel numerators and denominator shares (ce_pixel.comp).
+std::pair<Tensor, Tensor> hard_pixels(const Tensor& logits, const Tensor& labels, const Tensor& weights,
+                                      const CePush& push) {
+  Shape ps = labels.shape();
+  Tensor num(detail::device_of(logits), ps), den(detail::device_of(logits), ps);
+  if (weights.defined())
+    detail::launch(logits, "loss/ce_pixel_weighted", {logits.span(), labels.span(), num.span(), den.span(), weights.span()},
+                   push, push.pixels);
+  else
+    detail::launch(logits, "loss/ce_pixel", {logits.span(), labels.span(), num.span(), den.span()}, push, push.pixels);
+  return {num, den};
+}
+
+void check_scalar(const Tensor& g, const char* op) {
+  detail::check_dtype(g, DType::F32, op, "grad_loss");
+  detail::require(g.numel() == 1, op, "grad_loss must hold one value, got " + shape_string(g.shape()));
+}
+
+SoftPush check_soft(const Tensor& logits, const Tensor& targets, const char* op) {
+  detail::check_dtype(logits, DType::F32, op, "logits");
+  detail::check_dtype(targets, DType::F32, op, "targets");
+  detail::check_same_shape(logits, targets, op, "logits", "targets");
+  auto lay = detail::channel_layout(logits, op, "logits");
+  return {lay.C, lay.inner, lay.pixels, 1.0f / float(lay.pixels)};
+}
+
+void check_mse(const Tensor& a, const char* op) { detail::check_dtype(a, DType::F32, op, "input"); }
+
+}  // namespace
+
+Tensor cross_entropy(const Tensor& logits, const Tensor& labels, const CrossEntropyOptions& o, const Tensor& weights) {
+  CePush push = check_hard(logits, labels, o, weights, "cross_entropy");
+  auto [num, den] = hard_pixels(logits, labels, weights, push);
+  Tensor n = sum(num), d = sum(den), out(detail::device_of(logits), {1});
+  detail::launch(logits, "loss/divide", {n.span(), d.span(), out.span()}, 1);
+  return out;
+}
+
+Tensor cross_entropy_backward(const Tensor& grad_loss, const Tensor& logits, const Tensor& labels,
+                              const CrossEntropyOptions& o, const Tensor& weights) {
+  const char* op = "cross_entropy_backward";
+  check_scalar(grad_loss, op);
+  CePush push = check_hard(logits, labels, o, weights, op);
+  Tensor d = sum(hard_pixels(logits, labels, weights, push).second);
+  Tensor gx(detail::device_of(logits), logits.shape());
+  if (weights.defined())
+    detail::launch(logits, "loss/ce_backward_weighted",
+                   {logits.span(), labels.span(), grad_loss.span(), d.span(), gx.span(), weights.span()}, push,
+                   push.pixels);
+  else
+    detail::launch(logits, "loss/ce_backward", {logits.span(), labels.span(), grad_loss.span(), d.span(), gx.span()},
+                   push, push.pixels);
+  return gx;
+}
+
+Tensor cross_entropy_soft(const Tensor& logits, const Tensor& targets) {
+  SoftPush push = check_soft(logits, targets, "cross_entropy_soft");
+  Tensor num(detail::device_of(logits), detail::pixel_shape(logits));
+  detail::launch(logits, "loss/ce_soft_pixel", {logits.span(), targets.span(), num.span()},
+                 detail::ChannelLayout{push.C, push.inner, push.pixels}, push.pixels);
+  return mean(num);
+}
+
+Tensor cross_entropy_soft_backward(const Tensor& grad_loss, const Tensor& logits, const Tensor& targets) {
+  const char* op = "cross_entropy_soft_backward";
+  check_scalar(grad_loss, op);
+  SoftPush push = check_soft(logits, targets, op);
+  Tensor gx(detail::device_of(logits), logits.shape());
+  detail::launch(logits, "loss/ce_soft_backward", {logits.span(), targets.span(), grad_loss.span(), gx.span()}, push,
+                 push.pixels);
+  return gx;
+}
+
+Tensor mse(const Tensor& a, const Tensor& b) {
+  check_mse(a, "mse");
+  detail::check_dtype(b, DType::F32, "mse", "target");
+  detail::check_same_shape(a, b, "mse", "input", "target");
+  Tensor d(detail::device_of(a), a.shape());
+  detail::launch(a, "loss/mse_diff", {a.span(), b.span(), d.span()}, MsePush{detail::u32(a.numel()), 0, 1},
+                 uint64_t(a.numel()));
+  return detail::reduce_flat(d, true, 1.0 / double(a.numel()));
+}
+
+Tensor mse(const Tensor& a, float target) {
+  check_mse(a, "mse");
+  Tensor d(detail::device_of(a), a.shape());
+  detail::launch(a, "loss/mse_diff_const", {a.span(), d.span()}, MsePush{detail::u32(a.numel()), target, 1},
+                 uint64_t(a.numel()));
+  return detail::reduce_flat(d, true, 1.0 / double(a.numel()));
+}
+
+Tensor mse_backward(const Tensor& grad_loss, const Tensor& a, const Tensor& b) {
+  const char* op = "mse_backward";
+  check_scalar(grad_loss, op);
+  check_mse(a, op);
+  detail::check_dtype(b, DType::F32, op, "target");
+  detail::check_same_shape(a, b, op, "input", "target");
+  Tensor g(detail::device_of(a), a.shape());
+  MsePush push{detail::u32(a.numel()), 0, float(2.0 / double(a.numel()))};
+  detail::launch(a, "loss/mse_backward", {a.span(), b.span(), g.span(), grad_loss.span()}, push, uint64_t(a.numel()));
+  return g;
+}
+
+Tensor mse_backward(const Tensor& grad_loss, const Tensor& a, float target) {
+  const char* op = "mse_backward";
+  check_scalar(grad_loss, op);
+  check_mse(a, op);
+  Tensor g(detail::device_of(a), a.shape());
+  MsePush push{detail::u32(a.numel()), target, float(2.0 / double(a.numel()))};
+  detail::launch(a, "loss/mse_backward_const", {a.span(), g.span(), grad_loss.span()}, push, uint64_t(a.numel()));
+  return g;
+}
+
+}  // namespace heatnet::ops

@@ -1,0 +1,85 @@
+#include "heatnet/ops/optim.hpp"
+
+#include <cmath>
+
+#include "launch.hpp"
+
+namespace heatnet::ops {
+namespace {
+
+struct SgdPush {
+  uint32_t count;
+  float lr, momentum, dampening, weight_decay;
+  uint32_t nesterov, first;
+};
+struct RmspropPush {
+  uint32_t count;
+  float lr, alpha, eps, weight_decay, momentum;
+  uint32_t centered;
+};
+struct AdamPush {
+  uint32_t count;
+  float lr, beta1, beta2, eps, weight_decay, step_size, bc2_sqrt;
+  uint32_t amsgrad, decoupled;
+};
+
+void check(const Tensor& param, const Tensor& grad, const char* op) {
+  detail::check_dtype(param, DType::F32, op, "param");
+  detail::check_dtype(grad, DType::F32, op, "grad");
+  detail::require(param.numel() == grad.numel(), op,
+                  "param " + shape_string(param.shape()) + " and grad " + shape_string(grad.shape()) +
+                      " differ in size");
+}
+
+// The state buffer, made (zeroed) on first use; an unused binding gets the parameter itself
+// (never read or written by the kernel then) so every dispatch binds the same layout.
+Tensor state_buffer(Tensor& s, const Tensor& param, bool used, bool* fresh = nullptr) {
+  if (fresh) *fresh = false;
+  if (!used) return param;
+  if (!s.defined()) {
+    s = Tensor(detail::device_of(param), param.shape());
+    detail::stream_of(param).fill(s.span(), 0);
+    if (fresh) *fresh = true;
+  }
+  detail::require(s.numel() == param.numel(), "optimiser", "state buffer size does not match the parameter");
+  return s;
+}
+
+}  // namespace
+
+void sgd_step(const Tensor& param, const Tensor& grad, SgdState& st, const SgdOptions& o) {
+  check(param, grad, "sgd_step");
+  detail::require(!o.nesterov || (o.momentum > 0 && o.dampening == 0), "sgd_step",
+                  "nesterov momentum requires a momentum and zero dampening");
+  bool first = false;
+  Tensor buf = state_buffer(st.momentum_buffer, param, o.momentum != 0, &first);
+  SgdPush push{detail::u32(param.numel()), o.lr, o.momentum, o.dampening, o.weight_decay, o.nesterov, first};
+  detail::launch(param, "optim/sgd", {param.span(), grad.span(), buf.span()}, push, uint64_t(param.numel()));
+}
+
+void rmsprop_step(const Tensor& param, const Tensor& grad, RmspropState& st, const RmspropOptions& o) {
+  check(param, grad, "rmsprop_step");
+  Tensor v = state_buffer(st.square_avg, param, true);
+  Tensor m = state_buffer(st.grad_avg, param, o.centered);
+  Tensor b = state_buffer(st.momentum_buffer, param, o.momentum > 0);
+  RmspropPush push{detail::u32(param.numel()), o.lr, o.alpha, o.eps, o.weight_decay, o.momentum, o.centered};
+  detail::launch(param, "optim/rmsprop", {param.span(), grad.span(), v.span(), m.span(), b.span()}, push,
+                 uint64_t(param.numel()));
+}
+
+void adam_step(const Tensor& param, const Tensor& grad, AdamState& st, const AdamOptions& o) {
+  check(param, grad, "adam_step");
+  Tensor m = state_buffer(st.exp_avg, param, true);
+  Tensor v = state_buffer(st.exp_avg_sq, param, true);
+  Tensor x = state_buffer(st.max_exp_avg_sq, param, o.amsgrad);
+  st.step += 1;
+  double t = double(st.step);
+  double step_size = double(o.lr) / (1.0 - std::pow(double(o.beta1), t));
+  double bc2_sqrt = std::sqrt(1.0 - std::pow(double(o.beta2), t));
+  AdamPush push{detail::u32(param.numel()), o.lr, o.beta1, o.beta2, o.eps, o.weight_decay,
+                float(step_size), float(bc2_sqrt), o.amsgrad, o.decoupled};
+  detail::launch(param, "optim/adam", {param.span(), grad.span(), m.span(), v.span(), x.span()}, push,
+                 uint64_t(param.numel()));
+}
+
+}  // namespace heatnet::ops

@@ -1,0 +1,75 @@
+#include "heatnet/ops/reduce.hpp"
+
+#include <bit>
+#include <cmath>
+#include <limits>
+
+#include "launch.hpp"
+
+namespace heatnet::ops {
+namespace {
+
+constexpr uint64_t kFlatPerGroup = 256 * 8;  // WG * ITEMS in reduce_flat.comp
+
+struct FlatPush {
+  uint32_t count, square;
+  float scale;
+};
+struct BatchPush {
+  uint32_t inner, batch, square;
+  float scale;
+};
+
+Tensor reduce_batch(const Tensor& x, bool square, bool mean, const char* op) {
+  detail::check_dtype(x, DType::F32, op, "input");
+  detail::require(x.rank() >= 1, op, "input must have a batch dimension, got " + shape_string(x.shape()));
+  Shape out_shape(x.shape().begin() + 1, x.shape().end());
+  int64_t batch = x.dim(0), inner = shape_numel(out_shape);
+  Tensor out(detail::device_of(x), out_shape);
+  double scale = mean ? 1.0 / double(batch) : 1.0;
+  if (mean && batch == 0) scale = std::numeric_limits<double>::quiet_NaN();
+  detail::launch(x, "reduce/batch", {x.span(), out.span()},
+                 BatchPush{detail::u32(inner), detail::u32(batch), square, float(scale)}, uint64_t(inner));
+  return out;
+}
+
+}  // namespace
+
+namespace detail {
+Tensor reduce_flat(const Tensor& x, bool square, double scale) {
+  check_dtype(x, DType::F32, "reduce", "input");
+  gpu::Device& dev = device_of(x);
+  uint64_t n = uint64_t(x.numel());
+  if (n == 0) {
+    Tensor out(dev, {1});
+    stream_of(x).fill(out.span(), std::bit_cast<uint32_t>(float(0.0 * scale)));
+    return out;
+  }
+  Tensor cur = x;
+  bool first = true;
+  for (;;) {
+    uint64_t groups = (n + kFlatPerGroup - 1) / kFlatPerGroup;
+    bool last = groups == 1;
+    Tensor out(dev, {int64_t(groups)});
+    FlatPush push{u32(int64_t(n)), first && square, last ? float(scale) : 1.0f};
+    launch(x, "reduce/flat", {cur.span(), out.span()}, push, groups * 256);
+    cur = out;
+    n = groups;
+    first = false;
+    if (last) return cur;
+  }
+}
+}  // namespace detail
+
+Tensor sum(const Tensor& x) { return detail::reduce_flat(x, false, 1.0); }
+Tensor sum_squares(const Tensor& x) { return detail::reduce_flat(x, true, 1.0); }
+Tensor mean(const Tensor& x) {
+  double n = double(x.numel());
+  return detail::reduce_flat(x, false, n > 0 ? 1.0 / n : std::numeric_limits<double>::quiet_NaN());
+}
+
+Tensor sum_batch(const Tensor& x) { return reduce_batch(x, false, false, "sum_batch"); }
+Tensor mean_batch(const Tensor& x) { return reduce_batch(x, false, true, "mean_batch"); }
+Tensor sum_squares_batch(const Tensor& x) { return reduce_batch(x, true, false, "sum_squares_batch"); }
+
+}  // namespace heatnet::ops

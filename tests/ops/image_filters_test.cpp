@@ -1,0 +1,85 @@
+// Separable filters (Sobel, central differences, Gaussian blur) and their adjoints, every border.
+#include <catch2/catch.hpp>
+
+#include "heatnet/ops/image_filters.hpp"
+#include "support/op_check.hpp"
+#include "support/reference_losses.hpp"
+
+using namespace heatnet;
+using namespace heatnet::test;
+using ops::Axis;
+using ops::Border;
+
+namespace {
+// The reference of a two-pass separable filter: `first` along a1, then `second` along a2.
+ref::Vec separable(const ref::Vec& x, const ref::Vec& first, int a1, const ref::Vec& second, int a2, const Shape& s,
+                   int border, bool adjoint) {
+  size_t P = size_t(s[0] * s[1]), H = size_t(s[2]), W = size_t(s[3]);
+  if (!adjoint) return ref::filter1d(ref::filter1d(x, first, P, H, W, a1, border, false), second, P, H, W, a2, border, false);
+  return ref::filter1d(ref::filter1d(x, second, P, H, W, a2, border, true), first, P, H, W, a1, border, true);
+}
+const Shape kShapes[] = {{1, 2, 5, 7}, {2, 3, 1, 6}, {1, 1, 13, 2}, {2, 1, 17, 19}};
+const Border kBorders[] = {Border::Zero, Border::Replicate, Border::Reflect101};
+}  // namespace
+
+TEST_CASE("sobel and central differences match the reference, forward and adjoint") {
+  uint32_t seed = 300;
+  for (const Shape& s : kShapes)
+    for (Border b : kBorders)
+      for (Axis axis : {Axis::X, Axis::Y}) {
+        INFO("shape " << shape_string(s) << " border " << int(b) << " axis " << int(axis));
+        auto xv = random_floats(size_t(shape_numel(s)), seed++);
+        auto gv = random_floats(xv.size(), seed++);
+        Tensor x = Tensor::from<float>(s, xv), g = Tensor::from<float>(s, gv);
+        int a = axis == Axis::Y, o = 1 - a, bi = int(b);
+        ref::Vec deriv{-1, 0, 1}, smooth{1, 2, 1}, central{-0.5, 0, 0.5};
+        CHECK(rel_l2(ops::sobel(x, axis, b).to_vector<float>(), separable(to_double(xv), smooth, o, deriv, a, s, bi, false)) <= 1e-5);
+        CHECK(rel_l2(ops::sobel_backward(g, axis, b).to_vector<float>(), separable(to_double(gv), smooth, o, deriv, a, s, bi, true)) <= 1e-5);
+        size_t P = size_t(s[0] * s[1]), H = size_t(s[2]), W = size_t(s[3]);
+        CHECK(rel_l2(ops::central_difference(x, axis, b).to_vector<float>(), ref::filter1d(to_double(xv), central, P, H, W, a, bi, false)) <= 1e-5);
+        CHECK(rel_l2(ops::central_difference_backward(g, axis, b).to_vector<float>(), ref::filter1d(to_double(gv), central, P, H, W, a, bi, true)) <= 1e-5);
+      }
+}
+
+TEST_CASE("gaussian blur with 51 taps and small kernels, forward and adjoint") {
+  struct Case { int ksize; double sigma; };
+  uint32_t seed = 400;
+  for (Case c : {Case{51, 3.0}, Case{5, 0.0}, Case{9, 1.7}, Case{7, -1}})
+    for (Border b : kBorders)
+      for (const Shape& s : {Shape{1, 2, 9, 11}, Shape{1, 1, 40, 33}}) {
+        INFO("ksize " << c.ksize << " sigma " << c.sigma << " border " << int(b) << " shape " << shape_string(s));
+        auto xv = random_floats(size_t(shape_numel(s)), seed++);
+        Tensor x = Tensor::from<float>(s, xv);
+        auto k = ops::gaussian_kernel(c.ksize, c.sigma);
+        CHECK(rel_l2(ops::gaussian_blur(x, c.ksize, c.sigma, b).to_vector<float>(), separable(to_double(xv), k, 0, k, 1, s, int(b), false)) <= 1e-5);
+        CHECK(rel_l2(ops::gaussian_blur_backward(x, c.ksize, c.sigma, b).to_vector<float>(), separable(to_double(xv), k, 0, k, 1, s, int(b), true)) <= 1e-5);
+      }
+}
+
+TEST_CASE("gaussian_kernel follows cv::getGaussianKernel") {
+  auto k5 = ops::gaussian_kernel(5, 0);
+  CHECK(k5 == std::vector<double>{0.0625, 0.25, 0.375, 0.25, 0.0625});
+  auto k = ops::gaussian_kernel(51, 3.0);
+  double total = 0;
+  for (double v : k) total += v;
+  CHECK(total == Approx(1.0).epsilon(1e-12));
+  CHECK(k[25] / k[24] == Approx(std::exp(1.0 / 18.0)).epsilon(1e-12));
+  // sigma <= 0 beyond the tables: 0.3 ((9 - 1) / 2 - 1) + 0.8 = 1.7.
+  CHECK(ops::gaussian_kernel(9, 0) == ops::gaussian_kernel(9, 1.7));
+  REQUIRE_THROWS_WITH(ops::gaussian_kernel(4, 1), Catch::Matchers::Contains("odd"));
+}
+
+TEST_CASE("the reference adjoint is the transpose of the reference filter (finite differences)") {
+  Shape s{1, 1, 4, 5};
+  auto x = to_double(random_floats(20, 501)), g = to_double(random_floats(20, 502));
+  ref::Vec k{0.1, -0.4, 0.3, 0.7, -0.2};  // wider than the 4-pixel columns: folded borders
+  for (int border = 0; border < 3; ++border)
+    for (int axis = 0; axis < 2; ++axis) {
+      auto f = [&](const ref::Vec& v) { return ref::filter1d(v, k, 1, 4, 5, axis, border, false); };
+      CHECK(rel_l2(ref::filter1d(g, k, 1, 4, 5, axis, border, true), finite_difference_grad(f, x, g)) <= 1e-6);
+    }
+}
+
+TEST_CASE("filter1d refuses an even number of taps") {
+  REQUIRE_THROWS_WITH(ops::filter1d(Tensor::zeros({1, 1, 3, 3}), {1, 1}, Axis::X, Border::Zero), Catch::Matchers::Contains("odd"));
+}

@@ -1,0 +1,67 @@
+// Deterministic reductions: values against a double sum, and identical bits on every run.
+#include <catch2/catch.hpp>
+
+#include <bit>
+#include <cmath>
+
+#include "heatnet/ops/reduce.hpp"
+#include "support/op_check.hpp"
+
+using namespace heatnet;
+using namespace heatnet::test;
+
+namespace {
+double ref_sum(const std::vector<float>& v, bool square) {
+  double s = 0;
+  for (float x : v) s += square ? double(x) * x : x;
+  return s;
+}
+}  // namespace
+
+TEST_CASE("sum, mean and sum_squares over the whole tensor") {
+  for (int64_t n : {1, 7, 255, 2048, 2049, 100003, 600000}) {
+    INFO("n " << n);
+    auto v = random_floats(size_t(n), uint32_t(n), -1, 2);
+    Tensor x = Tensor::from<float>({n}, v);
+    CHECK(rel_l2(ops::sum(x).to_vector<float>(), {ref_sum(v, false)}) <= 1e-5);
+    CHECK(rel_l2(ops::mean(x).to_vector<float>(), {ref_sum(v, false) / double(n)}) <= 1e-5);
+    CHECK(rel_l2(ops::sum_squares(x).to_vector<float>(), {ref_sum(v, true)}) <= 1e-5);
+  }
+}
+
+TEST_CASE("reductions give the same bits on every run") {
+  auto v = random_floats(300001, 5, -1, 1);
+  Tensor x = Tensor::from<float>({300001}, v);
+  float first = ops::sum(x).to_vector<float>()[0];
+  for (int i = 0; i < 3; ++i) CHECK(std::bit_cast<uint32_t>(ops::sum(x).to_vector<float>()[0]) == std::bit_cast<uint32_t>(first));
+}
+
+TEST_CASE("reductions over the batch dimension") {
+  const Shape shapes[] = {{1, 5}, {4, 3, 7}, {9, 2, 3, 5}};
+  uint32_t seed = 30;
+  for (const Shape& s : shapes) {
+    INFO("shape " << shape_string(s));
+    auto v = random_floats(size_t(shape_numel(s)), seed++);
+    Tensor x = Tensor::from<float>(s, v);
+    size_t N = size_t(s[0]), inner = v.size() / N;
+    std::vector<double> want_sum(inner, 0), want_sq(inner, 0), want_mean(inner);
+    for (size_t n = 0; n < N; ++n)
+      for (size_t j = 0; j < inner; ++j) {
+        want_sum[j] += v[n * inner + j];
+        want_sq[j] += double(v[n * inner + j]) * v[n * inner + j];
+      }
+    for (size_t j = 0; j < inner; ++j) want_mean[j] = want_sum[j] / double(N);
+    Tensor sb = ops::sum_batch(x);
+    CHECK(sb.shape() == Shape(s.begin() + 1, s.end()));
+    CHECK(rel_l2(sb.to_vector<float>(), want_sum) <= 1e-5);
+    CHECK(rel_l2(ops::mean_batch(x).to_vector<float>(), want_mean) <= 1e-5);
+    CHECK(rel_l2(ops::sum_squares_batch(x).to_vector<float>(), want_sq) <= 1e-5);
+  }
+}
+
+TEST_CASE("empty reductions: sum 0, mean NaN") {
+  Tensor e = Tensor::zeros({0, 3});
+  CHECK(ops::sum(e).to_vector<float>()[0] == 0.0f);
+  CHECK(std::isnan(ops::mean(e).to_vector<float>()[0]));
+  REQUIRE_THROWS_WITH(ops::sum(Tensor::zeros({3}, DType::I32)), Catch::Matchers::Contains("must be f32"));
+}

@@ -1,0 +1,44 @@
+// softmax / log-softmax over channels and their gradients against the double reference.
+#include <catch2/catch.hpp>
+
+#include "heatnet/ops/softmax.hpp"
+#include "support/op_check.hpp"
+#include "support/reference_losses.hpp"
+
+using namespace heatnet;
+using namespace heatnet::test;
+
+TEST_CASE("softmax and log_softmax match the reference, forward and backward") {
+  const Shape shapes[] = {{2, 5, 3, 7}, {1, 13, 9, 11}, {3, 1, 4, 5}, {2, 4, 1, 1}, {2, 3, 5}, {1, 40, 3, 3}};
+  uint32_t seed = 1;
+  for (const Shape& s : shapes) {
+    size_t N = size_t(s[0]), C = size_t(s[1]), inner = size_t(shape_numel(s)) / (N * C);
+    auto xv = random_floats(size_t(shape_numel(s)), seed++, -8, 8);
+    auto gv = random_floats(xv.size(), seed++);
+    Tensor x = Tensor::from<float>(s, xv), g = Tensor::from<float>(s, gv);
+    for (bool log : {false, true}) {
+      INFO("shape " << shape_string(s) << " log " << log);
+      Tensor y = log ? ops::log_softmax(x) : ops::softmax(x);
+      auto want = ref::softmax(to_double(xv), N, C, inner, log);
+      CHECK(rel_l2(y.to_vector<float>(), want) <= 1e-5);
+      Tensor gx = log ? ops::log_softmax_backward(g, y) : ops::softmax_backward(g, y);
+      CHECK(rel_l2(gx.to_vector<float>(), ref::softmax_backward(to_double(gv), to_double(xv), N, C, inner, log)) <= 1e-5);
+    }
+  }
+}
+
+TEST_CASE("softmax reference gradients agree with finite differences") {
+  auto x = to_double(random_floats(2 * 4 * 3, 7, -3, 3));
+  auto g = to_double(random_floats(x.size(), 8));
+  for (bool log : {false, true}) {
+    auto f = [&](const ref::Vec& v) { return ref::softmax(v, 2, 4, 3, log); };
+    CHECK(rel_l2(ref::softmax_backward(g, x, 2, 4, 3, log), finite_difference_grad(f, x, g)) <= 1e-6);
+  }
+}
+
+TEST_CASE("softmax refuses a tensor without channels or of the wrong type") {
+  REQUIRE_THROWS_WITH(ops::softmax(Tensor::zeros({4})), Catch::Matchers::Contains("(N, C, ...)"));
+  REQUIRE_THROWS_WITH(ops::softmax(Tensor::zeros({1, 2, 2}, DType::I32)), Catch::Matchers::Contains("must be f32"));
+  REQUIRE_THROWS_WITH(ops::softmax_backward(Tensor::zeros({1, 2, 2}), Tensor::zeros({1, 2, 3})),
+                      Catch::Matchers::Contains("same shape"));
+}
