@@ -18,9 +18,11 @@ void confusion_accumulate(const Tensor& matrix, const Tensor& predictions, const
   detail::check_same_shape(predictions, labels, op, "predictions", "labels");
   detail::require(matrix.rank() == 2 && matrix.dim(0) == matrix.dim(1) && matrix.dim(0) > 0, op,
                   "matrix must be (K, K), got " + shape_string(matrix.shape()));
-  Push push{detail::u32(labels.numel()), detail::u32(matrix.dim(0)), ignore_index};
-  detail::launch(labels, "confusion/accumulate", {predictions.span(), labels.span(), matrix.span()}, push,
-                 uint64_t(labels.numel()));
+  detail::for_pieces(labels.numel(), detail::chunk_elements(labels), [&](int64_t b, int64_t e) {
+    Tensor ps = detail::flat_range(predictions, b, e), ls = detail::flat_range(labels, b, e);
+    Push push{detail::u32(e - b), detail::u32(matrix.dim(0)), ignore_index};
+    detail::launch(labels, "confusion/accumulate", {ps.span(), ls.span(), matrix.span()}, push, uint64_t(e - b));
+  });
 }
 
 Tensor confusion_matrix(const Tensor& predictions, const Tensor& labels, int64_t num_classes, int32_t ignore_index) {

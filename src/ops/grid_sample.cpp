@@ -39,42 +39,15 @@ void check_grad_out(const Tensor& g, const Push& p, const char* op) {
                   "grad_out must be " + shape_string(out_shape(p)) + ", got " + shape_string(g.shape()));
 }
 
-}  // namespace
-
-Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
-  const char* op = "grid_sample";
-  detail::check_dtype(input, DType::F32, op, "input");
-  Push push = check(input.shape(), grid, align, op);
-  Tensor out(detail::device_of(input), out_shape(push));
-  if (push.C) detail::launch(input, "grid_sample/forward", {input.span(), grid.span(), out.span()}, push, push.count);
-  return out;
-}
-
-Tensor grid_sample_backward_grid(const Tensor& grad_out, const Tensor& input, const Tensor& grid, bool align) {
-  const char* op = "grid_sample_backward_grid";
-  detail::check_dtype(input, DType::F32, op, "input");
-  Push push = check(input.shape(), grid, align, op);
-  check_grad_out(grad_out, push, op);
-  Tensor gg(detail::device_of(grid), grid.shape());
-  detail::launch(grid, "grid_sample/backward_grid", {grad_out.span(), input.span(), grid.span(), gg.span()}, push,
-                 push.count);
-  return gg;
-}
-
-Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, const Shape& input_shape, bool align) {
-  const char* op = "grid_sample_backward_input";
-  Push push = check(input_shape, grid, align, op);
-  check_grad_out(grad_out, push, op);
+// The input gradient of one batch piece into `gin`: lists of (output pixel, corner) per input
+// pixel t = (n, y, x) by count, scan, place and sort, then the gather.
+void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, const Push& push) {
   gpu::Device& dev = detail::device_of(grid);
-  gpu::Stream& s = dev.stream();
-  Tensor gin(dev, input_shape);
-  if (shape_numel(input_shape) == 0) return gin;
-  // Lists of (output pixel, corner) per input pixel t = (n, y, x): count, scan, place, sort, gather.
   uint64_t T = uint64_t(push.N) * push.Hin * push.Win, blocks = (T + kScanBlock - 1) / kScanBlock;
   Tensor cnt(dev, {int64_t(T)}, DType::I32), offset(dev, {int64_t(T + 1)}, DType::I32);
   Tensor block_sum(dev, {int64_t(blocks)}, DType::I32);
   Tensor keys(dev, {std::max<int64_t>(int64_t(push.count) * 4, 1)}, DType::I32);
-  s.fill(cnt.span(), 0);
+  dev.stream().fill(cnt.span(), 0);
   detail::launch(grid, "grid_sample/bucket_count", {grid.span(), cnt.span()}, push, push.count);
   ScanPush sp{detail::u32(int64_t(T)), detail::u32(int64_t(blocks))};
   detail::launch(grid, "grid_sample/scan_sums", {cnt.span(), block_sum.span()}, sp, blocks);
@@ -84,9 +57,58 @@ Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, co
                  push.count);
   detail::launch(grid, "grid_sample/bucket_sort", {offset.span(), keys.span()}, SortPush{sp.T}, T);
   Push gp = push;
-  gp.count = detail::u32(shape_numel(input_shape));
+  gp.count = detail::u32(gin.numel());
   detail::launch(grid, "grid_sample/gather_input", {grad_out.span(), grid.span(), offset.span(), keys.span(), gin.span()},
                  gp, gp.count);
+}
+
+}  // namespace
+
+Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
+  const char* op = "grid_sample";
+  detail::check_dtype(input, DType::F32, op, "input");
+  Push push = check(input.shape(), grid, align, op);
+  Tensor out(detail::device_of(input), out_shape(push));
+  if (push.C == 0) return out;
+  detail::for_pieces(input.dim(0), detail::batch_rows(op, {&input, &grid, &out}), [&](int64_t b, int64_t e) {
+    Tensor is = input.slice_rows(b, e), gs = grid.slice_rows(b, e), os = out.slice_rows(b, e);
+    Push p = push;
+    p.N = detail::u32(e - b);
+    p.count = detail::u32(gs.numel() / 2);
+    detail::launch(input, "grid_sample/forward", {is.span(), gs.span(), os.span()}, p, p.count);
+  });
+  return out;
+}
+
+Tensor grid_sample_backward_grid(const Tensor& grad_out, const Tensor& input, const Tensor& grid, bool align) {
+  const char* op = "grid_sample_backward_grid";
+  detail::check_dtype(input, DType::F32, op, "input");
+  Push push = check(input.shape(), grid, align, op);
+  check_grad_out(grad_out, push, op);
+  Tensor gg(detail::device_of(grid), grid.shape());
+  detail::for_pieces(grid.dim(0), detail::batch_rows(op, {&input, &grid, &grad_out}), [&](int64_t b, int64_t e) {
+    Tensor os = grad_out.slice_rows(b, e), is = input.slice_rows(b, e), gs = grid.slice_rows(b, e);
+    Tensor ggs = gg.slice_rows(b, e);
+    Push p = push;
+    p.N = detail::u32(e - b);
+    p.count = detail::u32(gs.numel() / 2);
+    detail::launch(grid, "grid_sample/backward_grid", {os.span(), is.span(), gs.span(), ggs.span()}, p, p.count);
+  });
+  return gg;
+}
+
+Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, const Shape& input_shape, bool align) {
+  const char* op = "grid_sample_backward_input";
+  Push push = check(input_shape, grid, align, op);
+  check_grad_out(grad_out, push, op);
+  Tensor gin(detail::device_of(grid), input_shape);
+  if (gin.numel() == 0) return gin;
+  detail::for_pieces(grid.dim(0), detail::batch_rows(op, {&grid, &grad_out, &gin}), [&](int64_t b, int64_t e) {
+    Push p = push;
+    p.N = detail::u32(e - b);
+    p.count = detail::u32((e - b) * grid.dim(1) * grid.dim(2));
+    gather_input(grad_out.slice_rows(b, e), grid.slice_rows(b, e), gin.slice_rows(b, e), p);
+  });
   return gin;
 }
 

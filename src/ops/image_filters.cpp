@@ -22,9 +22,12 @@ Tensor run(const Tensor& x, const std::vector<float>& taps, Axis axis, Border bo
   Tensor out(detail::device_of(x), x.shape());
   static const char* names[2][2] = {{"image_filters/filter_x", "image_filters/filter_y"},
                                     {"image_filters/filter_x_adjoint", "image_filters/filter_y_adjoint"}};
-  Push push{detail::u32(x.dim(3)), detail::u32(x.dim(2)), detail::u32(x.numel()), int32_t(taps.size() / 2),
-            uint32_t(border)};
-  detail::launch(x, names[adjoint][axis == Axis::Y], {x.span(), k.span(), out.span()}, push, uint64_t(x.numel()));
+  detail::for_pieces(x.dim(0), detail::batch_rows(op, {&x}), [&](int64_t b, int64_t e) {
+    Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
+    Push push{detail::u32(x.dim(3)), detail::u32(x.dim(2)), detail::u32(xs.numel()), int32_t(taps.size() / 2),
+              uint32_t(border)};
+    detail::launch(x, names[adjoint][axis == Axis::Y], {xs.span(), k.span(), os.span()}, push, uint64_t(xs.numel()));
+  });
   return out;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Private helpers shared by the op host files: shape checks with heatnet::Error messages and
 // a one-call dispatch over a flat element count on the tensor's own device stream.
+#include <algorithm>
+#include <cstdint>
 #include <initializer_list>
 #include <string>
 
@@ -12,14 +14,6 @@
 
 namespace heatnet::ops::detail {
 
-// Bindings may not exceed maxStorageBufferRange (128 MiB on lavapipe).
-inline void check_binding_size(const Tensor& t, const char* op, const char* what) {
-  uint64_t limit = t.storage()->device().profile().max_storage_range;
-  if (t.bytes() > limit)
-    throw Error(std::string(op) + ": " + what + " of shape " + shape_string(t.shape()) +
-                " exceeds one binding (" + std::to_string(limit >> 20) + " MiB); split the batch");
-}
-
 inline void require(bool ok, const char* op, const std::string& what) {
   if (!ok) throw Error(std::string(op) + ": " + what);
 }
@@ -28,7 +22,6 @@ inline void check_dtype(const Tensor& t, DType want, const char* op, const char*
   require(t.defined(), op, std::string(what) + " is undefined");
   require(t.dtype() == want, op,
           std::string(what) + " must be " + dtype_name(want) + ", got " + dtype_name(t.dtype()));
-  check_binding_size(t, op, what);
 }
 
 inline void check_rank(const Tensor& t, int rank, const char* op, const char* what) {
@@ -63,6 +56,37 @@ inline void launch(const Tensor& on, const char* shader, std::initializer_list<g
 }
 
 inline uint32_t u32(int64_t v) { return static_cast<uint32_t>(v); }
+
+// A binding may not exceed maxStorageBufferRange (128 MiB on lavapipe), so ops dispatch over
+// pieces: elementwise ops by element ranges, per-pixel ops by batch rows.
+
+// Elements per piece: a multiple of 65536, so piece offsets stay aligned and reduce groups whole.
+inline int64_t chunk_elements(const Tensor& t) {
+  uint64_t n = device_of(t).profile().max_storage_range / dtype_bytes(t.dtype());
+  return int64_t(std::max<uint64_t>(n / 65536 * 65536, 65536));
+}
+inline Tensor flat_range(const Tensor& t, int64_t begin, int64_t end) {
+  return t.reshape({t.numel()}).slice_rows(begin, end);
+}
+// Calls fn(begin, end) over [0, n) in pieces of `piece`.
+template <class Fn>
+void for_pieces(int64_t n, int64_t piece, Fn&& fn) {
+  for (int64_t b = 0; b < n; b += piece) fn(b, std::min(n, b + piece));
+}
+// Batch rows per piece so that no tensor's rows exceed one binding.
+inline int64_t batch_rows(const char* op, std::initializer_list<const Tensor*> tensors) {
+  int64_t rows = INT64_MAX;
+  for (const Tensor* t : tensors) {
+    if (!t->defined() || t->numel() == 0) continue;
+    uint64_t limit = device_of(*t).profile().max_storage_range, per_row = t->bytes() / uint64_t(t->dim(0));
+    require(per_row <= limit, op,
+            "one sample of shape " + shape_string(t->shape()) + " exceeds one binding (" +
+                std::to_string(limit >> 20) + " MiB)");
+    rows = std::min(rows, int64_t(limit / per_row));
+  }
+  return std::max<int64_t>(rows, 1);
+}
+inline Tensor rows_of(const Tensor& t, int64_t b, int64_t e) { return t.defined() ? t.slice_rows(b, e) : t; }
 
 }  // namespace heatnet::ops::detail
 

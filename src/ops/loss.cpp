@@ -36,16 +36,21 @@ CePush check_hard(const Tensor& logits, const Tensor& labels, const CrossEntropy
   return {lay.C, lay.inner, lay.pixels, o.ignore_index, uint32_t(o.normalize)};
 }
 
-// Per-pixel numerators and denominator shares (ce_pixel.comp).
+// Per-pixel numerators and denominator shares (ce_pixel.comp), by batch pieces.
 std::pair<Tensor, Tensor> hard_pixels(const Tensor& logits, const Tensor& labels, const Tensor& weights,
-                                      const CePush& push) {
+                                      CePush push, const char* op) {
   Shape ps = labels.shape();
   Tensor num(detail::device_of(logits), ps), den(detail::device_of(logits), ps);
-  if (weights.defined())
-    detail::launch(logits, "loss/ce_pixel_weighted", {logits.span(), labels.span(), num.span(), den.span(), weights.span()},
-                   push, push.pixels);
-  else
-    detail::launch(logits, "loss/ce_pixel", {logits.span(), labels.span(), num.span(), den.span()}, push, push.pixels);
+  detail::for_pieces(logits.dim(0), detail::batch_rows(op, {&logits}), [&](int64_t b, int64_t e) {
+    Tensor xs = logits.slice_rows(b, e), ls = labels.slice_rows(b, e), ws = detail::rows_of(weights, b, e);
+    Tensor ns = num.slice_rows(b, e), ds = den.slice_rows(b, e);
+    push.pixels = detail::u32(ls.numel());
+    if (weights.defined())
+      detail::launch(logits, "loss/ce_pixel_weighted", {xs.span(), ls.span(), ns.span(), ds.span(), ws.span()}, push,
+                     push.pixels);
+    else
+      detail::launch(logits, "loss/ce_pixel", {xs.span(), ls.span(), ns.span(), ds.span()}, push, push.pixels);
+  });
   return {num, den};
 }
 
@@ -64,11 +69,17 @@ SoftPush check_soft(const Tensor& logits, const Tensor& targets, const char* op)
 
 void check_mse(const Tensor& a, const char* op) { detail::check_dtype(a, DType::F32, op, "input"); }
 
+template <class Fn>
+void elementwise(const Tensor& a, Fn&& fn) {
+  detail::for_pieces(a.numel(), detail::chunk_elements(a), fn);
+}
+gpu::BufferSpan piece(const Tensor& t, int64_t b, int64_t e) { return detail::flat_range(t, b, e).span(); }
+
 }  // namespace
 
 Tensor cross_entropy(const Tensor& logits, const Tensor& labels, const CrossEntropyOptions& o, const Tensor& weights) {
   CePush push = check_hard(logits, labels, o, weights, "cross_entropy");
-  auto [num, den] = hard_pixels(logits, labels, weights, push);
+  auto [num, den] = hard_pixels(logits, labels, weights, push, "cross_entropy");
   Tensor n = sum(num), d = sum(den), out(detail::device_of(logits), {1});
   detail::launch(logits, "loss/divide", {n.span(), d.span(), out.span()}, 1);
   return out;
@@ -79,23 +90,31 @@ Tensor cross_entropy_backward(const Tensor& grad_loss, const Tensor& logits, con
   const char* op = "cross_entropy_backward";
   check_scalar(grad_loss, op);
   CePush push = check_hard(logits, labels, o, weights, op);
-  Tensor d = sum(hard_pixels(logits, labels, weights, push).second);
+  Tensor d = sum(hard_pixels(logits, labels, weights, push, op).second);
   Tensor gx(detail::device_of(logits), logits.shape());
-  if (weights.defined())
-    detail::launch(logits, "loss/ce_backward_weighted",
-                   {logits.span(), labels.span(), grad_loss.span(), d.span(), gx.span(), weights.span()}, push,
-                   push.pixels);
-  else
-    detail::launch(logits, "loss/ce_backward", {logits.span(), labels.span(), grad_loss.span(), d.span(), gx.span()},
-                   push, push.pixels);
+  detail::for_pieces(logits.dim(0), detail::batch_rows(op, {&logits}), [&](int64_t b, int64_t e) {
+    Tensor xs = logits.slice_rows(b, e), ls = labels.slice_rows(b, e), ws = detail::rows_of(weights, b, e);
+    Tensor gs = gx.slice_rows(b, e);
+    push.pixels = detail::u32(ls.numel());
+    if (weights.defined())
+      detail::launch(logits, "loss/ce_backward_weighted",
+                     {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span(), ws.span()}, push, push.pixels);
+    else
+      detail::launch(logits, "loss/ce_backward", {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span()}, push,
+                     push.pixels);
+  });
   return gx;
 }
 
 Tensor cross_entropy_soft(const Tensor& logits, const Tensor& targets) {
-  SoftPush push = check_soft(logits, targets, "cross_entropy_soft");
+  check_soft(logits, targets, "cross_entropy_soft");
+  const char* op = "cross_entropy_soft";
   Tensor num(detail::device_of(logits), detail::pixel_shape(logits));
-  detail::launch(logits, "loss/ce_soft_pixel", {logits.span(), targets.span(), num.span()},
-                 detail::ChannelLayout{push.C, push.inner, push.pixels}, push.pixels);
+  detail::for_pieces(logits.dim(0), detail::batch_rows(op, {&logits}), [&](int64_t b, int64_t e) {
+    Tensor xs = logits.slice_rows(b, e), ts = targets.slice_rows(b, e), ns = num.slice_rows(b, e);
+    auto lay = detail::channel_layout(xs, op, "logits");
+    detail::launch(logits, "loss/ce_soft_pixel", {xs.span(), ts.span(), ns.span()}, lay, lay.pixels);
+  });
   return mean(num);
 }
 
@@ -104,8 +123,12 @@ Tensor cross_entropy_soft_backward(const Tensor& grad_loss, const Tensor& logits
   check_scalar(grad_loss, op);
   SoftPush push = check_soft(logits, targets, op);
   Tensor gx(detail::device_of(logits), logits.shape());
-  detail::launch(logits, "loss/ce_soft_backward", {logits.span(), targets.span(), grad_loss.span(), gx.span()}, push,
-                 push.pixels);
+  detail::for_pieces(logits.dim(0), detail::batch_rows(op, {&logits}), [&](int64_t b, int64_t e) {
+    Tensor xs = logits.slice_rows(b, e), ts = targets.slice_rows(b, e), gs = gx.slice_rows(b, e);
+    push.pixels = detail::u32(xs.numel() / std::max<int64_t>(xs.dim(1), 1));
+    detail::launch(logits, "loss/ce_soft_backward", {xs.span(), ts.span(), grad_loss.span(), gs.span()}, push,
+                   push.pixels);
+  });
   return gx;
 }
 
@@ -114,16 +137,20 @@ Tensor mse(const Tensor& a, const Tensor& b) {
   detail::check_dtype(b, DType::F32, "mse", "target");
   detail::check_same_shape(a, b, "mse", "input", "target");
   Tensor d(detail::device_of(a), a.shape());
-  detail::launch(a, "loss/mse_diff", {a.span(), b.span(), d.span()}, MsePush{detail::u32(a.numel()), 0, 1},
-                 uint64_t(a.numel()));
+  elementwise(a, [&](int64_t s, int64_t e) {
+    detail::launch(a, "loss/mse_diff", {piece(a, s, e), piece(b, s, e), piece(d, s, e)}, MsePush{detail::u32(e - s), 0, 1},
+                   uint64_t(e - s));
+  });
   return detail::reduce_flat(d, true, 1.0 / double(a.numel()));
 }
 
 Tensor mse(const Tensor& a, float target) {
   check_mse(a, "mse");
   Tensor d(detail::device_of(a), a.shape());
-  detail::launch(a, "loss/mse_diff_const", {a.span(), d.span()}, MsePush{detail::u32(a.numel()), target, 1},
-                 uint64_t(a.numel()));
+  elementwise(a, [&](int64_t s, int64_t e) {
+    detail::launch(a, "loss/mse_diff_const", {piece(a, s, e), piece(d, s, e)}, MsePush{detail::u32(e - s), target, 1},
+                   uint64_t(e - s));
+  });
   return detail::reduce_flat(d, true, 1.0 / double(a.numel()));
 }
 
@@ -134,8 +161,11 @@ Tensor mse_backward(const Tensor& grad_loss, const Tensor& a, const Tensor& b) {
   detail::check_dtype(b, DType::F32, op, "target");
   detail::check_same_shape(a, b, op, "input", "target");
   Tensor g(detail::device_of(a), a.shape());
-  MsePush push{detail::u32(a.numel()), 0, float(2.0 / double(a.numel()))};
-  detail::launch(a, "loss/mse_backward", {a.span(), b.span(), g.span(), grad_loss.span()}, push, uint64_t(a.numel()));
+  elementwise(a, [&](int64_t s, int64_t e) {
+    MsePush push{detail::u32(e - s), 0, float(2.0 / double(a.numel()))};
+    detail::launch(a, "loss/mse_backward", {piece(a, s, e), piece(b, s, e), piece(g, s, e), grad_loss.span()}, push,
+                   uint64_t(e - s));
+  });
   return g;
 }
 
@@ -144,8 +174,11 @@ Tensor mse_backward(const Tensor& grad_loss, const Tensor& a, float target) {
   check_scalar(grad_loss, op);
   check_mse(a, op);
   Tensor g(detail::device_of(a), a.shape());
-  MsePush push{detail::u32(a.numel()), target, float(2.0 / double(a.numel()))};
-  detail::launch(a, "loss/mse_backward_const", {a.span(), g.span(), grad_loss.span()}, push, uint64_t(a.numel()));
+  elementwise(a, [&](int64_t s, int64_t e) {
+    MsePush push{detail::u32(e - s), target, float(2.0 / double(a.numel()))};
+    detail::launch(a, "loss/mse_backward_const", {piece(a, s, e), piece(g, s, e), grad_loss.span()}, push,
+                   uint64_t(e - s));
+  });
   return g;
 }
 

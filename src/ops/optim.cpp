@@ -1,6 +1,7 @@
 #include "heatnet/ops/optim.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include "launch.hpp"
 
@@ -45,6 +46,16 @@ Tensor state_buffer(Tensor& s, const Tensor& param, bool used, bool* fresh = nul
   return s;
 }
 
+// Calls fn(count, pieces) over element ranges that each fit one binding.
+template <class Fn>
+void for_chunks(const Tensor& param, std::initializer_list<const Tensor*> tensors, Fn&& fn) {
+  detail::for_pieces(param.numel(), detail::chunk_elements(param), [&](int64_t b, int64_t e) {
+    std::vector<Tensor> pieces;
+    for (const Tensor* t : tensors) pieces.push_back(detail::flat_range(*t, b, e));
+    fn(detail::u32(e - b), pieces);
+  });
+}
+
 }  // namespace
 
 void sgd_step(const Tensor& param, const Tensor& grad, SgdState& st, const SgdOptions& o) {
@@ -53,8 +64,10 @@ void sgd_step(const Tensor& param, const Tensor& grad, SgdState& st, const SgdOp
                   "nesterov momentum requires a momentum and zero dampening");
   bool first = false;
   Tensor buf = state_buffer(st.momentum_buffer, param, o.momentum != 0, &first);
-  SgdPush push{detail::u32(param.numel()), o.lr, o.momentum, o.dampening, o.weight_decay, o.nesterov, first};
-  detail::launch(param, "optim/sgd", {param.span(), grad.span(), buf.span()}, push, uint64_t(param.numel()));
+  for_chunks(param, {&param, &grad, &buf}, [&](uint32_t n, const std::vector<Tensor>& t) {
+    SgdPush push{n, o.lr, o.momentum, o.dampening, o.weight_decay, o.nesterov, first};
+    detail::launch(param, "optim/sgd", {t[0].span(), t[1].span(), t[2].span()}, push, n);
+  });
 }
 
 void rmsprop_step(const Tensor& param, const Tensor& grad, RmspropState& st, const RmspropOptions& o) {
@@ -62,9 +75,10 @@ void rmsprop_step(const Tensor& param, const Tensor& grad, RmspropState& st, con
   Tensor v = state_buffer(st.square_avg, param, true);
   Tensor m = state_buffer(st.grad_avg, param, o.centered);
   Tensor b = state_buffer(st.momentum_buffer, param, o.momentum > 0);
-  RmspropPush push{detail::u32(param.numel()), o.lr, o.alpha, o.eps, o.weight_decay, o.momentum, o.centered};
-  detail::launch(param, "optim/rmsprop", {param.span(), grad.span(), v.span(), m.span(), b.span()}, push,
-                 uint64_t(param.numel()));
+  for_chunks(param, {&param, &grad, &v, &m, &b}, [&](uint32_t n, const std::vector<Tensor>& t) {
+    RmspropPush push{n, o.lr, o.alpha, o.eps, o.weight_decay, o.momentum, o.centered};
+    detail::launch(param, "optim/rmsprop", {t[0].span(), t[1].span(), t[2].span(), t[3].span(), t[4].span()}, push, n);
+  });
 }
 
 void adam_step(const Tensor& param, const Tensor& grad, AdamState& st, const AdamOptions& o) {
@@ -73,13 +87,14 @@ void adam_step(const Tensor& param, const Tensor& grad, AdamState& st, const Ada
   Tensor v = state_buffer(st.exp_avg_sq, param, true);
   Tensor x = state_buffer(st.max_exp_avg_sq, param, o.amsgrad);
   st.step += 1;
-  double t = double(st.step);
-  double step_size = double(o.lr) / (1.0 - std::pow(double(o.beta1), t));
-  double bc2_sqrt = std::sqrt(1.0 - std::pow(double(o.beta2), t));
-  AdamPush push{detail::u32(param.numel()), o.lr, o.beta1, o.beta2, o.eps, o.weight_decay,
-                float(step_size), float(bc2_sqrt), o.amsgrad, o.decoupled};
-  detail::launch(param, "optim/adam", {param.span(), grad.span(), m.span(), v.span(), x.span()}, push,
-                 uint64_t(param.numel()));
+  double steps = double(st.step);
+  double step_size = double(o.lr) / (1.0 - std::pow(double(o.beta1), steps));
+  double bc2_sqrt = std::sqrt(1.0 - std::pow(double(o.beta2), steps));
+  for_chunks(param, {&param, &grad, &m, &v, &x}, [&](uint32_t n, const std::vector<Tensor>& t) {
+    AdamPush push{n, o.lr, o.beta1, o.beta2, o.eps, o.weight_decay, float(step_size), float(bc2_sqrt), o.amsgrad,
+                  o.decoupled};
+    detail::launch(param, "optim/adam", {t[0].span(), t[1].span(), t[2].span(), t[3].span(), t[4].span()}, push, n);
+  });
 }
 
 }  // namespace heatnet::ops

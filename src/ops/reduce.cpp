@@ -16,7 +16,7 @@ struct FlatPush {
   float scale;
 };
 struct BatchPush {
-  uint32_t inner, batch, square;
+  uint32_t inner, batch, accumulate, square;
   float scale;
 };
 
@@ -27,9 +27,15 @@ Tensor reduce_batch(const Tensor& x, bool square, bool mean, const char* op) {
   int64_t batch = x.dim(0), inner = shape_numel(out_shape);
   Tensor out(detail::device_of(x), out_shape);
   double scale = mean ? 1.0 / double(batch) : 1.0;
-  if (mean && batch == 0) scale = std::numeric_limits<double>::quiet_NaN();
-  detail::launch(x, "reduce/batch", {x.span(), out.span()},
-                 BatchPush{detail::u32(inner), detail::u32(batch), square, float(scale)}, uint64_t(inner));
+  if (batch == 0) {
+    detail::stream_of(x).fill(out.span(), std::bit_cast<uint32_t>(float(0.0 * scale)));
+    return out;
+  }
+  // Later pieces continue each running sum in dst, so the order (and the bits) match one pass.
+  detail::for_pieces(batch, detail::batch_rows(op, {&x}), [&](int64_t b, int64_t e) {
+    BatchPush push{detail::u32(inner), detail::u32(e - b), b > 0, square, e == batch ? float(scale) : 1.0f};
+    detail::launch(x, "reduce/batch", {x.slice_rows(b, e).span(), out.span()}, push, uint64_t(inner));
+  });
   return out;
 }
 
@@ -51,8 +57,14 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
     uint64_t groups = (n + kFlatPerGroup - 1) / kFlatPerGroup;
     bool last = groups == 1;
     Tensor out(dev, {int64_t(groups)});
-    FlatPush push{u32(int64_t(n)), first && square, last ? float(scale) : 1.0f};
-    launch(x, "reduce/flat", {cur.span(), out.span()}, push, groups * 256);
+    // Pieces are whole groups (chunk_elements is a multiple of kFlatPerGroup), so the tree and
+    // its bits are the same however the first level is split.
+    for_pieces(int64_t(n), chunk_elements(x), [&](int64_t b, int64_t e) {
+      int64_t g0 = b / int64_t(kFlatPerGroup), g1 = (e + int64_t(kFlatPerGroup) - 1) / int64_t(kFlatPerGroup);
+      FlatPush push{u32(e - b), first && square, last ? float(scale) : 1.0f};
+      launch(x, "reduce/flat", {flat_range(cur, b, e).span(), out.slice_rows(g0, g1).span()}, push,
+             uint64_t(g1 - g0) * 256);
+    });
     cur = out;
     n = groups;
     first = false;

@@ -7,9 +7,13 @@ namespace {
 
 Tensor forward(const Tensor& x, const char* shader, const char* op) {
   detail::check_dtype(x, DType::F32, op, "input");
-  auto lay = detail::channel_layout(x, op, "input");
+  detail::channel_layout(x, op, "input");
   Tensor y(detail::device_of(x), x.shape());
-  if (lay.C) detail::launch(x, shader, {x.span(), y.span()}, lay, lay.pixels);
+  detail::for_pieces(x.dim(0), detail::batch_rows(op, {&x}), [&](int64_t b, int64_t e) {
+    Tensor xs = x.slice_rows(b, e), ys = y.slice_rows(b, e);
+    auto lay = detail::channel_layout(xs, op, "input");
+    if (lay.C) detail::launch(x, shader, {xs.span(), ys.span()}, lay, lay.pixels);
+  });
   return y;
 }
 
@@ -17,9 +21,13 @@ Tensor backward(const Tensor& g, const Tensor& y, const char* shader, const char
   detail::check_dtype(g, DType::F32, op, "grad_out");
   detail::check_dtype(y, DType::F32, op, "output");
   detail::check_same_shape(g, y, op, "grad_out", "output");
-  auto lay = detail::channel_layout(y, op, "output");
+  detail::channel_layout(y, op, "output");
   Tensor gx(detail::device_of(y), y.shape());
-  if (lay.C) detail::launch(y, shader, {g.span(), y.span(), gx.span()}, lay, lay.pixels);
+  detail::for_pieces(y.dim(0), detail::batch_rows(op, {&y}), [&](int64_t b, int64_t e) {
+    Tensor gs = g.slice_rows(b, e), ys = y.slice_rows(b, e), gxs = gx.slice_rows(b, e);
+    auto lay = detail::channel_layout(ys, op, "output");
+    if (lay.C) detail::launch(y, shader, {gs.span(), ys.span(), gxs.span()}, lay, lay.pixels);
+  });
   return gx;
 }
 
