@@ -134,3 +134,14 @@ TEST_CASE("optimisers refuse a gradient of another size") {
   o.nesterov = true;
   REQUIRE_THROWS_WITH(ops::sgd_step(Tensor::zeros({4}), Tensor::zeros({4}), s, o), Catch::Matchers::Contains("nesterov"));
 }
+
+TEST_CASE("an optimiser step over a buffer larger than one binding covers every element") {
+  const int64_t n = (int64_t(1) << 25) + 777;
+  Tensor p = Tensor::full({n}, 1.0f), g = Tensor::full({n}, 0.5f);
+  ops::SgdState st;
+  ops::sgd_step(p, g, st, ops::SgdOptions{0.1f, 0.9f, 0, 0, false});
+  auto got = p.to_vector<float>();
+  size_t bad = 0;
+  for (float v : got) bad += v != 1.0f - 0.1f * 0.5f;
+  CHECK(bad == 0);
+}

@@ -65,3 +65,33 @@ TEST_CASE("empty reductions: sum 0, mean NaN") {
   CHECK(std::isnan(ops::mean(e).to_vector<float>()[0]));
   REQUIRE_THROWS_WITH(ops::sum(Tensor::zeros({3}, DType::I32)), Catch::Matchers::Contains("must be f32"));
 }
+
+TEST_CASE("a tensor larger than one binding is reduced in pieces with the same tree") {
+  const int64_t n = (int64_t(1) << 25) + 4099;  // 128 MiB of floats and a ragged tail
+  std::vector<float> v(static_cast<size_t>(n));
+  for (size_t i = 0; i < v.size(); ++i) v[i] = float((i * 2654435761u) % 1000) / 1000.0f;
+  Tensor x = Tensor::from<float>({n}, v);
+  double want = 0;
+  for (float f : v) want += f;
+  CHECK(rel_l2(ops::sum(x).to_vector<float>(), {want}) <= 1e-5);
+  Tensor rows = x.slice_rows(0, (int64_t(1) << 25) + 4096).reshape({4, -1});
+  // Over the batch: 4 rows of 32 MiB make two pieces; check the last columns, which every
+  // piece writes.
+  auto sb = ops::sum_batch(rows).to_vector<float>(), sq = ops::sum_squares_batch(rows).to_vector<float>();
+  size_t cols = size_t(rows.dim(1));
+  std::vector<double> want_sum, want_sq;
+  std::vector<float> got_sum, got_sq;
+  for (size_t j = cols - 1000; j < cols; ++j) {
+    double a = 0, b = 0;
+    for (size_t r = 0; r < 4; ++r) {
+      a += v[r * cols + j];
+      b += double(v[r * cols + j]) * v[r * cols + j];
+    }
+    want_sum.push_back(a);
+    want_sq.push_back(b);
+    got_sum.push_back(sb[j]);
+    got_sq.push_back(sq[j]);
+  }
+  CHECK(rel_l2(got_sum, want_sum) <= 1e-5);
+  CHECK(rel_l2(got_sq, want_sq) <= 1e-5);
+}

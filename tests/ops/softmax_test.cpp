@@ -4,6 +4,7 @@
 #include "heatnet/ops/softmax.hpp"
 #include "support/op_check.hpp"
 #include "support/reference_losses.hpp"
+#include "support/test_helpers.hpp"
 
 using namespace heatnet;
 using namespace heatnet::test;
@@ -41,4 +42,15 @@ TEST_CASE("softmax refuses a tensor without channels or of the wrong type") {
   REQUIRE_THROWS_WITH(ops::softmax(Tensor::zeros({1, 2, 2}, DType::I32)), Catch::Matchers::Contains("must be f32"));
   REQUIRE_THROWS_WITH(ops::softmax_backward(Tensor::zeros({1, 2, 2}), Tensor::zeros({1, 2, 3})),
                       Catch::Matchers::Contains("same shape"));
+}
+
+TEST_CASE("softmax over a batch larger than one binding runs in batch pieces") {
+  Shape s{3, 13, 1024, 1000};  // 53 MB per sample, 160 MB in all
+  Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), 99, -4, 4));
+  Tensor y = ops::softmax(x);
+  for (int64_t n = 0; n < 3; ++n) {
+    auto whole = y.slice_rows(n, n + 1).to_vector<float>();
+    auto alone = ops::softmax(x.slice_rows(n, n + 1)).to_vector<float>();
+    CHECK(first_mismatch(whole, alone) == -1);
+  }
 }
