@@ -113,6 +113,28 @@ TEST_CASE("mse against a tensor and a constant, with gradients") {
   }
 }
 
+TEST_CASE("the mse gradient agrees with finite differences of the mse") {
+  auto a = to_double(random_floats(9, 41)), b = to_double(random_floats(9, 42));
+  auto f = [&](const ref::Vec& v) {
+    double s = 0;
+    for (size_t i = 0; i < v.size(); ++i) s += (v[i] - b[i]) * (v[i] - b[i]) / double(v.size());
+    return ref::Vec{s};
+  };
+  ref::Vec g(a.size());
+  for (size_t i = 0; i < a.size(); ++i) g[i] = 2 * (a[i] - b[i]) / double(a.size());  // the formula the test above uses
+  CHECK(rel_l2(g, finite_difference_grad(f, a, {1.0})) <= 1e-6);
+}
+
+TEST_CASE("cross entropy gives the same bits on every run") {
+  Shape s{2, 13, 31, 17};
+  auto xv = random_floats(size_t(shape_numel(s)), 51, -4, 4);
+  Tensor x = Tensor::from<float>(s, xv);
+  Tensor lab = Tensor::from<int32_t>({2, 31, 17}, random_labels(2 * 31 * 17, 13, 52, 255));
+  Tensor w = Tensor::from<float>({2, 31, 17}, random_floats(2 * 31 * 17, 53, 0, 1));
+  float first = ops::cross_entropy(x, lab, {}, w).to_vector<float>()[0];
+  for (int i = 0; i < 3; ++i) CHECK(ops::cross_entropy(x, lab, {}, w).to_vector<float>()[0] == first);
+}
+
 TEST_CASE("losses refuse mismatched shapes and types") {
   Tensor x = Tensor::zeros({2, 3, 4, 5});
   REQUIRE_THROWS_WITH(ops::cross_entropy(x, Tensor::zeros({2, 4, 4}, DType::I32)), Catch::Matchers::Contains("(N, H, W)"));
