@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// First index of the channel maximum (strict > keeps the first on ties) and max softmax.
+// First index of the channel maximum (strict > keeps the first on ties; a NaN counts as the
+// maximum, as torch.argmax) and the max softmax probability.
 #include "hn_index.glsl"
 #include "hn_channels.glsl"
 layout(local_size_x = 64) in;
@@ -16,7 +17,7 @@ void main() {
   int best = 0;
   for (uint c = 1; c < pc.C; ++c) {
     float v = x[base + c * pc.inner];
-    if (v > m) { m = v; best = int(c); }
+    if (!isnan(m) && (v > m || isnan(v))) { m = v; best = int(c); }
   }
   float s;
   hn_channel_expsum(x, base, pc.C, pc.inner, m, s);

@@ -1,5 +1,6 @@
 #include "heatnet/ops/image_filters.hpp"
 
+#include <bit>
 #include <cmath>
 
 #include "launch.hpp"
@@ -17,8 +18,11 @@ Tensor run(const Tensor& x, const std::vector<float>& taps, Axis axis, Border bo
   detail::check_dtype(x, DType::F32, op, "input");
   detail::check_rank(x, 4, op, "input");
   detail::require(taps.size() % 2 == 1, op, "the filter needs an odd number of taps, got " + std::to_string(taps.size()));
+  // Taps are written by recorded fills, not an upload: an upload into recycled memory would
+  // wait on the host for the memory's last GPU use.
   Tensor k(detail::device_of(x), {int64_t(taps.size())});
-  k.upload(taps.data());
+  for (size_t i = 0; i < taps.size(); ++i)
+    detail::stream_of(x).fill(k.span().sub(i * 4, 4), std::bit_cast<uint32_t>(taps[i]));
   Tensor out(detail::device_of(x), x.shape());
   static const char* names[2][2] = {{"image_filters/filter_x", "image_filters/filter_y"},
                                     {"image_filters/filter_x_adjoint", "image_filters/filter_y_adjoint"}};

@@ -40,6 +40,14 @@ TEST_CASE("argmax_confidence matches the reference, ties included") {
     }
 }
 
+TEST_CASE("argmax_confidence takes the first NaN as the maximum, as torch.argmax") {
+  // (N=1, C=4, H=1, W=3), x[c * 3 + w]: pixel 0 has a NaN at channel 2, pixel 1 at 0 and 3,
+  // pixel 2 none (maximum at channel 1).
+  std::vector<float> x{0.5f, NAN, 0.1f, 1.0f, 0.2f, 2.0f, NAN, 3.0f, 0.0f, 4.0f, NAN, 1.0f};
+  auto r = ops::argmax_confidence(Tensor::from<float>({1, 4, 1, 3}, x));
+  CHECK(r.labels.to_vector<int32_t>() == std::vector<int32_t>{2, 0, 1});
+}
+
 TEST_CASE("argmax_confidence refuses non-4D logits") {
   REQUIRE_THROWS_WITH(ops::argmax_confidence(Tensor::zeros({2, 3})), Catch::Matchers::Contains("rank 4"));
 }
