@@ -23,8 +23,7 @@ Push check(const Shape& input, const Tensor& grid, bool align, const char* op) {
   detail::require(grid.rank() == 4 && grid.dim(3) == 2 && grid.dim(0) == input[0], op,
                   "grid must be (N, Hout, Wout, 2) with the input's N, got " + shape_string(grid.shape()) +
                       " for input " + shape_string(input));
-  detail::require(shape_numel(input) == 0 || (input[2] > 0 && input[3] > 0) || grid.numel() == 0, op,
-                  "input has an empty image");
+  detail::require(input[2] > 0 && input[3] > 0, op, "input has an empty image: " + shape_string(input));
   detail::require(uint64_t(grid.dim(1)) * uint64_t(grid.dim(2)) * 4 < (uint64_t(1) << 32), op,
                   "output image too large for the gradient's 32-bit keys");
   return {detail::u32(input[0]), detail::u32(input[1]), detail::u32(input[2]), detail::u32(input[3]),
@@ -103,7 +102,8 @@ Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, co
   check_grad_out(grad_out, push, op);
   Tensor gin(detail::device_of(grid), input_shape);
   if (gin.numel() == 0) return gin;
-  detail::for_pieces(grid.dim(0), detail::batch_rows(op, {&grid, &grad_out, &gin}), [&](int64_t b, int64_t e) {
+  uint64_t key_bytes = uint64_t(grid.dim(1) * grid.dim(2)) * 4 * sizeof(uint32_t);  // 4 corners per output pixel
+  detail::for_pieces(grid.dim(0), detail::batch_rows(op, {&grid, &grad_out, &gin}, key_bytes), [&](int64_t b, int64_t e) {
     Push p = push;
     p.N = detail::u32(e - b);
     p.count = detail::u32((e - b) * grid.dim(1) * grid.dim(2));

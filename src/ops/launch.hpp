@@ -73,18 +73,17 @@ template <class Fn>
 void for_pieces(int64_t n, int64_t piece, Fn&& fn) {
   for (int64_t b = 0; b < n; b += piece) fn(b, std::min(n, b + piece));
 }
-// Batch rows per piece so that no tensor's rows exceed one binding.
-inline int64_t batch_rows(const char* op, std::initializer_list<const Tensor*> tensors) {
-  int64_t rows = INT64_MAX;
-  for (const Tensor* t : tensors) {
-    if (!t->defined() || t->numel() == 0) continue;
-    uint64_t limit = device_of(*t).profile().max_storage_range, per_row = t->bytes() / uint64_t(t->dim(0));
-    require(per_row <= limit, op,
-            "one sample of shape " + shape_string(t->shape()) + " exceeds one binding (" +
-                std::to_string(limit >> 20) + " MiB)");
-    rows = std::min(rows, int64_t(limit / per_row));
-  }
-  return std::max<int64_t>(rows, 1);
+// Batch rows per piece so that no tensor's rows (nor `extra_row_bytes`, a scratch buffer's
+// bytes per row) exceed one binding.
+inline int64_t batch_rows(const char* op, std::initializer_list<const Tensor*> tensors, uint64_t extra_row_bytes = 0) {
+  const Tensor& first = **tensors.begin();
+  uint64_t limit = device_of(first).profile().max_storage_range, widest = extra_row_bytes;
+  for (const Tensor* t : tensors)
+    if (t->defined() && t->numel() > 0) widest = std::max(widest, t->bytes() / uint64_t(t->dim(0)));
+  require(widest <= limit, op,
+          "one sample of " + shape_string(first.shape()) + " needs " + std::to_string(widest >> 20) +
+              " MiB in one binding, more than " + std::to_string(limit >> 20) + " MiB");
+  return widest ? std::max<int64_t>(int64_t(limit / widest), 1) : INT64_MAX;
 }
 inline Tensor rows_of(const Tensor& t, int64_t b, int64_t e) { return t.defined() ? t.slice_rows(b, e) : t; }
 
