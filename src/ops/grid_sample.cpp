@@ -102,6 +102,10 @@ Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, co
   check_grad_out(grad_out, push, op);
   Tensor gin(detail::device_of(grid), input_shape);
   if (gin.numel() == 0) return gin;
+  if (push.count == 0) {  // nothing sampled the input
+    detail::stream_of(grid).fill(gin.span(), 0);
+    return gin;
+  }
   uint64_t key_bytes = uint64_t(grid.dim(1) * grid.dim(2)) * 4 * sizeof(uint32_t);  // 4 corners per output pixel
   detail::for_pieces(grid.dim(0), detail::batch_rows(op, {&grid, &grad_out, &gin}, key_bytes), [&](int64_t b, int64_t e) {
     Push p = push;

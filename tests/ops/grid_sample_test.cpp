@@ -1,6 +1,8 @@
 // grid_sample (bilinear, zeros padding, both align_corners) and its deterministic gradients.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "heatnet/ops/grid_sample.hpp"
 #include "support/op_check.hpp"
 #include "support/reference_losses.hpp"
@@ -65,6 +67,13 @@ TEST_CASE("grid_sample reference gradients agree with finite differences") {
     CHECK(rel_l2(gin, finite_difference_grad([&](const ref::Vec& v) { return ref::grid_sample(v, grid, s); }, in, g)) <= 1e-6);
     CHECK(rel_l2(ggrid, finite_difference_grad([&](const ref::Vec& v) { return ref::grid_sample(in, v, s); }, grid, g)) <= 1e-6);
   }
+}
+
+TEST_CASE("an empty grid samples nothing: zero input gradient") {
+  Tensor grid = Tensor::zeros({2, 0, 3, 2}), go = Tensor::zeros({2, 3, 0, 3});
+  CHECK(ops::grid_sample(Tensor::zeros({2, 3, 4, 4}), grid).numel() == 0);
+  auto gin = ops::grid_sample_backward_input(go, grid, {2, 3, 4, 4}).to_vector<float>();
+  CHECK(std::all_of(gin.begin(), gin.end(), [](float v) { return v == 0.0f; }));
 }
 
 TEST_CASE("grid_sample refuses a grid of the wrong shape") {
