@@ -1,5 +1,7 @@
 #include "heatnet/ops/loss.hpp"
 
+#include <bit>
+
 #include "heatnet/ops/reduce.hpp"
 #include "launch.hpp"
 
@@ -90,7 +92,12 @@ Tensor cross_entropy_backward(const Tensor& grad_loss, const Tensor& logits, con
   const char* op = "cross_entropy_backward";
   check_scalar(grad_loss, op);
   CePush push = check_hard(logits, labels, o, weights, op);
-  Tensor d = sum(hard_pixels(logits, labels, weights, push, op).second);
+  // The mean's denominator: a constant for All, else the forward's per-pixel shares summed again.
+  Tensor d(detail::device_of(logits), {1});
+  if (o.normalize == CeNormalize::All)
+    detail::stream_of(logits).fill(d.span(), std::bit_cast<uint32_t>(float(labels.numel())));
+  else
+    d = sum(hard_pixels(logits, labels, weights, push, op).second);
   Tensor gx(detail::device_of(logits), logits.shape());
   detail::for_pieces(logits.dim(0), detail::batch_rows(op, {&logits}), [&](int64_t b, int64_t e) {
     Tensor xs = logits.slice_rows(b, e), ls = labels.slice_rows(b, e), ws = detail::rows_of(weights, b, e);
