@@ -34,7 +34,7 @@ void check_steps(GpuStep gpu_step, RefStep ref_step) {
   auto got = p.to_vector<float>();
   std::vector<float> got_moved(got.size());
   for (size_t i = 0; i < got.size(); ++i) got_moved[i] = got[i] - p0[i];
-  CHECK(rel_l2(got_moved, moved) <= 1e-4);  // the update itself, not only the sum
+  CHECK(rel_l2(got_moved, moved) <= 1e-5);  // the update itself, not only the sum
 }
 }  // namespace
 
