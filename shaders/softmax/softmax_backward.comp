@@ -20,21 +20,24 @@ void main() {
     gx[i] = g[i] - exp(y[i]) * acc;
   }
 #else
-  if (pc.C <= 32u) {
-    // y_i sum_j y_j (g_i - g_j): equal to y_i (g_i - sum_j g_j y_j) since sum_j y_j = 1, but
-    // without the cancellation that formula suffers at a confident channel (y_i near 1).
-    for (uint c = 0; c < pc.C; ++c) {
-      uint i = base + c * pc.inner;
-      float gi = g[i], s = 0.0;
-      for (uint j = 0; j < pc.C; ++j) s += y[base + j * pc.inner] * (gi - g[base + j * pc.inner]);
-      gx[i] = y[i] * s;
-    }
-    return;
-  }
-  for (uint c = 0; c < pc.C; ++c) acc += g[base + c * pc.inner] * y[base + c * pc.inner];
+  // g_x = y (g - g.y). At the most probable channel k, y_k may be near 1 and g_k - g.y nearly
+  // cancels, so that one uses the equal sum_{j != k} y_j (g_k - g_j) (as sum_j y_j = 1); the
+  // other channels have y_i <= 1/2 and keep the direct form.
+  uint k = 0;
+  float ymax = y[base];
   for (uint c = 0; c < pc.C; ++c) {
     uint i = base + c * pc.inner;
-    gx[i] = y[i] * (g[i] - acc);
+    acc += g[i] * y[i];
+    if (y[i] > ymax) { ymax = y[i]; k = c; }
+  }
+  float gk = g[base + k * pc.inner], rest = 0.0;
+  for (uint c = 0; c < pc.C; ++c) {
+    uint i = base + c * pc.inner;
+    if (c != k) rest += y[i] * (gk - g[i]);
+  }
+  for (uint c = 0; c < pc.C; ++c) {
+    uint i = base + c * pc.inner;
+    gx[i] = c == k ? y[i] * rest : y[i] * (g[i] - acc);
   }
 #endif
 }

@@ -10,11 +10,11 @@ using namespace heatnet;
 using namespace heatnet::test;
 
 TEST_CASE("softmax and log_softmax match the reference, forward and backward") {
-  const Shape shapes[] = {{2, 5, 3, 7}, {1, 13, 9, 11}, {3, 1, 4, 5}, {2, 4, 1, 1}, {2, 3, 5}, {1, 40, 3, 3}};
+  const Shape shapes[] = {{2, 5, 3, 7}, {1, 13, 9, 11}, {3, 1, 4, 5}, {2, 4, 1, 1}, {2, 3, 5}, {1, 40, 3, 3}, {2, 100, 2, 3}};
   uint32_t seed = 1;
   for (const Shape& s : shapes) {
     size_t N = size_t(s[0]), C = size_t(s[1]), inner = size_t(shape_numel(s)) / (N * C);
-    auto xv = random_floats(size_t(shape_numel(s)), seed++, -8, 8);
+    auto xv = random_floats(size_t(shape_numel(s)), seed++, -12, 12);  // peaked: y near 1
     auto gv = random_floats(xv.size(), seed++);
     Tensor x = Tensor::from<float>(s, xv), g = Tensor::from<float>(s, gv);
     for (bool log : {false, true}) {
