@@ -1,0 +1,45 @@
+#include "heatnet/ops/softmax.hpp"
+
+#include "launch.hpp"
+
+namespace heatnet::ops {
+namespace {
+
+Tensor forward(const Tensor& x, const char* shader, const char* op) {
+  detail::check_dtype(x, DType::F32, op, "input");
+  detail::channel_layout(x, op, "input");
+  Tensor y(detail::device_of(x), x.shape());
+  detail::for_pieces(x.dim(0), detail::batch_rows(op, {&x}), [&](int64_t b, int64_t e) {
+    Tensor xs = x.slice_rows(b, e), ys = y.slice_rows(b, e);
+    auto lay = detail::channel_layout(xs, op, "input");
+    if (lay.C) detail::launch(x, shader, {xs.span(), ys.span()}, lay, lay.pixels);
+  });
+  return y;
+}
+
+Tensor backward(const Tensor& g, const Tensor& y, const char* shader, const char* op) {
+  detail::check_dtype(g, DType::F32, op, "grad_out");
+  detail::check_dtype(y, DType::F32, op, "output");
+  detail::check_same_shape(g, y, op, "grad_out", "output");
+  detail::channel_layout(y, op, "output");
+  Tensor gx(detail::device_of(y), y.shape());
+  detail::for_pieces(y.dim(0), detail::batch_rows(op, {&y}), [&](int64_t b, int64_t e) {
+    Tensor gs = g.slice_rows(b, e), ys = y.slice_rows(b, e), gxs = gx.slice_rows(b, e);
+    auto lay = detail::channel_layout(ys, op, "output");
+    if (lay.C) detail::launch(y, shader, {gs.span(), ys.span(), gxs.span()}, lay, lay.pixels);
+  });
+  return gx;
+}
+
+}  // namespace
+
+Tensor softmax(const Tensor& x) { return forward(x, "softmax/softmax", "softmax"); }
+Tensor log_softmax(const Tensor& x) { return forward(x, "softmax/log_softmax", "log_softmax"); }
+Tensor softmax_backward(const Tensor& g, const Tensor& y) {
+  return backward(g, y, "softmax/softmax_backward", "softmax_backward");
+}
+Tensor log_softmax_backward(const Tensor& g, const Tensor& y) {
+  return backward(g, y, "softmax/log_softmax_backward", "log_softmax_backward");
+}
+
+}  // namespace heatnet::ops
