@@ -8,6 +8,7 @@ packages=(
   glslang-tools spirv-tools
   libeigen3-dev libopencv-dev libglm-dev catch2
   nlohmann-json3-dev libcli11-dev
+  python3 python3-numpy python3-torch  # tools/ converters and the PyTorch cross-checks
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -10,7 +10,7 @@ add_library(heatnet_test_support STATIC ${HEATNET_TEST_SUPPORT})
 target_link_libraries(heatnet_test_support PUBLIC heatnet Catch2::Catch2)
 target_include_directories(heatnet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-file(GLOB layers LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+file(GLOB layers LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir IN LISTS layers)
   get_filename_component(layer ${dir} NAME)
   if(NOT IS_DIRECTORY ${dir} OR layer STREQUAL "support")
@@ -31,7 +31,7 @@ foreach(dir IN LISTS layers)
   target_link_libraries(test_${layer} PRIVATE heatnet_test_support nlohmann_json::nlohmann_json)
   # Command-line tests run the real executable.
   target_compile_definitions(test_${layer} PRIVATE HEATNET_CLI="$<TARGET_FILE:heatnet_cli>"
-                             HEATNET_SHARED_DIR="${HEATNET_SHARED_DIR}")
+                             HEATNET_SHARED_DIR="${HEATNET_SHARED_DIR}" HEATNET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(test_${layer} heatnet_cli)
   catch_discover_tests(test_${layer}
     TEST_PREFIX "${layer}: "
