@@ -1,0 +1,6 @@
+heatnet_shader(NAME activation/relu SOURCE pointwise.comp)
+heatnet_shader(NAME activation/relu_backward SOURCE pointwise.comp DEFINES BACKWARD)
+heatnet_shader(NAME activation/leaky_relu SOURCE pointwise.comp DEFINES LEAKY)
+heatnet_shader(NAME activation/leaky_relu_backward SOURCE pointwise.comp DEFINES LEAKY BACKWARD)
+heatnet_shader(NAME activation/prelu SOURCE pointwise.comp DEFINES PRELU)
+heatnet_shader(NAME activation/prelu_backward SOURCE pointwise.comp DEFINES PRELU BACKWARD)

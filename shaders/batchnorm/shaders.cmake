@@ -1,0 +1,5 @@
+heatnet_shader(NAME batchnorm/finalize_train SOURCE finalize.comp DEFINES UPDATE)
+heatnet_shader(NAME batchnorm/finalize_eval SOURCE finalize.comp)
+heatnet_shader(NAME batchnorm/apply SOURCE apply.comp)
+heatnet_shader(NAME batchnorm/backward_finalize SOURCE backward_finalize.comp)
+heatnet_shader(NAME batchnorm/backward_apply SOURCE backward_apply.comp)

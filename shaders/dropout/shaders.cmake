@@ -1,0 +1,1 @@
+heatnet_shader(NAME dropout/dropout2d SOURCE dropout2d.comp)

@@ -1,0 +1,20 @@
+#pragma once
+// Per-channel reductions over [N, C, ...] tensors, shared by the elementwise sums, batch norm
+// and PReLU: chunks of whole samples give per-chunk partial sums, joined in chunk order.
+#include "heatnet/tensor/tensor.hpp"
+
+namespace heatnet::ops::detail {
+
+enum class ChannelSum {
+  Sum,        // x
+  SqDev,      // (x - mean[c])^2
+  DotDev,     // dy * (x - mean[c])
+  PreluGrad,  // x > 0 ? 0 : x * dy
+};
+
+// scale * sum over n and space of the summand, as a [C] tensor. `dy` and `mean` are needed
+// by the kinds that use them (undefined otherwise).
+Tensor channel_reduce(ChannelSum kind, const Tensor& x, const Tensor& dy, const Tensor& mean, float scale,
+                      const char* op);
+
+}  // namespace heatnet::ops::detail

@@ -1,0 +1,158 @@
+// Elementwise arithmetic, fills and sums. Flat kernels walk the tensor in element chunks so
+// no binding exceeds the device's storage range.
+#include "heatnet/ops/elementwise.hpp"
+
+#include <bit>
+#include <cmath>
+
+#include "heatnet/gpu/kernel.hpp"
+#include "heatnet/gpu/stream.hpp"
+#include "ops/channel_reduce.hpp"
+#include "ops/chunked_dispatch.hpp"
+#include "ops/op_checks.hpp"
+
+namespace heatnet::ops {
+
+using namespace detail;
+
+namespace {
+
+struct BinaryPush {
+  uint32_t count, a_off, b_off, o_off, base, inner, channels;
+};
+struct AffinePush {
+  uint32_t count, x_off, o_off;
+  float scale, shift;
+};
+struct ReducePush {
+  uint32_t count, x_off, o_off, groups;
+};
+constexpr uint64_t kReduceBlock = 4096;  // elements per reduce_sum workgroup
+
+Tensor binary(const char* op, const char* family_op, const Tensor& a, const Tensor& b) {
+  require_f32(a, op, "a");
+  require_f32(b, op, "b");
+  check_u32(a, op);
+  const bool same = a.shape() == b.shape();
+  NCInner d{1, 1, 1};
+  if (!same) {
+    bool channel_vector = false;
+    if (a.rank() >= 2) {
+      d = nc_inner(a, op, "a");
+      channel_vector = uint64_t(b.numel()) == d.c &&
+                       (b.rank() == 1 || (b.rank() == a.rank() && b.dim(0) == 1 && uint64_t(b.dim(1)) == d.c));
+    }
+    if (!channel_vector)
+      fail(op, "b " + shape_string(b.shape()) + " must have a's shape " + shape_string(a.shape()) +
+                   " or be a per-channel [C] or [1, C, 1, ...] vector");
+  }
+  gpu::Device& dev = device_of(a);
+  Tensor out(dev, a.shape());
+  if (!out.numel()) return out;
+  std::string name = std::string("elementwise/") + family_op + (same ? "" : "_channel");
+  gpu::Kernel& k = dev.kernels().get(name);
+  gpu::Stream& s = dev.stream();
+  const Window whole_b = same ? Window{} : window(b);
+  for_each_chunk(uint64_t(a.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
+    Window wa = window(a, first, count), wo = window(out, first, count);
+    Window wb = same ? window(b, first, count) : whole_b;
+    BinaryPush p{uint32_t(count), wa.offset, wb.offset, wo.offset, uint32_t(first), uint32_t(d.inner),
+                 uint32_t(d.c)};
+    s.dispatch(k, {wa.span, wb.span, wo.span}, p, s.groups_for(k, count));
+  });
+  return out;
+}
+
+// One reduce_sum pass: block sums of `x` (n elements) into `out` (ceil(n / 4096) elements).
+void reduce_pass(gpu::Device& dev, const Tensor& x, uint64_t n, const Tensor& out) {
+  gpu::Kernel& k = dev.kernels().get("elementwise/reduce_sum");
+  gpu::Stream& s = dev.stream();
+  const uint64_t chunk = std::max(chunk_elements(dev) / kReduceBlock * kReduceBlock, kReduceBlock);
+  for_each_chunk(n, chunk, [&](uint64_t first, uint64_t count) {
+    uint64_t groups = (count + kReduceBlock - 1) / kReduceBlock;
+    Window wx = window(x, first, count);
+    Window wo = window(out, first / kReduceBlock, groups);
+    s.dispatch(k, {wx.span, wo.span}, ReducePush{uint32_t(count), wx.offset, wo.offset, uint32_t(groups)},
+               s.groups_for(k, groups * 256));
+  });
+}
+
+}  // namespace
+
+Tensor add(const Tensor& a, const Tensor& b) { return binary("add", "add", a, b); }
+Tensor sub(const Tensor& a, const Tensor& b) { return binary("sub", "sub", a, b); }
+Tensor mul(const Tensor& a, const Tensor& b) { return binary("mul", "mul", a, b); }
+
+Tensor affine(const Tensor& x, float scale_by, float shift) {
+  require_f32(x, "affine", "x");
+  check_u32(x, "affine");
+  gpu::Device& dev = device_of(x);
+  Tensor out(dev, x.shape());
+  gpu::Kernel& k = dev.kernels().get("elementwise/affine");
+  gpu::Stream& s = dev.stream();
+  for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
+    Window wx = window(x, first, count), wo = window(out, first, count);
+    s.dispatch(k, {wx.span, wo.span}, AffinePush{uint32_t(count), wx.offset, wo.offset, scale_by, shift},
+               s.groups_for(k, count));
+  });
+  return out;
+}
+Tensor scale(const Tensor& x, float s) { return affine(x, s, 0.0f); }
+Tensor add_scalar(const Tensor& x, float s) { return affine(x, 1.0f, s); }
+
+void fill(const Tensor& t, float value) {
+  require_f32(t, "fill", "t");
+  if (t.numel()) device_of(t).stream().fill(t.span(), std::bit_cast<uint32_t>(value));
+}
+
+Tensor full_like(const Tensor& t, float value) {
+  require_f32(t, "full_like", "t");
+  Tensor out(device_of(t), t.shape());
+  fill(out, value);
+  return out;
+}
+
+Tensor sum(const Tensor& x) {
+  require_f32(x, "sum", "x");
+  check_u32(x, "sum");
+  gpu::Device& dev = device_of(x);
+  uint64_t n = uint64_t(x.numel());
+  if (n == 0) {
+    Tensor out(dev, Shape{});
+    fill(out, 0.0f);
+    return out;
+  }
+  // Passes of 4096-element block sums until one value is left.
+  Tensor cur = x;
+  do {
+    uint64_t groups = (n + kReduceBlock - 1) / kReduceBlock;
+    Tensor next(dev, {int64_t(groups)});
+    reduce_pass(dev, cur, n, next);
+    cur = next;
+    n = groups;
+  } while (n > 1);
+  return cur.reshape(Shape{});
+}
+
+Tensor mean(const Tensor& x) {
+  Tensor s = sum(x);
+  return x.numel() ? scale(s, float(1.0 / double(x.numel()))) : affine(s, 0.0f, NAN);
+}
+
+Tensor sum_per_channel(const Tensor& x) {
+  require_f32(x, "sum_per_channel", "x");
+  return channel_reduce(ChannelSum::Sum, x, {}, {}, 1.0f, "sum_per_channel");
+}
+
+Tensor mean_per_channel(const Tensor& x) {
+  require_f32(x, "mean_per_channel", "x");
+  NCInner d = nc_inner(x, "mean_per_channel");
+  uint64_t count = d.n * d.inner;
+  return channel_reduce(ChannelSum::Sum, x, {}, {}, count ? float(1.0 / double(count)) : NAN, "mean_per_channel");
+}
+
+namespace detail {
+void set_chunk_elements_for_testing(uint64_t elements) { chunk_override() = elements; }
+}  // namespace detail
+
+}  // namespace heatnet::ops

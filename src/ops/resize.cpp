@@ -1,0 +1,104 @@
+// Bilinear resize: the source-coordinate scale is computed on the host in float, exactly as
+// PyTorch's area_pixel_compute_scale, and the kernels share one tap computation.
+#include "heatnet/ops/resize.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "heatnet/gpu/kernel.hpp"
+#include "heatnet/gpu/stream.hpp"
+#include "ops/chunked_dispatch.hpp"
+#include "ops/op_checks.hpp"
+
+namespace heatnet::ops {
+
+using namespace detail;
+
+namespace {
+
+struct ResizePush {
+  uint32_t count, in_off, out_off, H, W, OH, OW, align_corners;
+  float rh, rw;
+};
+
+// PyTorch's area_pixel_compute_scale<float>.
+float source_scale(int64_t in, int64_t out, bool align_corners, double scale) {
+  if (align_corners) return out > 1 ? float(in - 1) / float(out - 1) : 0.0f;
+  return scale > 0 ? float(1.0 / scale) : float(in) / float(out);
+}
+
+void check_sizes(const Shape& in, int64_t oh, int64_t ow, const char* op) {
+  if (in.size() != 4) fail(op, "input must be NCHW (rank 4), got " + shape_string(in));
+  if (oh < 1 || ow < 1) fail(op, "output size " + std::to_string(oh) + "x" + std::to_string(ow) + " must be positive");
+  if (in[2] < 1 || in[3] < 1) fail(op, "input " + shape_string(in) + " has an empty spatial size");
+  if (shape_numel(in) >= (int64_t(1) << 32) || in[0] * in[1] * oh * ow >= (int64_t(1) << 32))
+    fail(op, "tensors with 2^32 or more elements are not supported");
+}
+
+Tensor forward(const Tensor& x, int64_t oh, int64_t ow, bool align, double sh, double sw) {
+  const char* op = "resize_bilinear";
+  require_nchw(x, op, "x");
+  check_sizes(x.shape(), oh, ow, op);
+  gpu::Device& dev = device_of(x);
+  Tensor y(dev, {x.dim(0), x.dim(1), oh, ow});
+  if (!y.numel()) return y;
+  gpu::Kernel& k = dev.kernels().get("resize/bilinear_forward");
+  gpu::Stream& s = dev.stream();
+  ResizePush g{0, 0, 0, uint32_t(x.dim(2)), uint32_t(x.dim(3)), uint32_t(oh), uint32_t(ow), align ? 1u : 0u,
+               source_scale(x.dim(2), oh, align, sh), source_scale(x.dim(3), ow, align, sw)};
+  const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
+  for_each_plane_chunk(dev, uint64_t(x.dim(0) * x.dim(1)), std::max(in_plane, out_plane), op,
+                       [&](uint64_t p0, uint64_t np) {
+                         Window wx = window(x, p0 * in_plane, np * in_plane), wy = window(y, p0 * out_plane, np * out_plane);
+                         ResizePush push = g;
+                         push.count = uint32_t(np * out_plane);
+                         push.in_off = wx.offset, push.out_off = wy.offset;
+                         s.dispatch(k, {wx.span, wy.span}, push, s.groups_for(k, push.count));
+                       });
+  return y;
+}
+
+}  // namespace
+
+Tensor resize_bilinear(const Tensor& x, int64_t out_h, int64_t out_w, bool align_corners) {
+  return forward(x, out_h, out_w, align_corners, 0, 0);
+}
+
+Tensor resize_bilinear_scale(const Tensor& x, double scale_h, double scale_w, bool align_corners) {
+  require_nchw(x, "resize_bilinear_scale", "x");
+  if (!(scale_h > 0) || !(scale_w > 0)) fail("resize_bilinear_scale", "scale factors must be positive");
+  int64_t oh = int64_t(std::floor(double(x.dim(2)) * scale_h)), ow = int64_t(std::floor(double(x.dim(3)) * scale_w));
+  return forward(x, oh, ow, align_corners, scale_h, scale_w);
+}
+
+Tensor resize_bilinear_backward(const Tensor& grad_out, const Shape& input_shape, bool align_corners,
+                                double scale_h, double scale_w) {
+  const char* op = "resize_bilinear_backward";
+  require_nchw(grad_out, op, "grad_out");
+  const int64_t oh = grad_out.dim(2), ow = grad_out.dim(3);
+  check_sizes(input_shape, oh, ow, op);
+  if (grad_out.dim(0) != input_shape[0] || grad_out.dim(1) != input_shape[1])
+    fail(op, "grad_out " + shape_string(grad_out.shape()) + " does not match input " + shape_string(input_shape));
+  gpu::Device& dev = device_of(grad_out);
+  Tensor dx(dev, input_shape);
+  if (!dx.numel()) return dx;
+  gpu::Kernel& k = dev.kernels().get("resize/bilinear_backward");
+  gpu::Stream& s = dev.stream();
+  ResizePush g{0, 0, 0, uint32_t(input_shape[2]), uint32_t(input_shape[3]), uint32_t(oh), uint32_t(ow),
+               align_corners ? 1u : 0u, source_scale(input_shape[2], oh, align_corners, scale_h),
+               source_scale(input_shape[3], ow, align_corners, scale_w)};
+  const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
+  for_each_plane_chunk(dev, uint64_t(input_shape[0] * input_shape[1]), std::max(in_plane, out_plane), op,
+                       [&](uint64_t p0, uint64_t np) {
+                         Window wd = window(grad_out, p0 * out_plane, np * out_plane),
+                                wx = window(dx, p0 * in_plane, np * in_plane);
+                         ResizePush push = g;
+                         push.count = uint32_t(np * in_plane);
+                         push.in_off = wd.offset, push.out_off = wx.offset;
+                         s.dispatch(k, {wd.span, wx.span}, push, s.groups_for(k, push.count));
+                       });
+  return dx;
+}
+
+}  // namespace heatnet::ops
