@@ -5,18 +5,12 @@
 #include "heatnet/error.hpp"
 #include "heatnet/ops/elementwise.hpp"
 #include "support/op_check.hpp"
-#include "support/test_helpers.hpp"
+#include "small_chunks.hpp"
 
 using namespace heatnet;
 using namespace heatnet::test;
 
 namespace {
-
-// Small binding windows for the scope of one test, so the chunked paths run.
-struct SmallChunks {
-  explicit SmallChunks(uint64_t elements) { ops::detail::set_chunk_elements_for_testing(elements); }
-  ~SmallChunks() { ops::detail::set_chunk_elements_for_testing(0); }
-};
 
 enum class Op { Add, Sub, Mul };
 double apply(Op op, double a, double b) { return op == Op::Add ? a + b : op == Op::Sub ? a - b : a * b; }
