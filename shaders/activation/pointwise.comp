@@ -2,21 +2,23 @@
 #extension GL_GOOGLE_include_directive : require
 // ReLU, LeakyReLU and PReLU, forward (o = f(x)) and backward to the input (o = f'(x) * dy),
 // over one element chunk. PReLU reads its slope from w[0] (shared) or w[channel].
-// PyTorch: relu' and leaky' use x > 0; prelu(x) = x > 0 ? x : w * x.
+// PyTorch: relu' and leaky' use x > 0; prelu(x) = x > 0 ? x : w * x. With VEC4, `count`
+// and the big offsets are in vec4s and a per-channel lane never straddles two channels.
 #include "hn_index.glsl"
+#include "hn_lanes.glsl"
 layout(local_size_x = 256) in;
-layout(std430, binding = 0) readonly buffer X { float x[]; };
+layout(std430, binding = 0) readonly buffer X { ELEM x[]; };
 #if defined(BACKWARD)
-layout(std430, binding = 1) readonly buffer DY { float dy[]; };
+layout(std430, binding = 1) readonly buffer DY { ELEM dy[]; };
 #define NEXT_BINDING 2
 #else
 #define NEXT_BINDING 1
 #endif
 #if defined(PRELU)
 layout(std430, binding = NEXT_BINDING) readonly buffer W { float w[]; };
-layout(std430, binding = NEXT_BINDING + 1) writeonly buffer O { float o[]; };
+layout(std430, binding = NEXT_BINDING + 1) writeonly buffer O { ELEM o[]; };
 #else
-layout(std430, binding = NEXT_BINDING) writeonly buffer O { float o[]; };
+layout(std430, binding = NEXT_BINDING) writeonly buffer O { ELEM o[]; };
 #endif
 layout(push_constant) uniform Push {
   uint count, x_off, dy_off, w_off, o_off, base, inner, channels, per_channel;
@@ -25,21 +27,21 @@ layout(push_constant) uniform Push {
 void main() {
   uint i = hn_global_index();
   if (i >= pc.count) return;
-  float v = x[pc.x_off + i];
+  ELEM v = x[pc.x_off + i];
 #if defined(PRELU)
-  uint c = pc.per_channel != 0u ? ((pc.base + i) / pc.inner) % pc.channels : 0u;
+  uint c = pc.per_channel != 0u ? ((pc.base + i * LANES) / pc.inner) % pc.channels : 0u;
   float a = w[pc.w_off + c];
 #elif defined(LEAKY)
   float a = pc.slope;
 #endif
 #if defined(BACKWARD)
-  float g = dy[pc.dy_off + i];
+  ELEM g = dy[pc.dy_off + i];
 #else
-  float g = v;
+  ELEM g = v;
 #endif
 #if defined(PRELU) || defined(LEAKY)
-  o[pc.o_off + i] = v > 0.0 ? g : g * a;
+  o[pc.o_off + i] = mix(g * a, g, POSITIVE(v));
 #else
-  o[pc.o_off + i] = v > 0.0 ? g : 0.0;  // not g * 0: relu(-inf) is 0
+  o[pc.o_off + i] = mix(ELEM(0.0), g, POSITIVE(v));  // not g * 0: relu(-inf) is 0
 #endif
 }

@@ -1,5 +1,7 @@
 heatnet_shader(NAME batchnorm/finalize_train SOURCE finalize.comp DEFINES UPDATE)
 heatnet_shader(NAME batchnorm/finalize_eval SOURCE finalize.comp)
 heatnet_shader(NAME batchnorm/apply SOURCE apply.comp)
+heatnet_shader(NAME batchnorm/apply_vec4 SOURCE apply.comp DEFINES VEC4)
 heatnet_shader(NAME batchnorm/backward_finalize SOURCE backward_finalize.comp)
 heatnet_shader(NAME batchnorm/backward_apply SOURCE backward_apply.comp)
+heatnet_shader(NAME batchnorm/backward_apply_vec4 SOURCE backward_apply.comp DEFINES VEC4)

@@ -27,18 +27,20 @@ Tensor pointwise(const char* kernel, const Tensor& x, const Tensor* dy, const Te
                  NCInner d, bool per_channel) {
   gpu::Device& dev = device_of(x);
   Tensor out(dev, x.shape());
-  gpu::Kernel& k = dev.kernels().get(kernel);
+  const uint32_t lanes = vec4_ready({&x, &out, dy ? dy : &x}, per_channel ? d.inner : 4) ? 4 : 1;
+  gpu::Kernel& k = dev.kernels().get(std::string(kernel) + (lanes == 4 ? "_vec4" : ""));
   gpu::Stream& s = dev.stream();
   const Window ww = w.defined() ? window(w) : Window{};
   for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
     Window wx = window(x, first, count), wo = window(out, first, count);
     Window wd = dy ? window(*dy, first, count) : Window{};
-    PointwisePush p{uint32_t(count), wx.offset, wd.offset, ww.offset, wo.offset, uint32_t(first),
+    const uint32_t n = uint32_t(count / lanes);
+    PointwisePush p{n, wx.offset / lanes, wd.offset / lanes, ww.offset, wo.offset / lanes, uint32_t(first),
                     uint32_t(d.inner), uint32_t(d.c), per_channel ? 1u : 0u, slope};
-    if (dy && w.defined()) s.dispatch(k, {wx.span, wd.span, ww.span, wo.span}, p, s.groups_for(k, count));
-    else if (dy) s.dispatch(k, {wx.span, wd.span, wo.span}, p, s.groups_for(k, count));
-    else if (w.defined()) s.dispatch(k, {wx.span, ww.span, wo.span}, p, s.groups_for(k, count));
-    else s.dispatch(k, {wx.span, wo.span}, p, s.groups_for(k, count));
+    if (dy && w.defined()) s.dispatch(k, {wx.span, wd.span, ww.span, wo.span}, p, s.groups_for(k, n));
+    else if (dy) s.dispatch(k, {wx.span, wd.span, wo.span}, p, s.groups_for(k, n));
+    else if (w.defined()) s.dispatch(k, {wx.span, ww.span, wo.span}, p, s.groups_for(k, n));
+    else s.dispatch(k, {wx.span, wo.span}, p, s.groups_for(k, n));
   });
   return out;
 }

@@ -45,14 +45,16 @@ Tensor param_or(const Tensor& x, const Tensor& p, uint64_t c, float value, const
 Tensor apply(const Tensor& x, const Tensor& mean, const Tensor& scale_c, const Tensor& bias, NCInner d) {
   gpu::Device& dev = device_of(x);
   Tensor y(dev, x.shape());
-  gpu::Kernel& k = dev.kernels().get("batchnorm/apply");
+  const uint32_t lanes = vec4_ready({&x, &y}, d.inner) ? 4 : 1;
+  gpu::Kernel& k = dev.kernels().get(lanes == 4 ? "batchnorm/apply_vec4" : "batchnorm/apply");
   gpu::Stream& s = dev.stream();
   Window wm = window(mean), wb = window(bias);
   for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
     Window wx = window(x, first, count), wy = window(y, first, count);
-    ApplyPush p{uint32_t(count), wx.offset, wy.offset, wm.offset, wb.offset, uint32_t(first), uint32_t(d.inner),
+    const uint32_t n = uint32_t(count / lanes);
+    ApplyPush p{n, wx.offset / lanes, wy.offset / lanes, wm.offset, wb.offset, uint32_t(first), uint32_t(d.inner),
                 uint32_t(d.c)};
-    s.dispatch(k, {wx.span, wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, count));
+    s.dispatch(k, {wx.span, wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, n));
   });
   return y;
 }
@@ -142,12 +144,14 @@ BatchNormGrads batch_norm_backward(const Tensor& grad_out, const Tensor& x, cons
              BackFinalizePush{uint32_t(d.c), wi.offset, ww.offset, count ? float(1.0 / double(count)) : 0.0f},
              s.groups_for(fk, d.c));
   Tensor dx(dev, x.shape());
-  gpu::Kernel& k = dev.kernels().get("batchnorm/backward_apply");
+  const uint32_t lanes = vec4_ready({&grad_out, &x, &dx}, d.inner) ? 4 : 1;
+  gpu::Kernel& k = dev.kernels().get(lanes == 4 ? "batchnorm/backward_apply_vec4" : "batchnorm/backward_apply");
   Window wm = window(saved_mean);
-  for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t n) {
-    Window wdy = window(grad_out, first, n), wx = window(x, first, n), wdx = window(dx, first, n);
-    BackApplyPush p{uint32_t(n), wdy.offset, wx.offset, wdx.offset, wm.offset, uint32_t(first), uint32_t(d.inner),
-                    uint32_t(d.c)};
+  for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t len) {
+    Window wdy = window(grad_out, first, len), wx = window(x, first, len), wdx = window(dx, first, len);
+    const uint32_t n = uint32_t(len / lanes);
+    BackApplyPush p{n, wdy.offset / lanes, wx.offset / lanes, wdx.offset / lanes, wm.offset, uint32_t(first),
+                    uint32_t(d.inner), uint32_t(d.c)};
     s.dispatch(k, {wdy.span, wx.span, wm.span, coef.span(), wdx.span}, p, s.groups_for(k, n));
   });
   return {dx, dw, db};

@@ -6,6 +6,7 @@
 // (pooling, resize, per-channel reductions) in chunks of whole samples.
 #include <algorithm>
 #include <bit>
+#include <initializer_list>
 #include <cstdint>
 #include <string>
 
@@ -78,6 +79,17 @@ inline uint64_t samples_per_chunk(const gpu::Device& dev, uint64_t sample_bytes,
 template <class F>
 void for_each_plane_chunk(const gpu::Device& dev, uint64_t planes, uint64_t plane_elements, const char* op, F&& f) {
   for_each_chunk(planes, samples_per_chunk(dev, plane_elements * 4, op), f);
+}
+
+// Whether an elementwise kernel may use its VEC4 variant (four floats a lane, see
+// shaders/common/hn_lanes.glsl): every tensor starts on a 16-byte boundary and holds whole
+// vec4s, and for per-channel kernels `inner` is a multiple of 4 so no lane spans two
+// channels. Chunk starts are powers of two, so windows then start on whole vec4s too.
+inline bool vec4_ready(std::initializer_list<const Tensor*> tensors, uint64_t inner = 4) {
+  if (inner % 4) return false;
+  for (const Tensor* t : tensors)
+    if ((t->storage()->offset() + t->offset()) % 16 || t->numel() % 4) return false;
+  return true;
 }
 
 // Kernels index with 32-bit integers.

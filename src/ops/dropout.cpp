@@ -26,15 +26,17 @@ Tensor apply_mask(const Tensor& x, float p, uint64_t seed, const char* op) {
   if (!(p >= 0.0f && p <= 1.0f)) fail(op, "p = " + std::to_string(p) + " must lie in [0, 1]");
   gpu::Device& dev = device_of(x);
   Tensor out(dev, x.shape());
-  gpu::Kernel& k = dev.kernels().get("dropout/dropout2d");
+  const uint32_t lanes = vec4_ready({&x, &out}, d.inner) ? 4 : 1;
+  gpu::Kernel& k = dev.kernels().get(lanes == 4 ? "dropout/dropout2d_vec4" : "dropout/dropout2d");
   gpu::Stream& s = dev.stream();
   // p = 1 drops everything; 1 / (1 - p) would be inf.
   const float keep_scale = p < 1.0f ? 1.0f / (1.0f - p) : 0.0f;
   for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
     Window wx = window(x, first, count), wo = window(out, first, count);
-    DropoutPush push{uint32_t(count), wx.offset, wo.offset, uint32_t(first), uint32_t(d.inner),
+    const uint32_t n = uint32_t(count / lanes);
+    DropoutPush push{n, wx.offset / lanes, wo.offset / lanes, uint32_t(first), uint32_t(d.inner),
                      uint32_t(seed), uint32_t(seed >> 32), dropout_threshold(p), keep_scale};
-    s.dispatch(k, {wx.span, wo.span}, push, s.groups_for(k, count));
+    s.dispatch(k, {wx.span, wo.span}, push, s.groups_for(k, n));
   });
   return out;
 }

@@ -49,16 +49,18 @@ Tensor binary(const char* op, const char* family_op, const Tensor& a, const Tens
   gpu::Device& dev = device_of(a);
   Tensor out(dev, a.shape());
   if (!out.numel()) return out;
-  std::string name = std::string("elementwise/") + family_op + (same ? "" : "_channel");
+  const uint32_t lanes = vec4_ready({&a, &out, same ? &b : &a}, same ? 4 : d.inner) ? 4 : 1;
+  std::string name = std::string("elementwise/") + family_op + (same ? "" : "_channel") + (lanes == 4 ? "_vec4" : "");
   gpu::Kernel& k = dev.kernels().get(name);
   gpu::Stream& s = dev.stream();
   const Window whole_b = same ? Window{} : window(b);
   for_each_chunk(uint64_t(a.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
     Window wa = window(a, first, count), wo = window(out, first, count);
     Window wb = same ? window(b, first, count) : whole_b;
-    BinaryPush p{uint32_t(count), wa.offset, wb.offset, wo.offset, uint32_t(first), uint32_t(d.inner),
-                 uint32_t(d.c)};
-    s.dispatch(k, {wa.span, wb.span, wo.span}, p, s.groups_for(k, count));
+    const uint32_t n = uint32_t(count / lanes);
+    BinaryPush p{n, wa.offset / lanes, same ? wb.offset / lanes : wb.offset, wo.offset / lanes, uint32_t(first),
+                 uint32_t(d.inner), uint32_t(d.c)};
+    s.dispatch(k, {wa.span, wb.span, wo.span}, p, s.groups_for(k, n));
   });
   return out;
 }
@@ -88,12 +90,14 @@ Tensor affine(const Tensor& x, float scale_by, float shift) {
   check_u32(x, "affine");
   gpu::Device& dev = device_of(x);
   Tensor out(dev, x.shape());
-  gpu::Kernel& k = dev.kernels().get("elementwise/affine");
+  const uint32_t lanes = vec4_ready({&x, &out}) ? 4 : 1;
+  gpu::Kernel& k = dev.kernels().get(lanes == 4 ? "elementwise/affine_vec4" : "elementwise/affine");
   gpu::Stream& s = dev.stream();
   for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
     Window wx = window(x, first, count), wo = window(out, first, count);
-    s.dispatch(k, {wx.span, wo.span}, AffinePush{uint32_t(count), wx.offset, wo.offset, scale_by, shift},
-               s.groups_for(k, count));
+    const uint32_t n = uint32_t(count / lanes);
+    s.dispatch(k, {wx.span, wo.span}, AffinePush{n, wx.offset / lanes, wo.offset / lanes, scale_by, shift},
+               s.groups_for(k, n));
   });
   return out;
 }

@@ -14,7 +14,8 @@ using namespace heatnet;
 using namespace heatnet::test;
 
 namespace {
-const Shape kShapes[] = {{2, 3, 5, 7}, {1, 1, 1, 1}, {3, 4, 17}, {2, 5, 9, 11}};
+// {3, 4, 17} and {2, 3, 4, 6} hold whole vec4s (the second per channel too): the VEC4 kernels.
+const Shape kShapes[] = {{2, 3, 5, 7}, {1, 1, 1, 1}, {3, 4, 17}, {2, 5, 9, 11}, {2, 3, 4, 6}};
 }
 
 TEST_CASE("relu and leaky_relu forward and backward match the reference") {
@@ -46,7 +47,9 @@ TEST_CASE("prelu with a shared and a per-channel slope, forward and both gradien
   for (const Shape& shape : kShapes) {
     const int c = int(shape[1]), inner = int(shape_numel(shape) / (shape[0] * shape[1]));
     auto x = random_floats(size_t(shape_numel(shape)), uint32_t(c * 3));
-    auto dy = random_floats(x.size(), 8);
+    // Positive dy: the weight gradient then sums terms of one sign, so its relative error
+    // measures the reduction, not the cancellation of a near-zero total.
+    auto dy = random_floats(x.size(), 8, 0.1f, 1.0f);
     Tensor tx = Tensor::from(shape, x), tdy = Tensor::from(shape, dy);
     for (int wn : {1, c}) {
       auto w = random_floats(size_t(wn), 9, 0.0f, 0.5f);

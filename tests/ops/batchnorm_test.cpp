@@ -67,6 +67,7 @@ TEST_CASE("batch_norm_train matches the reference and updates running statistics
   check_train({1, 5, 9, 11}, 10.0f, 3);
   check_train({3, 2}, 0.0f, 4);       // [N, C]: BatchNorm1d layout
   check_train({2, 4, 6, 5}, 0.0f, 5, false);  // affine=false
+  check_train({2, 3, 4, 6}, 0.0f, 6);         // inner 24: the VEC4 kernels
 }
 
 TEST_CASE("batch_norm_train without running statistics leaves nothing to update") {
@@ -98,12 +99,15 @@ TEST_CASE("batch_norm_backward matches the reference") {
   check_backward({5, 2, 3, 1}, 22);
   check_backward({1, 4, 13, 9}, 23);
   check_backward({6, 3}, 24);
+  check_backward({2, 3, 4, 6}, 25);  // VEC4
 }
 
 TEST_CASE("batch norm runs in sample chunks and element chunks") {
   SmallChunks small(2048);
   check_train({7, 3, 9, 11}, 1.0f, 31);  // 297 elements a sample: 6 samples a chunk
   check_backward({7, 3, 9, 11}, 32);
+  check_train({6, 2, 8, 8}, 0.0f, 33);
+  check_backward({6, 2, 8, 8}, 34);
 }
 
 TEST_CASE("the batch norm reference gradients agree with finite differences") {

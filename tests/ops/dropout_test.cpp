@@ -42,6 +42,7 @@ TEST_CASE("dropout2d zeroes whole channels and scales the rest by 1/(1-p)") {
   check({4, 8, 5, 7}, 0.3f, 1);
   check({2, 3}, 0.5f, 0x123456789abcdefULL);
   check({3, 5, 1, 1}, 0.15f, 7);
+  check({2, 3, 4, 4}, 0.3f, 8);  // inner 16: the VEC4 kernel
   check({2, 4, 3, 3}, 0.0f, 9);  // keeps everything
   check({2, 4, 3, 3}, 1.0f, 9);  // drops everything
 }
@@ -69,6 +70,7 @@ TEST_CASE("dropout2d in eval mode is the identity") {
 TEST_CASE("dropout2d runs in element chunks") {
   SmallChunks small(1024);
   check({5, 6, 7, 9}, 0.4f, 21);
+  check({4, 6, 8, 8}, 0.4f, 22);
 }
 
 TEST_CASE("dropout2d validates its arguments") {

@@ -44,12 +44,14 @@ TEST_CASE("add, sub and mul of same-shape tensors match the reference") {
   check_binary({3, 5, 7, 9}, false, 1);
   check_binary({1, 1, 1, 1}, false, 2);
   check_binary({2, 3, 17}, false, 3);
+  check_binary({2, 4, 6, 8}, false, 10);  // whole vec4s: the VEC4 kernels
 }
 
 TEST_CASE("add, sub and mul broadcast a per-channel vector") {
   check_binary({2, 3, 5, 7}, true, 4);
   check_binary({1, 13, 1, 1}, true, 5);
   check_binary({4, 6, 3}, true, 6);
+  check_binary({2, 3, 4, 5}, true, 16);  // inner 20: the VEC4 kernels
   // [1, C, 1, 1] is accepted as well as [C].
   auto a = random_floats(2 * 3 * 4, 7), b = random_floats(3, 8);
   auto x = ops::add(Tensor::from({2, 3, 4}, a), Tensor::from({1, 3, 1}, b)).to_vector<float>();
@@ -120,6 +122,10 @@ TEST_CASE("chunked windows give the same results as whole-tensor bindings") {
   for (float v : a) want += v;
   CHECK(rel_l2(ops::sum(ta).to_vector<float>(), {want}) <= 1e-5);
   CHECK(rel_l2(ops::sum_per_channel(ta).to_vector<float>(), channel_sums(a, 5, 3, 17 * 19)) <= 1e-5);
+  Tensor t4 = Tensor::from({5, 3, 16, 19}, random_floats(5 * 3 * 16 * 19, 24));  // VEC4 chunks
+  auto v4 = t4.to_vector<float>();
+  auto sc = ops::scale(t4, 3.0f).to_vector<float>();
+  for (size_t i = 0; i < v4.size(); ++i) REQUIRE(sc[i] == v4[i] * 3.0f);
 }
 
 TEST_CASE("ops read views that start at unaligned offsets") {
@@ -128,8 +134,30 @@ TEST_CASE("ops read views that start at unaligned offsets") {
   // Rows 1..6 start 20 bytes in: not a multiple of the storage-offset alignment.
   auto x = ops::sub(ta.slice_rows(1, 5), tb.slice_rows(3, 7)).to_vector<float>();
   for (int i = 0; i < 20; ++i) REQUIRE(x[i] == a[5 + i] - b[15 + i]);
+  // Rows of 8 floats: views 32 bytes apart keep the VEC4 kernels.
+  auto c = random_floats(6 * 8, 33);
+  Tensor tc = Tensor::from({6, 8}, c);
+  auto y = ops::mul(tc.slice_rows(1, 3), tc.slice_rows(4, 6)).to_vector<float>();
+  for (int i = 0; i < 16; ++i) REQUIRE(y[i] == c[8 + i] * c[32 + i]);
   auto s = ops::sum(ta.slice_rows(3, 4)).to_vector<float>();
   double want = 0;
   for (int i = 15; i < 20; ++i) want += a[i];
   CHECK(rel_l2(s, {want}) <= 1e-6);
+}
+
+TEST_CASE("elementwise ops and sums on a tensor larger than one binding may span") {
+  // 9 * 2000 * 2000 floats = 144 MB, past lavapipe's 128 MiB maxStorageBufferRange.
+  const int64_t c = 9, hw = 2000 * 2000, n = c * hw;
+  std::vector<float> a(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i) a[i] = float(i % 1001) * 0.001f - 0.25f;
+  std::vector<float> bc{1, 2, 3, 4, 5, 6, 7, 8, 9};
+  Tensor ta = Tensor::from({1, c, 2000, 2000}, a);
+  auto got = ops::add(ta, Tensor::from({c}, bc)).to_vector<float>();
+  long long bad = -1;
+  for (int64_t i = 0; i < n && bad < 0; ++i)
+    if (got[i] != a[i] + bc[i / hw]) bad = i;
+  CHECK(bad == -1);
+  double want = 0;
+  for (float v : a) want += v;
+  CHECK(rel_l2(ops::sum(ta).to_vector<float>(), {want}) <= 1e-5);
 }
