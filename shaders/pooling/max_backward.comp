@@ -15,18 +15,20 @@ void main() {
   int ih = int(r / pc.W), iw = int(r % pc.W);
   int me = int(r);
   uint ob = plane * pc.OH * pc.OW;
+  // Output rows whose window spans ih: oh*sh - ph <= ih <= oh*sh - ph + (kh-1)*dh, ascending;
+  // with dilation, ih must also sit on a tap. Ranges, not per-tap modulo tests: this is the
+  // hot loop of the ResNet stem's backward.
+  int th = ih + int(pc.ph) - (int(pc.kh) - 1) * int(pc.dh);
+  int oh0 = th <= 0 ? 0 : (th + int(pc.sh) - 1) / int(pc.sh);
+  int oh1 = min((ih + int(pc.ph)) / int(pc.sh), int(pc.OH) - 1);
+  int tw = iw + int(pc.pw) - (int(pc.kw) - 1) * int(pc.dw);
+  int ow0 = tw <= 0 ? 0 : (tw + int(pc.sw) - 1) / int(pc.sw);
+  int ow1 = min((iw + int(pc.pw)) / int(pc.sw), int(pc.OW) - 1);
   float s = 0.0;
-  // Tap a of output row oh reads ih = oh*sh - ph + a*dh; descending a gives ascending oh.
-  for (int a = int(pc.kh) - 1; a >= 0; --a) {
-    int th = ih + int(pc.ph) - a * int(pc.dh);
-    if (th < 0 || th % int(pc.sh) != 0) continue;
-    int oh = th / int(pc.sh);
-    if (oh >= int(pc.OH)) continue;
-    for (int b = int(pc.kw) - 1; b >= 0; --b) {
-      int tw = iw + int(pc.pw) - b * int(pc.dw);
-      if (tw < 0 || tw % int(pc.sw) != 0) continue;
-      int ow = tw / int(pc.sw);
-      if (ow >= int(pc.OW)) continue;
+  for (int oh = oh0; oh <= oh1; ++oh) {
+    if (pc.dh != 1u && (ih + int(pc.ph) - oh * int(pc.sh)) % int(pc.dh) != 0) continue;
+    for (int ow = ow0; ow <= ow1; ++ow) {
+      if (pc.dw != 1u && (iw + int(pc.pw) - ow * int(pc.sw)) % int(pc.dw) != 0) continue;
       uint o = ob + uint(oh) * pc.OW + uint(ow);
       if (idx[pc.idx_off + o] == me) s += dy[pc.in_off + o];
     }
