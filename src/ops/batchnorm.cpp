@@ -67,6 +67,17 @@ NCInner check_input(const Tensor& x, const char* op) {
   return d;
 }
 
+// invstd = 1 / sqrt(running_var + eps) and scale = weight * invstd, per channel.
+void eval_scale(const Tensor& weight, const Tensor& running_var, float eps, NCInner d, const Tensor& invstd,
+                const Tensor& scale_c) {
+  gpu::Device& dev = device_of(running_var);
+  gpu::Stream& s = dev.stream();
+  Window ww = window(weight), rv = window(running_var);
+  FinalizePush p{uint32_t(d.c), 0, rv.offset, ww.offset, 0, 0, eps, 0.0f, 1.0f};
+  gpu::Kernel& k = dev.kernels().get("batchnorm/finalize_eval");
+  s.dispatch(k, {rv.span, ww.span, invstd.span(), scale_c.span()}, p, s.groups_for(k, d.c));
+}
+
 }  // namespace
 
 BatchNormResult batch_norm_train(const Tensor& x, const Tensor& weight, const Tensor& bias,
@@ -114,12 +125,8 @@ Tensor batch_norm_eval(const Tensor& x, const Tensor& weight, const Tensor& bias
   require_channel_vector(running_mean, d.c, op, "running_mean");
   require_channel_vector(running_var, d.c, op, "running_var");
   gpu::Device& dev = device_of(x);
-  gpu::Stream& s = dev.stream();
   Tensor invstd(dev, {int64_t(d.c)}), scale_c(dev, {int64_t(d.c)});
-  Window ww = window(w), rv = window(running_var);
-  FinalizePush p{uint32_t(d.c), 0, rv.offset, ww.offset, 0, 0, eps, 0.0f, 1.0f};
-  gpu::Kernel& k = dev.kernels().get("batchnorm/finalize_eval");
-  s.dispatch(k, {rv.span, ww.span, invstd.span(), scale_c.span()}, p, s.groups_for(k, d.c));
+  eval_scale(w, running_var, eps, d, invstd, scale_c);
   return apply(x, running_mean, scale_c, b, d);
 }
 
@@ -155,6 +162,22 @@ BatchNormGrads batch_norm_backward(const Tensor& grad_out, const Tensor& x, cons
     s.dispatch(k, {wdy.span, wx.span, wm.span, coef.span(), wdx.span}, p, s.groups_for(k, n));
   });
   return {dx, dw, db};
+}
+
+BatchNormGrads batch_norm_eval_backward(const Tensor& grad_out, const Tensor& x, const Tensor& weight,
+                                        const Tensor& running_mean, const Tensor& running_var, float eps) {
+  const char* op = "batch_norm_eval_backward";
+  NCInner d = check_input(x, op);
+  require_f32(grad_out, op, "grad_out");
+  require_same_shape(grad_out, x, op, "grad_out", "x");
+  require_channel_vector(running_mean, d.c, op, "running_mean");
+  require_channel_vector(running_var, d.c, op, "running_var");
+  Tensor w = param_or(x, weight, d.c, 1.0f, op, "weight");
+  gpu::Device& dev = device_of(x);
+  Tensor invstd(dev, {int64_t(d.c)}), scale_c(dev, {int64_t(d.c)});
+  eval_scale(w, running_var, eps, d, invstd, scale_c);
+  Tensor dot = channel_reduce(ChannelSum::DotDev, x, grad_out, running_mean, 1.0f, op);
+  return {mul(grad_out, scale_c), mul(dot, invstd), channel_reduce(ChannelSum::Sum, grad_out, {}, {}, 1.0f, op)};
 }
 
 }  // namespace heatnet::ops

@@ -133,3 +133,27 @@ TEST_CASE("batch norm validates its arguments") {
   CHECK_THROWS_AS(ops::batch_norm_backward(Tensor::zeros({2, 3, 4}), x, {}, Tensor::zeros({3}), Tensor::zeros({3})),
                   Error);
 }
+
+TEST_CASE("batch_norm_eval_backward treats the running statistics as constants") {
+  for (Shape shape : {Shape{2, 3, 5, 7}, Shape{3, 4, 4, 2}}) {
+    const int n = int(shape[0]), c = int(shape[1]), inner = int(shape_numel(shape) / (n * c));
+    auto x = to_double(random_floats(size_t(shape_numel(shape)), 71));
+    auto dy = to_double(random_floats(x.size(), 72, 0.1f, 1.0f));
+    auto w = to_double(random_floats(size_t(c), 73, 0.5f, 1.5f)), b = to_double(random_floats(size_t(c), 74));
+    auto rm = to_double(random_floats(size_t(c), 75)), rv = to_double(random_floats(size_t(c), 76, 0.5f, 2.0f));
+    ref::Vec invstd(static_cast<size_t>(c));
+    for (int k = 0; k < c; ++k) invstd[k] = 1.0 / std::sqrt(rv[k] + 1e-5);
+    auto f = [&](const ref::Vec& xv, const ref::Vec& wv) { return ref::bn_apply(xv, n, c, inner, rm, invstd, wv, b); };
+    auto want_dx = finite_difference_grad([&](const ref::Vec& v) { return f(v, w); }, x, dy);
+    auto want_dw = finite_difference_grad([&](const ref::Vec& v) { return f(x, v); }, w, dy);
+    ref::Vec want_db(static_cast<size_t>(c), 0.0);
+    for (size_t i = 0; i < dy.size(); ++i) want_db[(i / inner) % c] += dy[i];
+    auto fl = [](const ref::Vec& v) { return std::vector<float>(v.begin(), v.end()); };
+    auto g = ops::batch_norm_eval_backward(Tensor::from(shape, fl(dy)), Tensor::from(shape, fl(x)), Tensor::from({c}, fl(w)),
+                                           Tensor::from({c}, fl(rm)), Tensor::from({c}, fl(rv)), 1e-5f);
+    INFO("shape " << shape_string(shape));
+    CHECK(rel_l2(g.grad_input.to_vector<float>(), want_dx) <= 1e-5);
+    CHECK(rel_l2(g.grad_weight.to_vector<float>(), want_dw) <= 1e-5);
+    CHECK(rel_l2(g.grad_bias.to_vector<float>(), want_db) <= 1e-5);
+  }
+}

@@ -2,6 +2,8 @@
 // and backward, against the double reference; reference gradients against finite differences.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "heatnet/error.hpp"
 #include "heatnet/ops/pooling.hpp"
 #include "small_chunks.hpp"
@@ -75,6 +77,22 @@ TEST_CASE("max_pool2d padding is -inf, so all-negative borders keep their own va
   x[5] = -7.0f;
   auto r = ops::max_pool2d(Tensor::from({1, 1, 4, 4}, x), ops::Pool2d::square(3, 2, 1));
   for (float v : r.output.to_vector<float>()) CHECK(v == -5.0f);
+}
+
+TEST_CASE("max_pool2d propagates NaN and routes its gradient to the NaN") {
+  std::vector<float> x{1, 2, 3, 4, NAN, 6, 7, 8, 9};  // the centre is in every 2x2 window
+  auto r = ops::max_pool2d(Tensor::from({1, 1, 3, 3}, x), ops::Pool2d::square(2, 1));
+  auto y = r.output.to_vector<float>();
+  auto idx = r.indices.to_vector<int32_t>();
+  CHECK(std::isnan(y[0]));
+  CHECK(std::isnan(y[1]));
+  CHECK(std::isnan(y[2]));
+  CHECK(std::isnan(y[3]));
+  CHECK(idx == std::vector<int32_t>{4, 4, 4, 4});
+  auto dx = ops::max_pool2d_backward(Tensor::from({1, 1, 2, 2}, std::vector<float>{1, 2, 3, 4}), r.indices, {1, 1, 3, 3},
+                                     ops::Pool2d::square(2, 1))
+                .to_vector<float>();
+  CHECK(dx == std::vector<float>{0, 0, 0, 0, 10, 0, 0, 0, 0});
 }
 
 TEST_CASE("adaptive_avg_pool2d with PyTorch's bins, forward and backward") {

@@ -33,4 +33,9 @@ struct BatchNormGrads {
 BatchNormGrads batch_norm_backward(const Tensor& grad_out, const Tensor& x, const Tensor& weight,
                                    const Tensor& saved_mean, const Tensor& saved_invstd);
 
+// Backward of batch_norm_eval (the running statistics are constants): dx = dy * w * invstd,
+// dweight = sum(dy * (x - running_mean) * invstd), dbias = sum(dy).
+BatchNormGrads batch_norm_eval_backward(const Tensor& grad_out, const Tensor& x, const Tensor& weight,
+                                        const Tensor& running_mean, const Tensor& running_var, float eps = 1e-5f);
+
 }  // namespace heatnet::ops
