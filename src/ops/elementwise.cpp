@@ -155,6 +155,62 @@ Tensor mean_per_channel(const Tensor& x) {
   return channel_reduce(ChannelSum::Sum, x, {}, {}, count ? float(1.0 / double(count)) : NAN, "mean_per_channel");
 }
 
+namespace {
+// The gradient of a per-channel operand: sum over everything but the channel, in b's shape.
+Tensor reduce_to(const Tensor& g, const Shape& b_shape) {
+  if (g.shape() == b_shape) return g;
+  return sum_per_channel(g).reshape(b_shape);
+}
+
+// value (a 1-element or per-channel [C] tensor) broadcast to `shape` and scaled.
+Tensor broadcast(const Tensor& value, const Shape& shape, bool per_channel, float scale_by, const char* op) {
+  require_f32(value, op, "grad_out");
+  Shape flat = per_channel ? shape : Shape{1, 1, shape_numel(shape)};
+  if (!per_channel && value.numel() != 1)
+    fail(op, "grad_out " + shape_string(value.shape()) + " must hold one value");
+  Tensor zeros(device_of(value), flat);
+  fill(zeros, 0.0f);
+  // zeros + value keeps value's bits exactly (x + 0 = x, and -0 + 0 only flips the zero's sign).
+  Tensor v = per_channel ? value : value.reshape({1});
+  Tensor out = add(zeros, v).reshape(shape);
+  return scale_by == 1.0f ? out : scale(out, scale_by);
+}
+}  // namespace
+
+BinaryGrads add_backward(const Tensor& grad_out, const Shape& b_shape) {
+  require_f32(grad_out, "add_backward", "grad_out");
+  return {grad_out, reduce_to(grad_out, b_shape)};
+}
+
+BinaryGrads sub_backward(const Tensor& grad_out, const Shape& b_shape) {
+  require_f32(grad_out, "sub_backward", "grad_out");
+  return {grad_out, scale(reduce_to(grad_out, b_shape), -1.0f)};
+}
+
+BinaryGrads mul_backward(const Tensor& grad_out, const Tensor& a, const Tensor& b) {
+  require_f32(grad_out, "mul_backward", "grad_out");
+  require_same_shape(grad_out, a, "mul_backward", "grad_out", "a");
+  return {mul(grad_out, b), reduce_to(mul(grad_out, a), b.shape())};
+}
+
+Tensor sum_backward(const Tensor& grad_out, const Shape& input_shape) {
+  return broadcast(grad_out, input_shape, false, 1.0f, "sum_backward");
+}
+
+Tensor mean_backward(const Tensor& grad_out, const Shape& input_shape) {
+  int64_t n = shape_numel(input_shape);
+  return broadcast(grad_out, input_shape, false, n ? float(1.0 / double(n)) : 0.0f, "mean_backward");
+}
+
+Tensor sum_per_channel_backward(const Tensor& grad_out, const Shape& input_shape) {
+  return broadcast(grad_out, input_shape, true, 1.0f, "sum_per_channel_backward");
+}
+
+Tensor mean_per_channel_backward(const Tensor& grad_out, const Shape& input_shape) {
+  int64_t per = input_shape.size() >= 2 && input_shape[1] ? shape_numel(input_shape) / input_shape[1] : 0;
+  return broadcast(grad_out, input_shape, true, per ? float(1.0 / double(per)) : 0.0f, "mean_per_channel_backward");
+}
+
 namespace detail {
 void set_chunk_elements_for_testing(uint64_t elements) { chunk_override() = elements; }
 }  // namespace detail

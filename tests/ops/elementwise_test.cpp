@@ -161,3 +161,66 @@ TEST_CASE("elementwise ops and sums on a tensor larger than one binding may span
   for (float v : a) want += v;
   CHECK(rel_l2(ops::sum(ta).to_vector<float>(), {want}) <= 1e-5);
 }
+
+namespace {
+// Reference a (op) b with b per-channel when `channels` > 0, as doubles.
+std::vector<double> ref_binary(Op op, const std::vector<double>& a, const std::vector<double>& b, int64_t c,
+                               int64_t inner) {
+  std::vector<double> y(a.size());
+  for (size_t i = 0; i < a.size(); ++i) y[i] = apply(op, a[i], b[c ? (i / inner) % c : i]);
+  return y;
+}
+}  // namespace
+
+TEST_CASE("gradients of add, sub and mul, same-shape and per-channel, against finite differences") {
+  for (bool per_channel : {false, true}) {
+    Shape shape{2, 3, 4, 5};
+    const int64_t c = per_channel ? 3 : 0, inner = 20;
+    Shape bshape = per_channel ? Shape{1, 3, 1, 1} : shape;
+    auto a = random_floats(size_t(shape_numel(shape)), 81), b = random_floats(size_t(shape_numel(bshape)), 82);
+    auto dy = random_floats(a.size(), 83, 0.1f, 1.0f);
+    Tensor ta = Tensor::from(shape, a), tb = Tensor::from(bshape, b), tdy = Tensor::from(shape, dy);
+    for (Op op : {Op::Add, Op::Sub, Op::Mul}) {
+      ops::BinaryGrads g = op == Op::Add   ? ops::add_backward(tdy, bshape)
+                           : op == Op::Sub ? ops::sub_backward(tdy, bshape)
+                                           : ops::mul_backward(tdy, ta, tb);
+      auto ad = to_double(a), bd = to_double(b), dyd = to_double(dy);
+      auto fa = finite_difference_grad([&](const std::vector<double>& v) { return ref_binary(op, v, bd, c, inner); }, ad, dyd);
+      auto fb = finite_difference_grad([&](const std::vector<double>& v) { return ref_binary(op, ad, v, c, inner); }, bd, dyd);
+      INFO("per_channel " << per_channel << " op " << int(op));
+      CHECK(g.grad_b.shape() == bshape);
+      CHECK(rel_l2(g.grad_a.to_vector<float>(), fa) <= 1e-5);
+      CHECK(rel_l2(g.grad_b.to_vector<float>(), fb) <= 1e-5);
+    }
+  }
+}
+
+TEST_CASE("gradients of sum and mean, whole and per channel") {
+  Shape shape{3, 4, 5, 3};
+  const int64_t n = shape_numel(shape);
+  auto x = to_double(random_floats(size_t(n), 91));
+  std::vector<double> one{0.75};
+  auto sum_ref = [&](const std::vector<double>& v) {
+    double s = 0;
+    for (double e : v) s += e;
+    return std::vector<double>{s};
+  };
+  auto fs = finite_difference_grad(sum_ref, x, one);
+  Tensor g = Tensor::full({}, 0.75f);
+  CHECK(rel_l2(ops::sum_backward(g, shape).to_vector<float>(), fs) <= 1e-6);
+  for (auto& v : fs) v /= double(n);
+  CHECK(rel_l2(ops::mean_backward(g, shape).to_vector<float>(), fs) <= 1e-6);
+  CHECK(ops::sum_backward(g, shape).shape() == shape);
+
+  std::vector<float> gc{1.0f, -2.0f, 0.5f, 3.0f};
+  auto chan_ref = [&](const std::vector<double>& v) {
+    std::vector<double> s(4, 0.0);
+    for (size_t i = 0; i < v.size(); ++i) s[(i / 15) % 4] += v[i];
+    return s;
+  };
+  auto fc = finite_difference_grad(chan_ref, x, to_double(gc));
+  Tensor tg = Tensor::from({4}, gc);
+  CHECK(rel_l2(ops::sum_per_channel_backward(tg, shape).to_vector<float>(), fc) <= 1e-6);
+  for (auto& v : fc) v /= 45.0;
+  CHECK(rel_l2(ops::mean_per_channel_backward(tg, shape).to_vector<float>(), fc) <= 1e-6);
+}

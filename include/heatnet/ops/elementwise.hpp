@@ -29,8 +29,21 @@ Tensor mean(const Tensor& x);
 Tensor sum_per_channel(const Tensor& x);
 Tensor mean_per_channel(const Tensor& x);
 
-// Gradients of the broadcasting forms reduce over the broadcast dimensions:
-// for add(a, b) with b per-channel, grad_b = sum_per_channel(grad_out), etc.
+// Gradients. A per-channel b gets the sum of its gradient over batch and space. add and sub
+// return grad_out itself (shared storage) where the gradient is the identity. The gradient of
+// scale(x, s) is scale(grad_out, s), of add_scalar the identity.
+struct BinaryGrads {
+  Tensor grad_a, grad_b;
+};
+BinaryGrads add_backward(const Tensor& grad_out, const Shape& b_shape);
+BinaryGrads sub_backward(const Tensor& grad_out, const Shape& b_shape);
+BinaryGrads mul_backward(const Tensor& grad_out, const Tensor& a, const Tensor& b);
+// grad_out is the 0-d (or 1-element) gradient of sum/mean; the result has `input_shape`.
+Tensor sum_backward(const Tensor& grad_out, const Shape& input_shape);
+Tensor mean_backward(const Tensor& grad_out, const Shape& input_shape);
+// grad_out is [C]; the result broadcasts it over batch and space of `input_shape`.
+Tensor sum_per_channel_backward(const Tensor& grad_out, const Shape& input_shape);
+Tensor mean_per_channel_backward(const Tensor& grad_out, const Shape& input_shape);
 
 namespace detail {
 // Test hook: cap the elements one binding window holds (0 restores the device limit) so
