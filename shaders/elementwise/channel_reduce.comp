@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Per-channel sums over samples and spatial positions of an [N, C, inner] chunk: workgroup c
-// writes out[c]. Lanes stride over positions in a fixed order, then a shared-memory tree, so
+// Per-plane sums of an [N, C, inner] chunk: workgroup (c, n) writes out[n * C + c], which
+// channel_combine then adds over n. One workgroup a plane keeps a GPU busy even with few
+// channels. Lanes stride over positions in a fixed order, then a shared-memory tree, so
 // results are deterministic (no float atomics). Variants pick the summand:
 //   SUM x;  SQDEV (x - mean)^2;  DOTDEV dy * (x - mean);  PRELU_GRAD x <= 0 ? x * dy : 0.
 layout(local_size_x = 256) in;
@@ -18,30 +19,28 @@ layout(std430, binding = NEXT_BINDING + 1) writeonly buffer O { float o[]; };
 #else
 layout(std430, binding = NEXT_BINDING) writeonly buffer O { float o[]; };
 #endif
-layout(push_constant) uniform Push { uint n, channels, inner, x_off, dy_off, mean_off, o_off; } pc;
+layout(push_constant) uniform Push { uint channels, inner, x_off, dy_off, mean_off, o_off; } pc;
 shared float part[256];
 void main() {
-  uint c = gl_WorkGroupID.x;
+  uint c = gl_WorkGroupID.x, n = gl_WorkGroupID.y;
   uint t = gl_LocalInvocationID.x;
 #if defined(SQDEV) || defined(DOTDEV)
   float m = mean[pc.mean_off + c];
 #endif
   float s = 0.0;
-  for (uint n = 0; n < pc.n; ++n) {
-    uint base = (n * pc.channels + c) * pc.inner;
-    for (uint j = t; j < pc.inner; j += 256u) {
-      float v = x[pc.x_off + base + j];
+  uint base = (n * pc.channels + c) * pc.inner;
+  for (uint j = t; j < pc.inner; j += 256u) {
+    float v = x[pc.x_off + base + j];
 #if defined(SQDEV)
-      float d = v - m;
-      s += d * d;
+    float d = v - m;
+    s += d * d;
 #elif defined(DOTDEV)
-      s += dy[pc.dy_off + base + j] * (v - m);
+    s += dy[pc.dy_off + base + j] * (v - m);
 #elif defined(PRELU_GRAD)
-      s += v > 0.0 ? 0.0 : v * dy[pc.dy_off + base + j];
+    s += v > 0.0 ? 0.0 : v * dy[pc.dy_off + base + j];
 #else
-      s += v;
+    s += v;
 #endif
-    }
   }
   part[t] = s;
   barrier();
@@ -49,5 +48,5 @@ void main() {
     if (t < stride) part[t] += part[t + stride];
     barrier();
   }
-  if (t == 0u) o[pc.o_off + c] = part[0];
+  if (t == 0u) o[pc.o_off + n * pc.channels + c] = part[0];
 }

@@ -9,10 +9,10 @@ namespace heatnet::ops::detail {
 
 namespace {
 struct ReducePush {
-  uint32_t n, channels, inner, x_off, dy_off, mean_off, o_off;
+  uint32_t channels, inner, x_off, dy_off, mean_off, o_off;
 };
 struct CombinePush {
-  uint32_t channels, chunks, o_off;
+  uint32_t channels, samples, o_off;
   float scale;
 };
 
@@ -41,20 +41,20 @@ Tensor channel_reduce(ChannelSum kind, const Tensor& x, const Tensor& dy, const 
     s.fill(out.span(), 0);
     return out;
   }
-  if (d.c > 65535) fail(op, "more than 65535 channels");
+  const auto& limits = dev.profile().max_workgroup_count;
+  if (d.c > limits[0] || d.n > limits[1])
+    fail(op, "shape " + shape_string(x.shape()) + " needs more workgroups than the device allows");
   const uint64_t sample = d.c * d.inner;
   const uint64_t per = samples_per_chunk(dev, sample * 4, op);
-  const uint64_t chunks = (d.n + per - 1) / per;
-  Tensor partial(dev, {static_cast<int64_t>(chunks * d.c)});
+  Tensor partial(dev, {static_cast<int64_t>(d.n * d.c)});
   gpu::Kernel& k = dev.kernels().get(kernel_name(kind));
   Window wm = uses_mean ? window(mean) : Window{};
-  for (uint64_t ck = 0; ck < chunks; ++ck) {
-    uint64_t n0 = ck * per, nn = std::min(per, d.n - n0);
+  for (uint64_t n0 = 0; n0 < d.n; n0 += per) {
+    uint64_t nn = std::min(per, d.n - n0);
     Window wx = window(x, n0 * sample, nn * sample);
     Window wd = uses_dy ? window(dy, n0 * sample, nn * sample) : Window{};
-    ReducePush p{uint32_t(nn), uint32_t(d.c), uint32_t(d.inner), wx.offset, wd.offset, wm.offset,
-                 uint32_t(ck * d.c)};
-    gpu::Groups g{uint32_t(d.c), 1, 1};
+    ReducePush p{uint32_t(d.c), uint32_t(d.inner), wx.offset, wd.offset, wm.offset, uint32_t(n0 * d.c)};
+    gpu::Groups g{uint32_t(d.c), uint32_t(nn), 1};
     switch (kind) {
       case ChannelSum::Sum: s.dispatch(k, {wx.span, partial.span()}, p, g); break;
       case ChannelSum::SqDev: s.dispatch(k, {wx.span, wm.span, partial.span()}, p, g); break;
@@ -63,7 +63,7 @@ Tensor channel_reduce(ChannelSum kind, const Tensor& x, const Tensor& dy, const 
     }
   }
   gpu::Kernel& join = dev.kernels().get("elementwise/channel_combine");
-  s.dispatch(join, {partial.span(), out.span()}, CombinePush{uint32_t(d.c), uint32_t(chunks), 0, scale},
+  s.dispatch(join, {partial.span(), out.span()}, CombinePush{uint32_t(d.c), uint32_t(d.n), 0, scale},
              s.groups_for(join, d.c));
   return out;
 }
