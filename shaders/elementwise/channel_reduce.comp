@@ -1,8 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Per-plane sums of an [N, C, inner] chunk: workgroup (c, n) writes out[n * C + c], which
-// channel_combine then adds over n. One workgroup a plane keeps a GPU busy even with few
-// channels. Lanes stride over positions in a fixed order, then a shared-memory tree, so
+// Per-plane sums over a chunk of (n, c) planes of an [N, C, inner] tensor: workgroup g sums
+// plane p = plane0 + g and writes out[p], which channel_combine then adds over n. One
+// workgroup a plane keeps a GPU busy even with few channels. Lanes stride over positions in a fixed order, then a shared-memory tree, so
 // results are deterministic (no float atomics). Variants pick the summand:
 //   SUM x;  SQDEV (x - mean)^2;  DOTDEV dy * (x - mean);  PRELU_GRAD x <= 0 ? x * dy : 0.
 layout(local_size_x = 256) in;
@@ -19,16 +19,18 @@ layout(std430, binding = NEXT_BINDING + 1) writeonly buffer O { float o[]; };
 #else
 layout(std430, binding = NEXT_BINDING) writeonly buffer O { float o[]; };
 #endif
-layout(push_constant) uniform Push { uint channels, inner, x_off, dy_off, mean_off, o_off; } pc;
+layout(push_constant) uniform Push { uint planes, plane0, channels, inner, x_off, dy_off, mean_off; } pc;
 shared float part[256];
 void main() {
-  uint c = gl_WorkGroupID.x, n = gl_WorkGroupID.y;
+  uint g = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;  // groups fold into y
+  if (g >= pc.planes) return;  // uniform per workgroup, so no barrier is skipped by some lanes
+  uint c = (pc.plane0 + g) % pc.channels;
   uint t = gl_LocalInvocationID.x;
 #if defined(SQDEV) || defined(DOTDEV)
   float m = mean[pc.mean_off + c];
 #endif
   float s = 0.0;
-  uint base = (n * pc.channels + c) * pc.inner;
+  uint base = g * pc.inner;
   for (uint j = t; j < pc.inner; j += 256u) {
     float v = x[pc.x_off + base + j];
 #if defined(SQDEV)
@@ -48,5 +50,5 @@ void main() {
     if (t < stride) part[t] += part[t + stride];
     barrier();
   }
-  if (t == 0u) o[pc.o_off + n * pc.channels + c] = part[0];
+  if (t == 0u) o[pc.plane0 + g] = part[0];
 }

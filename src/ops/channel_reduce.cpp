@@ -9,7 +9,7 @@ namespace heatnet::ops::detail {
 
 namespace {
 struct ReducePush {
-  uint32_t channels, inner, x_off, dy_off, mean_off, o_off;
+  uint32_t planes, plane0, channels, inner, x_off, dy_off, mean_off;
 };
 struct CombinePush {
   uint32_t channels, samples, o_off;
@@ -41,27 +41,21 @@ Tensor channel_reduce(ChannelSum kind, const Tensor& x, const Tensor& dy, const 
     s.fill(out.span(), 0);
     return out;
   }
-  const auto& limits = dev.profile().max_workgroup_count;
-  if (d.c > limits[0] || d.n > limits[1])
-    fail(op, "shape " + shape_string(x.shape()) + " needs more workgroups than the device allows");
-  const uint64_t sample = d.c * d.inner;
-  const uint64_t per = samples_per_chunk(dev, sample * 4, op);
   Tensor partial(dev, {static_cast<int64_t>(d.n * d.c)});
   gpu::Kernel& k = dev.kernels().get(kernel_name(kind));
   Window wm = uses_mean ? window(mean) : Window{};
-  for (uint64_t n0 = 0; n0 < d.n; n0 += per) {
-    uint64_t nn = std::min(per, d.n - n0);
-    Window wx = window(x, n0 * sample, nn * sample);
-    Window wd = uses_dy ? window(dy, n0 * sample, nn * sample) : Window{};
-    ReducePush p{uint32_t(d.c), uint32_t(d.inner), wx.offset, wd.offset, wm.offset, uint32_t(n0 * d.c)};
-    gpu::Groups g{uint32_t(d.c), uint32_t(nn), 1};
+  for_each_plane_chunk(dev, d.n * d.c, d.inner, op, [&](uint64_t p0, uint64_t np) {
+    Window wx = window(x, p0 * d.inner, np * d.inner);
+    Window wd = uses_dy ? window(dy, p0 * d.inner, np * d.inner) : Window{};
+    ReducePush p{uint32_t(np), uint32_t(p0), uint32_t(d.c), uint32_t(d.inner), wx.offset, wd.offset, wm.offset};
+    gpu::Groups g = s.groups_for(k, np * 256);
     switch (kind) {
       case ChannelSum::Sum: s.dispatch(k, {wx.span, partial.span()}, p, g); break;
       case ChannelSum::SqDev: s.dispatch(k, {wx.span, wm.span, partial.span()}, p, g); break;
       case ChannelSum::DotDev: s.dispatch(k, {wx.span, wd.span, wm.span, partial.span()}, p, g); break;
       case ChannelSum::PreluGrad: s.dispatch(k, {wx.span, wd.span, partial.span()}, p, g); break;
     }
-  }
+  });
   gpu::Kernel& join = dev.kernels().get("elementwise/channel_combine");
   s.dispatch(join, {partial.span(), out.span()}, CombinePush{uint32_t(d.c), uint32_t(d.n), 0, scale},
              s.groups_for(join, d.c));

@@ -157,3 +157,9 @@ TEST_CASE("batch_norm_eval_backward treats the running statistics as constants")
     CHECK(rel_l2(g.grad_bias.to_vector<float>(), want_db) <= 1e-5);
   }
 }
+
+TEST_CASE("batch norm statistics run in plane chunks when one sample exceeds a window") {
+  SmallChunks small(256);  // a sample of [5, 8, 9] is 360 elements; a plane 72
+  check_train({2, 5, 8, 9}, 0.0f, 81);
+  check_backward({2, 5, 8, 9}, 82);
+}
