@@ -2,8 +2,8 @@
 // Binding windows for op kernels. One binding may not exceed maxStorageBufferRange (128 MiB on
 // lavapipe), and a binding's offset must be aligned, while tensors may be any size and start at
 // any element. So kernels bind an aligned window and take the element offset into it as a push
-// constant; elementwise kernels walk big tensors in element chunks, per-sample kernels
-// (pooling, resize, per-channel reductions) in chunks of whole samples.
+// constant; elementwise kernels walk big tensors in element chunks, per-plane kernels
+// (pooling, resize, per-channel reductions) in chunks of whole (n, c) image planes.
 #include <algorithm>
 #include <bit>
 #include <initializer_list>
@@ -65,20 +65,15 @@ void for_each_chunk(uint64_t n, uint64_t chunk, F&& f) {
   for (uint64_t first = 0; first < n; first += chunk) f(first, std::min(chunk, n - first));
 }
 
-// Samples per chunk when one sample takes `sample_bytes` in the largest tensor bound.
-inline uint64_t samples_per_chunk(const gpu::Device& dev, uint64_t sample_bytes, const char* op) {
-  uint64_t limit = window_limit(dev);
-  if (sample_bytes > limit)
-    throw Error(std::string(op) + ": one sample takes " + std::to_string(sample_bytes) +
-                " bytes, more than one binding may span (" + std::to_string(limit) + ")");
-  return std::max<uint64_t>(1, limit / std::max<uint64_t>(sample_bytes, 1));
-}
-
 // Calls f(first, count) over [0, planes) image planes (n*C + c) in chunks whose windows fit:
 // `plane_elements` is the largest plane (in 4-byte elements) of any tensor the kernel binds.
 template <class F>
 void for_each_plane_chunk(const gpu::Device& dev, uint64_t planes, uint64_t plane_elements, const char* op, F&& f) {
-  for_each_chunk(planes, samples_per_chunk(dev, plane_elements * 4, op), f);
+  const uint64_t limit = window_limit(dev), bytes = plane_elements * 4;
+  if (bytes > limit)
+    throw Error(std::string(op) + ": one image plane takes " + std::to_string(bytes) +
+                " bytes, more than one binding may span (" + std::to_string(limit) + ")");
+  for_each_chunk(planes, std::max<uint64_t>(1, limit / std::max<uint64_t>(bytes, 1)), f);
 }
 
 // Whether an elementwise kernel may use its VEC4 variant (four floats a lane, see
