@@ -12,7 +12,6 @@ heatnet_shader(NAME elementwise/mul_channel SOURCE binary.comp DEFINES OP_MUL BC
 heatnet_shader(NAME elementwise/mul_channel_vec4 SOURCE binary.comp DEFINES OP_MUL BCAST VEC4)
 heatnet_shader(NAME elementwise/affine SOURCE affine.comp)
 heatnet_shader(NAME elementwise/affine_vec4 SOURCE affine.comp DEFINES VEC4)
-heatnet_shader(NAME elementwise/reduce_sum SOURCE reduce_sum.comp)
 heatnet_shader(NAME elementwise/channel_sum SOURCE channel_reduce.comp DEFINES SUM)
 heatnet_shader(NAME elementwise/channel_sqdev SOURCE channel_reduce.comp DEFINES SQDEV)
 heatnet_shader(NAME elementwise/channel_dotdev SOURCE channel_reduce.comp DEFINES DOTDEV)

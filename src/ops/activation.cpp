@@ -7,6 +7,7 @@
 #include "heatnet/gpu/kernel.hpp"
 #include "heatnet/gpu/stream.hpp"
 #include "heatnet/ops/elementwise.hpp"
+#include "heatnet/ops/reduce.hpp"
 #include "ops/channel_reduce.hpp"
 #include "ops/chunked_dispatch.hpp"
 #include "ops/op_checks.hpp"

@@ -24,10 +24,6 @@ struct AffinePush {
   uint32_t count, x_off, o_off;
   float scale, shift;
 };
-struct ReducePush {
-  uint32_t count, x_off, o_off, groups;
-};
-constexpr uint64_t kReduceBlock = 4096;  // elements per reduce_sum workgroup
 
 Tensor binary(const char* op, const char* family_op, const Tensor& a, const Tensor& b) {
   require_f32(a, op, "a");
@@ -65,20 +61,6 @@ Tensor binary(const char* op, const char* family_op, const Tensor& a, const Tens
   return out;
 }
 
-// One reduce_sum pass: block sums of `x` (n elements) into `out` (ceil(n / 4096) elements).
-void reduce_pass(gpu::Device& dev, const Tensor& x, uint64_t n, const Tensor& out) {
-  gpu::Kernel& k = dev.kernels().get("elementwise/reduce_sum");
-  gpu::Stream& s = dev.stream();
-  const uint64_t chunk = std::max(chunk_elements(dev) / kReduceBlock * kReduceBlock, kReduceBlock);
-  for_each_chunk(n, chunk, [&](uint64_t first, uint64_t count) {
-    uint64_t groups = (count + kReduceBlock - 1) / kReduceBlock;
-    Window wx = window(x, first, count);
-    Window wo = window(out, first / kReduceBlock, groups);
-    s.dispatch(k, {wx.span, wo.span}, ReducePush{uint32_t(count), wx.offset, wo.offset, uint32_t(groups)},
-               s.groups_for(k, groups * 256));
-  });
-}
-
 }  // namespace
 
 Tensor add(const Tensor& a, const Tensor& b) { return binary("add", "add", a, b); }
@@ -114,33 +96,6 @@ Tensor full_like(const Tensor& t, float value) {
   Tensor out(device_of(t), t.shape());
   fill(out, value);
   return out;
-}
-
-Tensor sum(const Tensor& x) {
-  require_f32(x, "sum", "x");
-  check_u32(x, "sum");
-  gpu::Device& dev = device_of(x);
-  uint64_t n = uint64_t(x.numel());
-  if (n == 0) {
-    Tensor out(dev, Shape{});
-    fill(out, 0.0f);
-    return out;
-  }
-  // Passes of 4096-element block sums until one value is left.
-  Tensor cur = x;
-  do {
-    uint64_t groups = (n + kReduceBlock - 1) / kReduceBlock;
-    Tensor next(dev, {int64_t(groups)});
-    reduce_pass(dev, cur, n, next);
-    cur = next;
-    n = groups;
-  } while (n > 1);
-  return cur.reshape(Shape{});
-}
-
-Tensor mean(const Tensor& x) {
-  Tensor s = sum(x);
-  return x.numel() ? scale(s, float(1.0 / double(x.numel()))) : affine(s, 0.0f, NAN);
 }
 
 Tensor sum_per_channel(const Tensor& x) {

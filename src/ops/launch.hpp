@@ -57,6 +57,14 @@ inline void launch(const Tensor& on, const char* shader, std::initializer_list<g
 
 inline uint32_t u32(int64_t v) { return static_cast<uint32_t>(v); }
 
+// Kernels here index from the start of their binding, and a binding's offset must meet the
+// device's storage alignment: a view that starts elsewhere (a row slice) is copied first.
+inline Tensor binding_aligned(const Tensor& t) {
+  if (!t.defined() || t.numel() == 0) return t;
+  uint64_t offset = t.storage()->offset() + t.offset();
+  return offset % device_of(t).profile().storage_offset_alignment ? t.clone() : t;
+}
+
 // A binding may not exceed maxStorageBufferRange (128 MiB on lavapipe), so ops dispatch over
 // pieces: elementwise ops by element ranges, per-pixel ops by batch rows.
 

@@ -73,15 +73,17 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
 }
 }  // namespace detail
 
-Tensor sum(const Tensor& x) { return detail::reduce_flat(x, false, 1.0); }
-Tensor sum_squares(const Tensor& x) { return detail::reduce_flat(x, true, 1.0); }
+using detail::binding_aligned;
+
+Tensor sum(const Tensor& x) { return detail::reduce_flat(binding_aligned(x), false, 1.0); }
+Tensor sum_squares(const Tensor& x) { return detail::reduce_flat(binding_aligned(x), true, 1.0); }
 Tensor mean(const Tensor& x) {
   double n = double(x.numel());
-  return detail::reduce_flat(x, false, n > 0 ? 1.0 / n : std::numeric_limits<double>::quiet_NaN());
+  return detail::reduce_flat(binding_aligned(x), false, n > 0 ? 1.0 / n : std::numeric_limits<double>::quiet_NaN());
 }
 
-Tensor sum_batch(const Tensor& x) { return reduce_batch(x, false, false, "sum_batch"); }
-Tensor mean_batch(const Tensor& x) { return reduce_batch(x, false, true, "mean_batch"); }
-Tensor sum_squares_batch(const Tensor& x) { return reduce_batch(x, true, false, "sum_squares_batch"); }
+Tensor sum_batch(const Tensor& x) { return reduce_batch(binding_aligned(x), false, false, "sum_batch"); }
+Tensor mean_batch(const Tensor& x) { return reduce_batch(binding_aligned(x), false, true, "mean_batch"); }
+Tensor sum_squares_batch(const Tensor& x) { return reduce_batch(binding_aligned(x), true, false, "sum_squares_batch"); }
 
 }  // namespace heatnet::ops

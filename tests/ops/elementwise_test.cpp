@@ -4,6 +4,7 @@
 
 #include "heatnet/error.hpp"
 #include "heatnet/ops/elementwise.hpp"
+#include "heatnet/ops/reduce.hpp"
 #include "support/op_check.hpp"
 #include "small_chunks.hpp"
 
@@ -86,7 +87,7 @@ TEST_CASE("sum and mean of a whole tensor over one, two and three reduction pass
     for (float v : x) want += v;
     Tensor t = Tensor::from({n}, x);
     Tensor s = ops::sum(t), m = ops::mean(t);
-    CHECK(s.rank() == 0);
+    CHECK(s.numel() == 1);
     INFO("n = " << n);
     CHECK(rel_l2(s.to_vector<float>(), {want}) <= 1e-5);
     CHECK(rel_l2(m.to_vector<float>(), {want / double(n)}) <= 1e-5);

@@ -22,9 +22,7 @@ Tensor affine(const Tensor& x, float s, float t);
 void fill(const Tensor& t, float value);
 Tensor full_like(const Tensor& t, float value);
 
-// Whole-tensor sum and mean: 0-dimensional results (shape {}).
-Tensor sum(const Tensor& x);
-Tensor mean(const Tensor& x);
+// Whole-tensor sum and mean are in reduce.hpp (results of shape {1}).
 // Per-channel sum and mean of an [N, C, ...] tensor over all but dimension 1: shape [C].
 Tensor sum_per_channel(const Tensor& x);
 Tensor mean_per_channel(const Tensor& x);
