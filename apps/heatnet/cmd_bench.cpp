@@ -1,4 +1,5 @@
 // heatnet bench <what>: speed measurements, each beside the device's own peak from the same run.
+#include "bench_conv.hpp"
 #include "bench_runtime.hpp"
 #include "commands.hpp"
 
@@ -8,6 +9,7 @@ void add_bench_command(CLI::App& app) {
   auto* bench = app.add_subcommand("bench", "Measure speed (each figure beside the device's peak from the same run)");
   bench->require_subcommand(1);
   add_bench_runtime(*bench);
+  add_bench_conv(*bench);
 }
 
 }  // namespace heatnet::cli

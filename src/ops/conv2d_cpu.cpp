@@ -1,0 +1,82 @@
+// The CpuDevice path (lavapipe): register tiles without shared memory, operands through
+// uniform texel buffers (shaders/conv2d/cpu_tile.comp, cpu_wgrad.comp). Weights are first
+// reordered so a tile reads 4 output channels of one tap as one vec4.
+#include <algorithm>
+
+#include "ops/conv2d_internal.hpp"
+
+namespace heatnet::ops::conv {
+namespace {
+
+constexpr int64_t kTile = 8;    // output channels per invocation (TK in the shaders)
+constexpr int64_t kLanes = 64;  // local_size_x of the CPU kernels
+
+// pack_weights.comp: [taps + 1][cols] with the bias (or zeros) as the last row.
+Tensor pack(const Geometry& g, const Tensor& w, const Tensor* bias, bool dgrad) {
+  gpu::Device& dev = w.storage()->device();
+  int64_t rows = (dgrad ? g.K : g.C) * g.R * g.S, ncol = dgrad ? g.C : g.K;
+  int64_t cols = (ncol + kTile - 1) / kTile * kTile;
+  Tensor packed(dev, {(rows + 1) * cols});
+  gpu::Kernel& k = dev.kernels().get(dgrad ? "conv2d/pack_dgrad" : "conv2d/pack_fwd");
+  Bound wb = bind(w), bb = bias ? bind(*bias) : wb, pb = bind(packed);
+  ConvPush push = g.push();
+  push.off0 = wb.off, push.off1 = bb.off, push.cols = u32(cols), push.has_bias = bias != nullptr;
+  dev.stream().dispatch(k, {wb.span, bb.span, pb.span}, push, dev.stream().groups_for(k, uint64_t(packed.numel())));
+  return packed;
+}
+
+// Forward and grad-input share one kernel: the gathered tensor `in` (x or dy) has `in_img`
+// elements per image, the written `out` (y or dx) has oc channels of oh x ow.
+void tile(const Geometry& g, const Tensor& in, const Tensor& w, const Tensor* bias, const Tensor& out, bool dgrad) {
+  gpu::Device& dev = in.storage()->device();
+  gpu::Kernel& k = dev.kernels().get(dgrad ? "conv2d/cpu_dgrad" : "conv2d/cpu_fwd");
+  Tensor packed = pack(g, w, bias, dgrad);
+  const int64_t oc = dgrad ? g.C : g.K, oh = dgrad ? g.H : g.P, ow = dgrad ? g.W : g.Q;
+  const int64_t in_img = in.numel() / g.N, out_img = oc * oh * ow, cells = oh * ((ow + 3) / 4);
+  int64_t chunk = batch_chunk(dev.profile(), g.N, std::max(in_img, out_img), (cells + kLanes - 1) / kLanes + 1);
+  Bound pb = bind(packed);
+  for (int64_t n0 = 0; n0 < g.N; n0 += chunk) {
+    int64_t nb = std::min(chunk, g.N - n0);
+    Bound ib = bind(in, n0 * in_img, nb * in_img), ob = bind(out, n0 * out_img, nb * out_img);
+    ConvPush push = g.push();
+    push.N = u32(nb), push.off0 = ib.off, push.off1 = 0, push.off2 = ob.off;
+    push.cols = u32(packed.numel() / ((dgrad ? g.K : g.C) * g.R * g.S + 1));
+    dev.stream().dispatch(k,
+                          {gpu::texel(ib.span, VK_FORMAT_R32_SFLOAT), gpu::texel(pb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
+                           ob.span},
+                          push, {ceil_div(nb * cells, kLanes), ceil_div(oc, kTile), 1});
+  }
+}
+
+}  // namespace
+
+void cpu_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y) {
+  tile(g, x, w, bias, y, false);
+}
+
+void cpu_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const Tensor& dx) {
+  tile(g, dy, w, nullptr, dx, true);
+}
+
+void cpu_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw) {
+  gpu::Device& dev = dy.storage()->device();
+  gpu::Kernel& k = dev.kernels().get("conv2d/cpu_wgrad");
+  const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
+  int64_t chunk = batch_chunk(dev.profile(), g.N, std::max(xi, yi), 1);
+  // Enough workgroups to keep every core busy; at least 8 output rows per split.
+  const uint32_t gx = ceil_div(ceil_div(g.crs(), 4), kLanes), gy = ceil_div(g.K, kTile);
+  int64_t want = (32 + gx * gy - 1) / (gx * gy), rows = std::min(chunk, g.N) * g.P;
+  uint32_t splits = u32(std::clamp<int64_t>(want, 1, std::max<int64_t>(1, rows / 8)));
+  split_k(g, dw, chunk, splits, [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp) {
+    Bound yb = bind(dy, n0 * yi, nb * yi), xb = bind(x, n0 * xi, nb * xi);
+    ConvPush push = g.push();
+    push.N = u32(nb), push.off0 = yb.off, push.off1 = xb.off, push.off2 = out_off;
+    push.split_rows = ceil_div(nb * g.P, sp), push.splits = sp;
+    dev.stream().dispatch(k,
+                          {gpu::texel(yb.span, VK_FORMAT_R32_SFLOAT), gpu::texel(xb.span, VK_FORMAT_R32_SFLOAT),
+                           part.span},
+                          push, {gx, gy, sp});
+  });
+}
+
+}  // namespace heatnet::ops::conv

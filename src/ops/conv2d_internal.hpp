@@ -1,0 +1,72 @@
+#pragma once
+// Shared by the conv2d path files: the push-constant block (shaders/conv2d/conv_push.glsl),
+// the problem geometry, bindings at aligned offsets, and batch chunking for tensors larger
+// than one binding may be.
+#include <cstdint>
+#include <functional>
+#include <optional>
+
+#include "heatnet/gpu/device.hpp"
+#include "heatnet/gpu/kernel.hpp"
+#include "heatnet/gpu/stream.hpp"
+#include "heatnet/ops/conv2d.hpp"
+
+namespace heatnet::ops::conv {
+
+struct ConvPush {
+  uint32_t N, C, H, W;
+  uint32_t K, P, Q, R;
+  uint32_t S;
+  int32_t sh, sw, ph, pw, dh, dw;
+  uint32_t off0, off1, off2, off3;
+  uint32_t cols, split_rows, splits, has_bias, count;
+};
+static_assert(sizeof(ConvPush) == 96, "must match conv_push.glsl");
+
+struct Geometry {
+  int64_t N, C, H, W, K, R, S, P, Q;
+  Conv2dParams p;
+  int64_t crs() const { return C * R * S; }
+  // The push block with sizes and strides filled in; N and offsets are set per dispatch.
+  ConvPush push() const;
+};
+Geometry geometry(const Shape& x, const Shape& w, const Conv2dParams& params);
+
+// A tensor's element range [first, first + count) bound from an offset the device accepts
+// for storage and texel bindings; `off` is the element offset of `first` inside the binding.
+struct Bound {
+  gpu::BufferSpan span;
+  uint32_t off = 0;
+};
+Bound bind(const Tensor& t, int64_t first = 0, int64_t count = -1);
+
+// Images per dispatch so that `per_image_elems` floats (the largest per-image binding) and
+// `per_image_groups` workgroups along x stay inside the device's limits.
+int64_t batch_chunk(const gpu::DeviceProfile& prof, int64_t N, int64_t per_image_elems, int64_t per_image_groups);
+
+// grad-weight's split-K: for each batch chunk [n0, n0 + nb), `fn` records kernels that write
+// `splits` K x CRS partial slices from element `out_off` of `part` (slice z at out_off +
+// z*K*CRS). With one slice in all, `part` is dw itself; otherwise the slices are added in
+// a fixed order afterwards. `splits` is lowered to keep the partials inside one binding.
+using SplitFn = std::function<void(int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t splits)>;
+void split_k(const Geometry& g, const Tensor& dw, int64_t chunk, uint32_t splits, const SplitFn& fn);
+
+// grad-bias for every path: a fixed-order reduction over n, p, q.
+Tensor bias_grad(const Tensor& grad_out);
+
+uint32_t u32(int64_t v);  // checked narrowing for push constants
+uint32_t ceil_div(int64_t a, int64_t b);
+
+// Per-path kernels (conv2d_reference.cpp, conv2d_cpu.cpp, conv2d_gpu.cpp). Outputs are
+// allocated by the caller with the right shape.
+void reference_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y);
+void reference_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const Tensor& dx);
+void reference_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw);
+void cpu_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y);
+void cpu_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const Tensor& dx);
+void cpu_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw);
+void gpu_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y);
+void gpu_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const Tensor& dx);
+void gpu_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw);
+
+}  // namespace heatnet::ops::conv

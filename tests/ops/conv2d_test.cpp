@@ -1,0 +1,162 @@
+// conv2d: every path's forward and gradients against the double-precision CPU reference,
+// the reference backward against finite differences, and run-to-run determinism.
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+#include "heatnet/error.hpp"
+#include "heatnet/gpu/device.hpp"
+#include "heatnet/ops/conv2d.hpp"
+#include "support/op_check.hpp"
+#include "support/reference_conv.hpp"
+#include "support/test_helpers.hpp"
+
+using namespace heatnet;
+using heatnet::ops::ConvPath;
+using heatnet::test::ConvShape;
+
+namespace {
+
+// Odd sizes, K and C not multiples of 4, C = 1, strides, padding, dilation, 1x1 to 7x7.
+const std::vector<ConvShape> kShapes = {
+    {1, 3, 7, 9, 5, 3, 3, 1, 1, 1, 1, 1, 1},
+    {2, 5, 11, 6, 7, 3, 3, 2, 2, 1, 1, 1, 1},
+    {1, 1, 9, 10, 4, 3, 3, 1, 1, 2, 2, 2, 2},
+    {2, 6, 8, 8, 9, 1, 1, 1, 1, 0, 0, 1, 1},
+    {1, 2, 15, 13, 3, 7, 7, 2, 2, 3, 3, 1, 1},
+    {1, 4, 6, 7, 8, 2, 3, 1, 2, 0, 1, 2, 1},
+    {2, 8, 16, 20, 12, 3, 3, 1, 1, 1, 1, 1, 1},  // enough rows for several grad-weight splits
+};
+
+ops::Conv2dParams params_of(const ConvShape& s) { return {s.sh, s.sw, s.ph, s.pw, s.dh, s.dw}; }
+Shape x_shape(const ConvShape& s) { return {s.N, s.C, s.H, s.W}; }
+Shape w_shape(const ConvShape& s) { return {s.K, s.C, s.R, s.S}; }
+Shape y_shape(const ConvShape& s) { return {s.N, s.K, s.P(), s.Q()}; }
+
+std::string describe(const ConvShape& s) {
+  return std::to_string(s.N) + "x" + std::to_string(s.C) + "x" + std::to_string(s.H) + "x" + std::to_string(s.W) +
+         " K=" + std::to_string(s.K) + " " + std::to_string(s.R) + "x" + std::to_string(s.S) + " stride " +
+         std::to_string(s.sh) + "," + std::to_string(s.sw) + " pad " + std::to_string(s.ph) + "," +
+         std::to_string(s.pw) + " dilation " + std::to_string(s.dh) + "," + std::to_string(s.dw);
+}
+
+struct Data {
+  std::vector<float> x, w, b, dy;
+};
+Data conv_data(const ConvShape& s, uint32_t seed) {
+  return {test::random_floats(s.x_size(), seed), test::random_floats(s.w_size(), seed + 1),
+          test::random_floats(size_t(s.K), seed + 2), test::random_floats(s.y_size(), seed + 3)};
+}
+
+void check_path(ConvPath path) {
+  uint32_t seed = 100;
+  for (const ConvShape& s : kShapes) {
+    INFO(ops::conv_path_name(path) << " " << describe(s));
+    Data d = conv_data(s, seed += 10);
+    auto xd = test::to_double(d.x), wd = test::to_double(d.w), bd = test::to_double(d.b), dyd = test::to_double(d.dy);
+    Tensor x = Tensor::from(x_shape(s), d.x), w = Tensor::from(w_shape(s), d.w), b = Tensor::from({s.K}, d.b);
+    Tensor dy = Tensor::from(y_shape(s), d.dy);
+
+    Tensor y = ops::conv2d(x, w, &b, params_of(s), path);
+    Tensor y_nobias = ops::conv2d(x, w, nullptr, params_of(s), path);
+    auto g = ops::conv2d_backward(dy, x, w, true, true, true, params_of(s), path);
+    REQUIRE(y.shape() == y_shape(s));
+    CHECK(test::rel_l2(y.to_vector<float>(), test::ref_conv_forward(s, xd, wd, &bd)) <= 1e-5);
+    CHECK(test::rel_l2(y_nobias.to_vector<float>(), test::ref_conv_forward(s, xd, wd, nullptr)) <= 1e-5);
+    CHECK(test::rel_l2(g.grad_input.to_vector<float>(), test::ref_conv_grad_input(s, dyd, wd)) <= 1e-5);
+    CHECK(test::rel_l2(g.grad_weight.to_vector<float>(), test::ref_conv_grad_weight(s, dyd, xd)) <= 1e-5);
+    CHECK(test::rel_l2(g.grad_bias.to_vector<float>(), test::ref_conv_grad_bias(s, dyd)) <= 1e-5);
+  }
+}
+
+// Two runs of grad-weight and grad-bias give the same bits (fixed-order reductions).
+void check_deterministic(ConvPath path) {
+  ConvShape s{2, 8, 16, 20, 12, 3, 3, 1, 1, 1, 1, 1, 1};
+  Data d = conv_data(s, 7);
+  Tensor x = Tensor::from(x_shape(s), d.x), w = Tensor::from(w_shape(s), d.w), dy = Tensor::from(y_shape(s), d.dy);
+  auto a = ops::conv2d_backward(dy, x, w, false, true, true, params_of(s), path);
+  auto b = ops::conv2d_backward(dy, x, w, false, true, true, params_of(s), path);
+  CHECK_FALSE(a.grad_input.defined());
+  CHECK(test::first_mismatch(a.grad_weight.to_vector<float>(), b.grad_weight.to_vector<float>()) == -1);
+  CHECK(test::first_mismatch(a.grad_bias.to_vector<float>(), b.grad_bias.to_vector<float>()) == -1);
+}
+
+}  // namespace
+
+TEST_CASE("conv2d output size follows PyTorch") {
+  CHECK(ops::conv2d_out_size(7, 3, 1, 1, 1) == 7);
+  CHECK(ops::conv2d_out_size(11, 3, 2, 1, 1) == 6);
+  CHECK(ops::conv2d_out_size(256, 7, 2, 3, 1) == 128);
+  CHECK(ops::conv2d_out_size(9, 3, 1, 2, 2) == 9);
+  CHECK(ops::conv2d_out_size(3, 3, 1, 0, 1) == 1);
+  CHECK_THROWS_AS(ops::conv2d_out_size(2, 3, 1, 0, 1), InputError);
+  CHECK(ops::conv2d_flops({1, 64, 64, 128}, {64, 64, 3, 3}, {1, 1, 1, 1, 1, 1}) == 2.0 * 64 * 64 * 128 * 64 * 9);
+}
+
+TEST_CASE("conv2d rejects bad arguments") {
+  Tensor x = Tensor::zeros({1, 3, 8, 8}), w = Tensor::zeros({4, 2, 3, 3}), w3 = Tensor::zeros({4, 3, 3, 3});
+  CHECK_THROWS_AS(ops::conv2d(x, w, nullptr, {}), InputError);
+  Tensor bad_bias = Tensor::zeros({5});
+  CHECK_THROWS_AS(ops::conv2d(x, w3, &bad_bias, {}), InputError);
+  CHECK_THROWS_AS(ops::conv2d(x, w3, nullptr, {0, 1, 0, 0, 1, 1}), InputError);
+  Tensor dy = Tensor::zeros({1, 4, 5, 5});
+  CHECK_THROWS_AS(ops::conv2d_backward(dy, x, w3, true, true, true, {}), InputError);
+}
+
+TEST_CASE("conv2d reference backward matches finite differences of the reference forward") {
+  for (const ConvShape& s : {kShapes[1], kShapes[5]}) {
+    INFO(describe(s));
+    Data d = conv_data(s, 3);
+    auto xd = test::to_double(d.x), wd = test::to_double(d.w), bd = test::to_double(d.b), dyd = test::to_double(d.dy);
+    auto fd_x = test::finite_difference_grad([&](const std::vector<double>& v) { return test::ref_conv_forward(s, v, wd, &bd); }, xd, dyd);
+    auto fd_w = test::finite_difference_grad([&](const std::vector<double>& v) { return test::ref_conv_forward(s, xd, v, &bd); }, wd, dyd);
+    auto fd_b = test::finite_difference_grad([&](const std::vector<double>& v) { return test::ref_conv_forward(s, xd, wd, &v); }, bd, dyd);
+    CHECK(test::rel_l2(test::ref_conv_grad_input(s, dyd, wd), fd_x) <= 1e-7);
+    CHECK(test::rel_l2(test::ref_conv_grad_weight(s, dyd, xd), fd_w) <= 1e-7);
+    CHECK(test::rel_l2(test::ref_conv_grad_bias(s, dyd), fd_b) <= 1e-7);
+  }
+}
+
+TEST_CASE("conv2d reference path matches the CPU reference") { check_path(ConvPath::Reference); }
+TEST_CASE("conv2d cpu-device path matches the CPU reference") { check_path(ConvPath::CpuDevice); }
+TEST_CASE("conv2d gpu path matches the CPU reference") { check_path(ConvPath::Gpu); }
+TEST_CASE("conv2d auto path matches the CPU reference") {
+  ConvPath chosen = ops::resolve_conv_path(ConvPath::Auto, gpu::Device::global());
+  CHECK(chosen == (gpu::Device::global().profile().is_cpu ? ConvPath::CpuDevice : ConvPath::Gpu));
+  ConvShape s = kShapes[0];
+  Data d = conv_data(s, 1);
+  Tensor x = Tensor::from(x_shape(s), d.x), w = Tensor::from(w_shape(s), d.w);
+  Tensor y = ops::conv2d(x, w, nullptr, params_of(s));
+  CHECK(test::rel_l2(y.to_vector<float>(), test::ref_conv_forward(s, test::to_double(d.x), test::to_double(d.w), nullptr)) <= 1e-5);
+}
+
+TEST_CASE("conv2d grad-weight and grad-bias are bit-identical run to run") {
+  for (ConvPath path : {ConvPath::Reference, ConvPath::CpuDevice, ConvPath::Gpu}) {
+    INFO(ops::conv_path_name(path));
+    check_deterministic(path);
+  }
+}
+
+// Inputs that start mid-buffer (a batch slice) bind at an aligned offset before their data.
+TEST_CASE("conv2d reads tensors that start inside their buffer") {
+  ConvShape s{2, 3, 7, 9, 5, 3, 3, 1, 1, 1, 1, 1, 1};
+  ConvShape whole = s;
+  whole.N = 3;
+  Data d = conv_data(whole, 11);
+  Tensor xs = Tensor::from(x_shape(whole), d.x).slice_rows(1, 3);
+  Tensor dys = Tensor::from(y_shape(whole), d.dy).slice_rows(1, 3);
+  Tensor w = Tensor::from(w_shape(s), d.w);
+  std::vector<double> xd(d.x.begin() + long(s.C * s.H * s.W), d.x.end());
+  std::vector<double> dyd(d.dy.begin() + long(s.y_size() / 2), d.dy.end());
+  auto wd = test::to_double(d.w);
+  for (ConvPath path : {ConvPath::Reference, ConvPath::CpuDevice, ConvPath::Gpu}) {
+    INFO(ops::conv_path_name(path));
+    Tensor y = ops::conv2d(xs, w, nullptr, params_of(s), path);
+    auto g = ops::conv2d_backward(dys, xs, w, true, true, true, params_of(s), path);
+    CHECK(test::rel_l2(y.to_vector<float>(), test::ref_conv_forward(s, xd, wd, nullptr)) <= 1e-5);
+    CHECK(test::rel_l2(g.grad_input.to_vector<float>(), test::ref_conv_grad_input(s, dyd, wd)) <= 1e-5);
+    CHECK(test::rel_l2(g.grad_weight.to_vector<float>(), test::ref_conv_grad_weight(s, dyd, xd)) <= 1e-5);
+    CHECK(test::rel_l2(g.grad_bias.to_vector<float>(), test::ref_conv_grad_bias(s, dyd)) <= 1e-5);
+  }
+}
