@@ -69,6 +69,8 @@ void add_bench_conv(CLI::App& bench) {
   auto paths = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"reference", "cpu-device", "gpu"});
   cmd->add_option("--json", *json_path, "Also write the results to this JSON file");
   cmd->add_option("--repeats", *repeats, "Timed runs per figure (best is reported)")->check(CLI::Range(1, 100));
+  auto only = std::make_shared<std::string>();
+  cmd->add_option("--only", *only, "Only shapes whose name contains this text (e.g. 3x3, 1x1, stem)");
   cmd->add_option("--paths", *paths, "Paths to measure: reference, cpu-device, gpu")
       ->check(CLI::IsMember({"reference", "cpu-device", "gpu"}));
   cmd->callback([=] {
@@ -84,6 +86,7 @@ void add_bench_conv(CLI::App& bench) {
     };
     nlohmann::json results = nlohmann::json::array();
     for (const auto& sh : shapes) {
+      if (std::string(sh.name).find(*only) == std::string::npos) continue;
       Tensor x = Tensor::full(sh.x, 0.5f), w = Tensor::full(sh.w, 0.01f), b = Tensor::full({sh.w[0]}, 0.1f);
       Tensor y = ops::conv2d(x, w, &b, sh.p);
       Tensor dy = Tensor::full(y.shape(), 1.0f);

@@ -3,8 +3,14 @@
 heatnet_shader(NAME conv2d/ref_fwd SOURCE ref_fwd.comp)
 heatnet_shader(NAME conv2d/ref_dgrad SOURCE ref_dgrad.comp)
 heatnet_shader(NAME conv2d/ref_wgrad SOURCE ref_wgrad.comp)
-heatnet_shader(NAME conv2d/cpu_fwd SOURCE cpu_tile.comp)
-heatnet_shader(NAME conv2d/cpu_dgrad SOURCE cpu_tile.comp DEFINES DGRAD)
+# cpu_tile: _v reads the gathered tensor as vec4s (unit column step, width % 4 == 0);
+# _kN keeps N output channels per invocation.
+foreach(tk 4 8 16)
+  heatnet_shader(NAME conv2d/cpu_fwd_k${tk} SOURCE cpu_tile.comp DEFINES TK=${tk})
+  heatnet_shader(NAME conv2d/cpu_fwd_v_k${tk} SOURCE cpu_tile.comp DEFINES TK=${tk} VEC)
+  heatnet_shader(NAME conv2d/cpu_dgrad_k${tk} SOURCE cpu_tile.comp DEFINES DGRAD TK=${tk})
+  heatnet_shader(NAME conv2d/cpu_dgrad_v_k${tk} SOURCE cpu_tile.comp DEFINES DGRAD TK=${tk} VEC)
+endforeach()
 heatnet_shader(NAME conv2d/cpu_wgrad SOURCE cpu_wgrad.comp)
 heatnet_shader(NAME conv2d/pack_fwd SOURCE pack_weights.comp)
 heatnet_shader(NAME conv2d/pack_dgrad SOURCE pack_weights.comp DEFINES DGRAD)

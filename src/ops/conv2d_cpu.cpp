@@ -2,20 +2,27 @@
 // uniform texel buffers (shaders/conv2d/cpu_tile.comp, cpu_wgrad.comp). Weights are first
 // reordered so a tile reads 4 output channels of one tap as one vec4.
 #include <algorithm>
+#include <string>
 
 #include "ops/conv2d_internal.hpp"
 
 namespace heatnet::ops::conv {
 namespace {
 
-constexpr int64_t kTile = 8;    // output channels per invocation (TK in the shaders)
+constexpr int64_t kTile = 8;    // output channels per invocation in cpu_wgrad (TK)
 constexpr int64_t kLanes = 64;  // local_size_x of the CPU kernels
+constexpr int64_t kPackCols = 16;  // packed weight rows are padded to the widest tile
+
+// Output channels per invocation of cpu_tile (its variants _k4, _k8, _k16): more channels
+// share each input fetch (16 measured fastest on the 3x3 64->64 layer), fewer waste less
+// work on padding channels when there are few.
+int64_t tile_channels(int64_t oc) { return oc <= 4 ? 4 : oc <= 8 ? 8 : 16; }
 
 // pack_weights.comp: [taps + 1][cols] with the bias (or zeros) as the last row.
 Tensor pack(const Geometry& g, const Tensor& w, const Tensor* bias, bool dgrad) {
   gpu::Device& dev = w.storage()->device();
   int64_t rows = (dgrad ? g.K : g.C) * g.R * g.S, ncol = dgrad ? g.C : g.K;
-  int64_t cols = (ncol + kTile - 1) / kTile * kTile;
+  int64_t cols = (ncol + kPackCols - 1) / kPackCols * kPackCols;
   Tensor packed(dev, {(rows + 1) * cols});
   gpu::Kernel& k = dev.kernels().get(dgrad ? "conv2d/pack_dgrad" : "conv2d/pack_fwd");
   Bound wb = bind(w), bb = bias ? bind(*bias) : wb, pb = bind(packed);
@@ -29,22 +36,30 @@ Tensor pack(const Geometry& g, const Tensor& w, const Tensor* bias, bool dgrad) 
 // elements per image, the written `out` (y or dx) has oc channels of oh x ow.
 void tile(const Geometry& g, const Tensor& in, const Tensor& w, const Tensor* bias, const Tensor& out, bool dgrad) {
   gpu::Device& dev = in.storage()->device();
-  gpu::Kernel& k = dev.kernels().get(dgrad ? "conv2d/cpu_dgrad" : "conv2d/cpu_fwd");
-  Tensor packed = pack(g, w, bias, dgrad);
   const int64_t oc = dgrad ? g.C : g.K, oh = dgrad ? g.H : g.P, ow = dgrad ? g.W : g.Q;
-  const int64_t in_img = in.numel() / g.N, out_img = oc * oh * ow, cells = oh * ((ow + 3) / 4);
+  const int64_t tk = tile_channels(oc);
+  Tensor packed = pack(g, w, bias, dgrad);
+  // grad-input runs one output phase (h % sh, w % sw) per workgroup z; phase 0 is the largest.
+  const int64_t sy = dgrad ? g.p.stride_h : 1, sx = dgrad ? g.p.stride_w : 1;
+  const int64_t in_img = in.numel() / g.N, out_img = oc * oh * ow;
+  const int64_t cells = (oh + sy - 1) / sy * (((ow + sx - 1) / sx + 3) / 4);
   int64_t chunk = batch_chunk(dev.profile(), g.N, std::max(in_img, out_img), (cells + kLanes - 1) / kLanes + 1);
   Bound pb = bind(packed);
   for (int64_t n0 = 0; n0 < g.N; n0 += chunk) {
     int64_t nb = std::min(chunk, g.N - n0);
     Bound ib = bind(in, n0 * in_img, nb * in_img), ob = bind(out, n0 * out_img, nb * out_img);
+    // vec4 reads need unit column steps and rows that start on a vec4.
+    const int64_t gw = dgrad ? g.Q : g.W;
+    const bool vec = (dgrad || g.p.stride_w == 1) && gw % 4 == 0 && ib.off % 4 == 0;
+    gpu::Kernel& k = dev.kernels().get(std::string("conv2d/") + (dgrad ? "cpu_dgrad" : "cpu_fwd") + (vec ? "_v" : "") +
+                                       "_k" + std::to_string(tk));
     ConvPush push = g.push();
     push.N = u32(nb), push.off0 = ib.off, push.off1 = 0, push.off2 = ob.off;
     push.cols = u32(packed.numel() / ((dgrad ? g.K : g.C) * g.R * g.S + 1));
     dev.stream().dispatch(k,
-                          {gpu::texel(ib.span, VK_FORMAT_R32_SFLOAT), gpu::texel(pb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
+                          {gpu::texel(ib.span, vec ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT), gpu::texel(pb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
                            ob.span},
-                          push, {ceil_div(nb * cells, kLanes), ceil_div(oc, kTile), 1});
+                          push, {ceil_div(nb * cells, kLanes), ceil_div(oc, tk), u32(sy * sx)});
   }
 }
 

@@ -27,6 +27,8 @@ const std::vector<ConvShape> kShapes = {
     {1, 2, 15, 13, 3, 7, 7, 2, 2, 3, 3, 1, 1},
     {1, 4, 6, 7, 8, 2, 3, 1, 2, 0, 1, 2, 1},
     {2, 8, 16, 20, 12, 3, 3, 1, 1, 1, 1, 1, 1},  // enough rows for several grad-weight splits
+    {1, 3, 10, 12, 6, 5, 5, 1, 1, 2, 2, 1, 1},   // vec4 reads at every misalignment
+    {1, 4, 16, 16, 5, 3, 3, 2, 2, 1, 1, 1, 1},   // strided grad-input by phases, vec4 reads
 };
 
 ops::Conv2dParams params_of(const ConvShape& s) { return {s.sh, s.sw, s.ph, s.pw, s.dh, s.dw}; }
