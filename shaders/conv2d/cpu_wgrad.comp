@@ -7,12 +7,14 @@
 // slice (reduce_splits.comp adds them in a fixed order: no atomics, same bits every run).
 // Each invocation owns 4 consecutive (c,r,s) columns (one vec4) for TK channels; lanes of a
 // workgroup share the channel block, so the dy fetches repeat across lanes. No shared memory.
+// VEC (unit column stride, W and Q multiples of 4): 4 output columns per step as vec4s of dy
+// and x, each accumulator holding 4 per-column partial sums, added up at the end.
 #include "conv_push.glsl"
 #ifndef TK
 #define TK 8
 #endif
 layout(local_size_x = 64) in;
-layout(binding = 0) uniform samplerBuffer dy;
+layout(binding = 0) uniform samplerBuffer dy;  // R32F, or RGBA32F with VEC
 layout(binding = 1) uniform samplerBuffer x;
 layout(std430, binding = 2) writeonly buffer Part { float part[]; };
 void main() {
@@ -31,6 +33,44 @@ void main() {
     ry[j] = int((col % rs) / pc.S) * pc.dh - pc.ph;
     sx[j] = int(col % pc.S) * pc.dw - pc.pw;
   }
+#ifdef VEC
+  vec4 acc[TK][4];
+  [[unroll]] for (int t = 0; t < TK; t++)
+    [[unroll]] for (int j = 0; j < 4; j++) acc[t][j] = vec4(0.0);
+  const int last = textureSize(x) - 1;
+  int m[4];  // misalignment of each column's x reads: fixed, as q steps by 4
+  [[unroll]] for (int j = 0; j < 4; j++) m[j] = sx[j] & 3;
+  uint kmax = pc.K - 1u, pq = pc.P * pc.Q, q4n = pc.Q / 4u;
+  uint row_end = min((gl_WorkGroupID.z + 1u) * pc.split_rows, pc.N * pc.P);
+  for (uint row = gl_WorkGroupID.z * pc.split_rows; row < row_end; ++row) {
+    uint n = row / pc.P, p = row % pc.P;
+    uint dy_row4 = (pc.off0 + n * pc.K * pq + p * pc.Q) / 4u;
+    int xrow[4];  // start of the x row each column reads, in elements, at column -m
+    bool row_ok[4];
+    [[unroll]] for (int j = 0; j < 4; j++) {
+      int gy = int(p) * pc.sh + ry[j];
+      row_ok[j] = col_ok[j] && gy >= 0 && gy < int(pc.H);
+      xrow[j] = int(pc.off1 + n * pc.C * hw + xoff[j]) + clamp(gy, 0, int(pc.H) - 1) * int(pc.W) + sx[j] - m[j];
+    }
+    for (uint q4 = 0; q4 < q4n; ++q4) {
+      vec4 v[4];
+      [[unroll]] for (int j = 0; j < 4; j++) {
+        int ia = (xrow[j] + int(q4) * 4) / 4;  // exact: xrow + 4 q4 is a multiple of 4
+        vec4 a = texelFetch(x, clamp(ia, 0, last)), b = texelFetch(x, clamp(ia + 1, 0, last));
+        vec4 c = m[j] == 0 ? a : m[j] == 1 ? vec4(a.yzw, b.x) : m[j] == 2 ? vec4(a.zw, b.xy) : vec4(a.w, b.xyz);
+        ivec4 gx = ivec4(int(q4) * 4 + sx[j]) + ivec4(0, 1, 2, 3);
+        bvec4 ok = bvec4(uvec4(greaterThanEqual(gx, ivec4(0))) & uvec4(lessThan(gx, ivec4(int(pc.W)))) &
+                         uvec4(row_ok[j]));
+        v[j] = mix(vec4(0.0), c, ok);
+      }
+      [[unroll]] for (int t = 0; t < TK; t++) {
+        vec4 g = texelFetch(dy, int(dy_row4 + min(k0 + t, kmax) * (pq / 4u) + q4));
+        [[unroll]] for (int j = 0; j < 4; j++) acc[t][j] += g * v[j];
+      }
+    }
+  }
+#define RESULT(t, j) dot(acc[t][j], vec4(1.0))
+#else
   vec4 acc[TK];
   [[unroll]] for (int t = 0; t < TK; t++) acc[t] = vec4(0.0);
   uint kmax = pc.K - 1u, pq = pc.P * pc.Q;
@@ -60,10 +100,12 @@ void main() {
       }
     }
   }
+#define RESULT(t, j) acc[t][j]
+#endif
   uint base = pc.off2 + gl_WorkGroupID.z * pc.K * crs;
   [[unroll]] for (int t = 0; t < TK; t++) {
     if (k0 + t >= pc.K) break;
     [[unroll]] for (int j = 0; j < 4; j++)
-      if (col_ok[j]) part[base + (k0 + t) * crs + col0 + j] = acc[t][j];
+      if (col_ok[j]) part[base + (k0 + t) * crs + col0 + j] = RESULT(t, j);
   }
 }

@@ -75,22 +75,24 @@ void cpu_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const 
 
 void cpu_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw) {
   gpu::Device& dev = dy.storage()->device();
-  gpu::Kernel& k = dev.kernels().get("conv2d/cpu_wgrad");
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   int64_t chunk = batch_chunk(dev.profile(), g.N, std::max(xi, yi), 1);
+  // vec4 reads of 4 output columns need unit column stride and rows that start on a vec4
+  // (chunks keep that: whole images of a multiple of 4 elements).
+  const bool vec = g.p.stride_w == 1 && g.W % 4 == 0 && g.Q % 4 == 0 && bind(dy).off % 4 == 0 && bind(x).off % 4 == 0;
+  gpu::Kernel& k = dev.kernels().get(vec ? "conv2d/cpu_wgrad_v" : "conv2d/cpu_wgrad");
+  const int64_t tk = vec ? 4 : kTile;
   // Enough workgroups to keep every core busy; at least 8 output rows per split.
-  const uint32_t gx = ceil_div(ceil_div(g.crs(), 4), kLanes), gy = ceil_div(g.K, kTile);
+  const uint32_t gx = ceil_div(ceil_div(g.crs(), 4), kLanes), gy = ceil_div(g.K, tk);
   int64_t want = (32 + gx * gy - 1) / (gx * gy), rows = std::min(chunk, g.N) * g.P;
   uint32_t splits = u32(std::clamp<int64_t>(want, 1, std::max<int64_t>(1, rows / 8)));
+  const VkFormat fmt = vec ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT;
   split_k(g, dw, chunk, splits, [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp) {
     Bound yb = bind(dy, n0 * yi, nb * yi), xb = bind(x, n0 * xi, nb * xi);
     ConvPush push = g.push();
     push.N = u32(nb), push.off0 = yb.off, push.off1 = xb.off, push.off2 = out_off;
     push.split_rows = ceil_div(nb * g.P, sp), push.splits = sp;
-    dev.stream().dispatch(k,
-                          {gpu::texel(yb.span, VK_FORMAT_R32_SFLOAT), gpu::texel(xb.span, VK_FORMAT_R32_SFLOAT),
-                           part.span},
-                          push, {gx, gy, sp});
+    dev.stream().dispatch(k, {gpu::texel(yb.span, fmt), gpu::texel(xb.span, fmt), part.span}, push, {gx, gy, sp});
   });
 }
 
