@@ -10,6 +10,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <ctime>
+#include <utility>
 #include <vector>
 
 #include "heatnet/error.hpp"
@@ -25,14 +27,29 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// This process's CPU time over all its threads. On a software device (lavapipe) the
+// kernels run on this process's threads, so work per CPU-second stays comparable when other
+// jobs share the cores, where wall-clock rates swing 2-5x.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + double(ts.tv_nsec) * 1e-9;
+}
+
+struct Timing {
+  double wall = 1e30, cpu = 1e30;  // best of the runs, each
+};
+
 // Best of `repeats` timings after one warm-up run (which also builds the pipelines).
-double best_seconds(int repeats, const std::function<void()>& fn) {
+Timing best_seconds(int repeats, const std::function<void()>& fn) {
   fn();
-  double best = 1e30;
+  Timing best;
   for (int r = 0; r < repeats; ++r) {
     auto t0 = Clock::now();
+    double c0 = cpu_seconds();
     fn();
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+    best.cpu = std::min(best.cpu, cpu_seconds() - c0);
+    best.wall = std::min(best.wall, std::chrono::duration<double>(Clock::now() - t0).count());
   }
   return best;
 }
@@ -42,16 +59,18 @@ struct FmaPush {
   float m, c;
 };
 
-// GFLOP/s of independent vec4 FMA chains across 64K invocations.
-double fma_peak_gflops(gpu::Device& dev) {
+// GFLOP per second (wall) and per CPU-second of independent vec4 FMA chains across 64K
+// invocations.
+std::pair<double, double> fma_peak_gflops(gpu::Device& dev) {
   gpu::Kernel& k = dev.kernels().get("conv2d/fma_peak");
   const uint32_t groups = 1024, iters = 256;
   Tensor out(dev, {int64_t(groups) * 64 * 4});
-  double s = best_seconds(3, [&] {
+  Timing t = best_seconds(3, [&] {
     dev.stream().dispatch(k, {out.span()}, FmaPush{iters, 0.9999f, 1e-4f}, {groups, 1, 1});
     dev.stream().sync();
   });
-  return double(groups) * 64 * iters * 512 / s / 1e9;
+  double flops = double(groups) * 64 * iters * 512;
+  return {flops / t.wall / 1e9, flops / t.cpu / 1e9};
 }
 
 struct BenchShape {
@@ -77,8 +96,12 @@ void add_bench_conv(CLI::App& bench) {
     gpu::Device& dev = gpu::Device::global();
     gpu::Stream& stream = dev.stream();
     std::printf("device: %s (%s)\n", dev.profile().name.c_str(), dev.profile().driver.c_str());
-    const double peak = fma_peak_gflops(dev);
-    std::printf("FMA peak (fma_peak shader)  %8.1f GFLOP/s\n", peak);
+    const bool cpu = dev.profile().is_cpu;
+    const auto [peak, peak_cpu] = fma_peak_gflops(dev);
+    std::printf("FMA peak (fma_peak shader)  %8.1f GFLOP/s", peak);
+    if (cpu) std::printf("  (%.1f GFLOP per CPU-second)", peak_cpu);
+    std::printf("\n");
+    if (cpu) std::printf("cpu%%: work per CPU-second as a share of the FMA loop's: steady when other jobs share the cores\n");
     const std::vector<BenchShape> shapes = {
         {"resnet 3x3 64->64, 1x64x64x128", {1, 64, 64, 128}, {64, 64, 3, 3}, {1, 1, 1, 1, 1, 1}},
         {"1x1 256->64, 1x256x64x128", {1, 256, 64, 128}, {64, 256, 1, 1}, {1, 1, 0, 0, 1, 1}},
@@ -107,18 +130,22 @@ void add_bench_conv(CLI::App& bench) {
             {"grad-weight", [&] { (void)ops::conv2d_backward(dy, x, w, false, true, false, sh.p, path); stream.sync(); }},
         };
         for (const Pass& pass : passes) {
-          double s = best_seconds(reps, pass.run);
-          double gf = flops / s / 1e9;
-          std::printf("  %-10s %-11s %9.2f ms %8.2f GFLOP/s  %5.1f%% of peak\n", pname.c_str(), pass.name, s * 1e3, gf,
-                      100 * gf / peak);
+          Timing t = best_seconds(reps, pass.run);
+          double gf = flops / t.wall / 1e9, gf_cpu = flops / t.cpu / 1e9;
+          std::printf("  %-10s %-11s %9.2f ms %8.2f GFLOP/s  %5.1f%% of peak", pname.c_str(), pass.name, t.wall * 1e3,
+                      gf, 100 * gf / peak);
+          if (cpu) std::printf("  cpu%% %5.1f", 100 * gf_cpu / peak_cpu);
+          std::printf("\n");
           results.push_back({{"shape", sh.name}, {"x", sh.x}, {"w", sh.w}, {"path", pname}, {"pass", pass.name},
-                             {"ms", s * 1e3}, {"gflops", gf}, {"fraction_of_peak", gf / peak}});
+                             {"ms", t.wall * 1e3}, {"gflops", gf}, {"fraction_of_peak", gf / peak},
+                             {"cpu_seconds", t.cpu}, {"fraction_of_peak_per_cpu_second", gf_cpu / peak_cpu}});
         }
       }
     }
     if (!json_path->empty()) {
       nlohmann::json j = {{"device", dev.profile().name}, {"driver", dev.profile().driver},
-                          {"fma_peak_gflops", peak}, {"results", results}};
+                          {"fma_peak_gflops", peak}, {"fma_peak_gflops_per_cpu_second", peak_cpu},
+                          {"results", results}};
       io::write_atomic(*json_path, j.dump(2) + "\n");
     }
   });

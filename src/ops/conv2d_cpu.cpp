@@ -81,9 +81,8 @@ void cpu_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const
   // (chunks keep that: whole images of a multiple of 4 elements).
   const bool vec = g.p.stride_w == 1 && g.W % 4 == 0 && g.Q % 4 == 0 && bind(dy).off % 4 == 0 && bind(x).off % 4 == 0;
   gpu::Kernel& k = dev.kernels().get(vec ? "conv2d/cpu_wgrad_v" : "conv2d/cpu_wgrad");
-  const int64_t tk = vec ? 4 : kTile;
   // Enough workgroups to keep every core busy; at least 8 output rows per split.
-  const uint32_t gx = ceil_div(ceil_div(g.crs(), 4), kLanes), gy = ceil_div(g.K, tk);
+  const uint32_t gx = ceil_div(ceil_div(g.crs(), 4), kLanes), gy = ceil_div(g.K, kTile);
   int64_t want = (32 + gx * gy - 1) / (gx * gy), rows = std::min(chunk, g.N) * g.P;
   uint32_t splits = u32(std::clamp<int64_t>(want, 1, std::max<int64_t>(1, rows / 8)));
   const VkFormat fmt = vec ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT;
