@@ -1,0 +1,23 @@
+# conv2d: three paths (reference oracle, CPU-device register tiles, GPU shared-memory tiles)
+# for forward, grad-input and grad-weight, plus the helpers they share.
+heatnet_shader(NAME conv2d/ref_fwd SOURCE ref_fwd.comp)
+heatnet_shader(NAME conv2d/ref_dgrad SOURCE ref_dgrad.comp)
+heatnet_shader(NAME conv2d/ref_wgrad SOURCE ref_wgrad.comp)
+# cpu_tile: _v reads the gathered tensor as vec4s (unit column step, width % 4 == 0);
+# _kN keeps N output channels per invocation.
+foreach(tk 4 8 16)
+  heatnet_shader(NAME conv2d/cpu_fwd_k${tk} SOURCE cpu_tile.comp DEFINES TK=${tk})
+  heatnet_shader(NAME conv2d/cpu_fwd_v_k${tk} SOURCE cpu_tile.comp DEFINES TK=${tk} VEC)
+  heatnet_shader(NAME conv2d/cpu_dgrad_k${tk} SOURCE cpu_tile.comp DEFINES DGRAD TK=${tk})
+  heatnet_shader(NAME conv2d/cpu_dgrad_v_k${tk} SOURCE cpu_tile.comp DEFINES DGRAD TK=${tk} VEC)
+endforeach()
+heatnet_shader(NAME conv2d/cpu_wgrad SOURCE cpu_wgrad.comp)
+heatnet_shader(NAME conv2d/cpu_wgrad_v SOURCE cpu_wgrad.comp DEFINES VEC TK=8)
+heatnet_shader(NAME conv2d/pack_fwd SOURCE pack_weights.comp)
+heatnet_shader(NAME conv2d/pack_dgrad SOURCE pack_weights.comp DEFINES DGRAD)
+heatnet_shader(NAME conv2d/gpu_fwd SOURCE gpu_gemm.comp DEFINES FWD)
+heatnet_shader(NAME conv2d/gpu_dgrad SOURCE gpu_gemm.comp DEFINES DGRAD)
+heatnet_shader(NAME conv2d/gpu_wgrad SOURCE gpu_gemm.comp DEFINES WGRAD)
+heatnet_shader(NAME conv2d/reduce_splits SOURCE reduce_splits.comp)
+heatnet_shader(NAME conv2d/bias_grad SOURCE bias_grad.comp)
+heatnet_shader(NAME conv2d/fma_peak SOURCE fma_peak.comp)
