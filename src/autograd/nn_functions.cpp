@@ -12,6 +12,23 @@ namespace heatnet::autograd {
 
 using Grads = std::vector<Tensor>;
 
+Var conv2d(const Var& x, const Var& weight, const Var& bias, const ops::Conv2dParams& params) {
+  Tensor v = x.value(), w = weight.value();
+  Tensor b = bias.defined() ? bias.value() : Tensor();
+  std::vector<Var> inputs{x, weight};
+  if (bias.defined()) inputs.push_back(bias);
+  bool need_x = x.requires_grad(), need_w = weight.requires_grad(), has_b = bias.defined();
+  bool need_b = has_b && bias.requires_grad();
+  return record(ops::conv2d(v, w, has_b ? &b : nullptr, params), inputs,
+                [v, w, params, need_x, need_w, need_b, has_b](const Tensor& g) {
+                  auto r = ops::conv2d_backward(g, v, w, need_x, need_w, need_b, params);
+                  Grads out{r.grad_input, r.grad_weight};
+                  if (has_b) out.push_back(r.grad_bias);
+                  return out;
+                },
+                "conv2d");
+}
+
 Var add(const Var& a, const Var& b) {
   Shape bs = b.shape();
   return record(ops::add(a.value(), b.value()), {a, b},

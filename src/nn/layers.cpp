@@ -1,6 +1,9 @@
 #include "heatnet/nn/layers.hpp"
 
+#include "heatnet/autograd/nn_functions.hpp"
 #include "heatnet/error.hpp"
+#include "heatnet/gpu/device.hpp"
+#include "heatnet/gpu/stream.hpp"
 
 namespace heatnet::nn {
 
@@ -35,5 +38,25 @@ BatchNorm2d::BatchNorm2d(int64_t channels, Init& init, float momentum, float eps
 PReLU::PReLU(int64_t parameters, float init) {
   weight_ = &register_parameter("weight", Tensor::full({parameters}, init));
 }
+
+autograd::Var Conv2d::forward(const autograd::Var& x) {
+  ops::Conv2dParams p;
+  p.stride_h = p.stride_w = static_cast<int>(options_.stride);
+  p.pad_h = p.pad_w = static_cast<int>(options_.padding);
+  p.dilation_h = p.dilation_w = static_cast<int>(options_.dilation);
+  return autograd::conv2d(x, *weight_, bias_ ? *bias_ : autograd::Var(), p);
+}
+
+autograd::Var BatchNorm2d::forward(const autograd::Var& x) {
+  if (training()) {
+    // num_batches_tracked counts on the host and is written to its (host-only) buffer, so
+    // counting never waits for the device.
+    int64_t n = num_batches_->to_vector<int64_t>()[0] + 1;
+    num_batches_->upload(&n);
+  }
+  return autograd::batch_norm(x, *weight_, *bias_, *running_mean_, *running_var_, training(), momentum_, eps_);
+}
+
+autograd::Var PReLU::forward(const autograd::Var& x) { return autograd::prelu(x, *weight_); }
 
 }  // namespace heatnet::nn

@@ -1,5 +1,6 @@
 #include "heatnet/nn/resnet.hpp"
 
+#include "heatnet/autograd/nn_functions.hpp"
 #include "heatnet/error.hpp"
 
 namespace heatnet::nn {
@@ -86,6 +87,40 @@ ResNet::ResNet(const ResNetConfig& c, int64_t in_channels, Init& init) : config(
     layers[static_cast<size_t>(l)] = register_module("layer" + std::to_string(l + 1), std::make_shared<ResNetLayer>(c, l, in, init));
     in = c.out_channels(l);
   }
+}
+
+using autograd::Var;
+
+Var ResidualBlock::forward(const Var& x) {
+  Var y = autograd::relu(bn1->forward(conv1->forward(x)));
+  y = bn2->forward(conv2->forward(y));
+  if (kind == BlockKind::Bottleneck) y = bn3->forward(conv3->forward(autograd::relu(y)));
+  Var shortcut = x;
+  if (downsample) {
+    auto conv = std::static_pointer_cast<Conv2d>(downsample->items()[0]);
+    auto bn = std::static_pointer_cast<BatchNorm2d>(downsample->items()[1]);
+    shortcut = bn->forward(conv->forward(x));
+  }
+  return autograd::relu(autograd::add(y, shortcut));
+}
+
+Var ResNetLayer::forward(const Var& x) {
+  Var y = x;
+  for (auto& b : blocks) y = b->forward(y);
+  return y;
+}
+
+Var stem_forward(Conv2d& conv, BatchNorm2d& bn, const Var& x) {
+  return autograd::max_pool2d(autograd::relu(bn.forward(conv.forward(x))), ops::Pool2d::square(3, 2, 1));
+}
+
+Var ResNet::forward(const Var& x, Var* layer3_out) {
+  Var y = stem_forward(*conv1, *bn1, x);
+  for (size_t l = 0; l < 4; ++l) {
+    y = layers[l]->forward(y);
+    if (l == 2 && layer3_out) *layer3_out = y;
+  }
+  return y;
 }
 
 }  // namespace heatnet::nn

@@ -1,5 +1,6 @@
 #include "heatnet/nn/segmentation_net.hpp"
 
+#include "heatnet/autograd/nn_functions.hpp"
 #include "heatnet/error.hpp"
 
 namespace heatnet::nn {
@@ -86,6 +87,55 @@ FCDiscriminator::FCDiscriminator(int64_t classes, Init& init, int64_t ndf) {
   for (int i = 0; i < 5; ++i)
     convs[static_cast<size_t>(i)] =
         register_module(names[i], std::make_shared<Conv2d>(conv(channels[i], channels[i + 1], 4, true, 2, 1), init));
+}
+
+using autograd::Var;
+
+Var LateFusionEncoder::forward(const Var& rgb, const Var& thermal) {
+  Var a = layer2->forward(layer1->forward(stem_forward(*conv1, *bn1, rgb)));
+  Var b = layer2_2->forward(layer1_2->forward(stem_forward(*conv1_2, *bn1_2, thermal)));
+  return layer4->forward(layer3->forward(autograd::channel_concat({a, b})));
+}
+
+Var PyramidPooling::forward(const Var& x) {
+  int64_t h = x.shape()[2], w = x.shape()[3];
+  std::vector<Var> parts;
+  for (size_t i = 0; i < bins.size(); ++i) {
+    Var p = stage_convs[i]->forward(autograd::adaptive_avg_pool2d(x, bins[i], bins[i]));
+    parts.push_back(autograd::resize_bilinear(p, h, w, false));
+  }
+  parts.push_back(x);
+  return autograd::relu(bottleneck->forward(autograd::channel_concat(parts)));
+}
+
+Var UpsampleBlock::forward(const Var& x) {
+  Var up = autograd::resize_bilinear(x, 2 * x.shape()[2], 2 * x.shape()[3], false);
+  return prelu->forward(bn->forward(conv3x3->forward(up)));
+}
+
+Var SegmentationNet::forward(const Var& image, const Var& thermal) {
+  Var f;
+  if (late) {
+    if (!thermal.defined()) throw Error("SegmentationNet: an RGB-T network needs a thermal image");
+    f = late->forward(image, thermal);
+  } else if (config.modality == Modality::RgbtEarlyFusion) {
+    if (!thermal.defined()) throw Error("SegmentationNet: an RGB-T network needs a thermal image");
+    f = resnet->forward(autograd::channel_concat({image, thermal}));
+  } else {
+    f = resnet->forward(image);
+  }
+  bool train = training();
+  Var p = autograd::dropout2d(psp->forward(f), config.head.dropout_bottleneck, dropout_seed++, train);
+  for (auto& u : up) p = autograd::dropout2d(u->forward(p), config.head.dropout_up, dropout_seed++, train);
+  return final_conv->forward(p);
+}
+
+Var FCDiscriminator::forward(const Var& x, bool upsample_to_input) {
+  Var y = x;
+  for (size_t i = 0; i < 4; ++i) y = autograd::leaky_relu(convs[i]->forward(y), 0.2f);
+  y = convs[4]->forward(y);
+  if (upsample_to_input) y = autograd::resize_bilinear(y, x.shape()[2], x.shape()[3], false);
+  return y;
 }
 
 }  // namespace heatnet::nn

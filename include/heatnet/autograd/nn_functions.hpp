@@ -5,9 +5,13 @@
 #include <vector>
 
 #include "heatnet/autograd/var.hpp"
+#include "heatnet/ops/conv2d.hpp"
 #include "heatnet/ops/pooling.hpp"
 
 namespace heatnet::autograd {
+
+// bias may be an undefined Var (no bias).
+Var conv2d(const Var& x, const Var& weight, const Var& bias, const ops::Conv2dParams& params);
 
 // b may be a per-channel [C] or [1, C, 1, 1] operand; its gradient is reduced to its shape.
 Var add(const Var& a, const Var& b);

@@ -5,6 +5,7 @@
 #include <memory>
 #include <random>
 
+#include "heatnet/autograd/var.hpp"
 #include "heatnet/nn/module.hpp"
 
 namespace heatnet::nn {
@@ -34,6 +35,7 @@ class Conv2d : public Module {
   const Conv2dOptions& options() const { return options_; }
   autograd::Var& weight() { return *weight_; }
   autograd::Var* bias() { return bias_; }
+  autograd::Var forward(const autograd::Var& x);
 
  private:
   Conv2dOptions options_;
@@ -52,6 +54,8 @@ class BatchNorm2d : public Module {
   Tensor& running_mean() { return *running_mean_; }
   Tensor& running_var() { return *running_var_; }
   Tensor& num_batches_tracked() { return *num_batches_; }
+  // Batch statistics in training mode (updating the running ones), running ones otherwise.
+  autograd::Var forward(const autograd::Var& x);
 
  private:
   int64_t channels_;
@@ -65,6 +69,7 @@ class PReLU : public Module {
  public:
   explicit PReLU(int64_t parameters = 1, float init = 0.25f);
   autograd::Var& weight() { return *weight_; }
+  autograd::Var forward(const autograd::Var& x);
 
  private:
   autograd::Var* weight_ = nullptr;

@@ -37,6 +37,7 @@ struct ResNetConfig {
 class ResidualBlock : public Module {
  public:
   ResidualBlock(const ResNetConfig& c, int64_t in, int64_t planes, int stride, int dilation, Init& init);
+  autograd::Var forward(const autograd::Var& x);
   BlockKind kind;
   int stride, dilation;
   std::shared_ptr<Conv2d> conv1, conv2, conv3;
@@ -48,6 +49,7 @@ class ResidualBlock : public Module {
 class ResNetLayer : public Sequential {
  public:
   ResNetLayer(const ResNetConfig& c, int layer, int64_t in, Init& init);
+  autograd::Var forward(const autograd::Var& x);
   std::vector<std::shared_ptr<ResidualBlock>> blocks;
 };
 
@@ -56,11 +58,15 @@ struct Stem {
   std::shared_ptr<Conv2d> conv;
   std::shared_ptr<BatchNorm2d> bn;
 };
+// conv -> bn -> relu -> max pool 3x3 / 2 / 1.
+autograd::Var stem_forward(Conv2d& conv, BatchNorm2d& bn, const autograd::Var& x);
 Stem make_stem(int64_t in_channels, int64_t width, Init& init);
 
 class ResNet : public Module {
  public:
   ResNet(const ResNetConfig& c, int64_t in_channels, Init& init);
+  // Features after layer4 (and layer3's in `layer3_out` if given, for auxiliary heads).
+  autograd::Var forward(const autograd::Var& x, autograd::Var* layer3_out = nullptr);
   ResNetConfig config;
   std::shared_ptr<Conv2d> conv1;
   std::shared_ptr<BatchNorm2d> bn1;

@@ -35,6 +35,7 @@ struct SegmentationConfig {
 class LateFusionEncoder : public Module {
  public:
   LateFusionEncoder(const ResNetConfig& c, Init& init);
+  autograd::Var forward(const autograd::Var& rgb, const autograd::Var& thermal);
   ResNetConfig config;
   std::shared_ptr<Conv2d> conv1, conv1_2;
   std::shared_ptr<BatchNorm2d> bn1, bn1_2;
@@ -46,6 +47,9 @@ class LateFusionEncoder : public Module {
 class PyramidPooling : public Module {
  public:
   PyramidPooling(int64_t in, const HeadConfig& h, Init& init);
+  // Each bin pooled, convolved and upsampled back (bilinear, align_corners false), concatenated
+  // before the input, then the bottleneck conv and ReLU.
+  autograd::Var forward(const autograd::Var& x);
   std::vector<int> bins;
   std::vector<std::shared_ptr<Conv2d>> stage_convs;
   std::shared_ptr<Conv2d> bottleneck;
@@ -55,6 +59,7 @@ class PyramidPooling : public Module {
 class UpsampleBlock : public Module {
  public:
   UpsampleBlock(int64_t in, int64_t out, Init& init);
+  autograd::Var forward(const autograd::Var& x);
   std::shared_ptr<Conv2d> conv3x3;
   std::shared_ptr<BatchNorm2d> bn;
   std::shared_ptr<PReLU> prelu;
@@ -63,6 +68,11 @@ class UpsampleBlock : public Module {
 class SegmentationNet : public Module {
  public:
   SegmentationNet(const SegmentationConfig& c, Init& init);
+  // Logits (N, classes, H, W) at the input's resolution. `thermal` is used by the RGB-T
+  // networks (late fusion: its own stem; early fusion: concatenated as a fourth channel);
+  // a thermal-only network takes its image as `image`.
+  autograd::Var forward(const autograd::Var& image, const autograd::Var& thermal = {});
+  uint64_t dropout_seed = 1;  // advanced by every training forward
   SegmentationConfig config;
   std::shared_ptr<ResNet> resnet;               // single modality or early fusion
   std::shared_ptr<LateFusionEncoder> late;      // RGB-T late fusion
@@ -76,6 +86,9 @@ class SegmentationNet : public Module {
 class FCDiscriminator : public Module {
  public:
   FCDiscriminator(int64_t classes, Init& init, int64_t ndf = 64);
+  // One score per 1/32 cell; with `upsample_to_input` resized bilinearly to the input size
+  // (the authors' code).
+  autograd::Var forward(const autograd::Var& x, bool upsample_to_input = false);
   std::array<std::shared_ptr<Conv2d>, 5> convs;
 };
 
