@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   heatnet::cli::add_devices_command(app);
   heatnet::cli::add_bench_command(app);
+  heatnet::cli::add_synth_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

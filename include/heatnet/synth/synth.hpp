@@ -1,0 +1,37 @@
+#pragma once
+// `heatnet synth`: the synthetic RGB-thermal driving world written in the real data-set layouts
+// (Freiburg Thermal train/test, Mapillary Vistas, MF) with the rig's true calibration.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace heatnet::synth {
+
+struct Preset {
+  std::string name;
+  double scale = 1;             // of the authors' image sizes (RGB 1920x650, thermal 640x512, MF 640x480)
+  int day_seqs = 1, night_seqs = 1, drives_per_seq = 1, frames_per_drive = 1;
+  int test_per_split = 1;       // test/day and test/night each
+  int vistas_train = 1, vistas_val = 1;
+  int mf_per_split = 1;         // day and night each
+};
+// "tiny", "small" or "full"; UsageError otherwise.
+Preset preset_by_name(const std::string& name);
+
+struct SynthOptions {
+  std::filesystem::path out;
+  std::string preset = "small";
+  uint64_t seed = 1;
+  int threads = 0;  // 0 = all hardware threads
+};
+
+struct SynthStats {
+  int train_day = 0, train_night = 0, test_day = 0, test_night = 0, vistas = 0, mf = 0;
+  double seconds = 0;
+};
+
+// Renders everything under options.out (created; existing files are replaced atomically).
+// Deterministic: the same seed and preset give identical bytes, whatever the thread count.
+SynthStats run_synth(const SynthOptions& options);
+
+}  // namespace heatnet::synth
