@@ -48,7 +48,7 @@ Image from_mat(const cv::Mat& m, const std::filesystem::path& path) {
   int depth = m.depth();
   if (depth != CV_8U && depth != CV_16U)
     throw InputError(path.string() + ": unsupported sample type (only 8- and 16-bit unsigned images)");
-  cv::Mat c = m;
+  cv::Mat c = m;  // m is ours (decoded), so converting in place is fine
   if (m.channels() == 3) cv::cvtColor(m, c, cv::COLOR_BGR2RGB);
   else if (m.channels() == 4) cv::cvtColor(m, c, cv::COLOR_BGRA2RGBA);
   else if (m.channels() != 1) throw InputError(path.string() + ": unsupported channel count " + std::to_string(m.channels()));
@@ -133,9 +133,10 @@ void write_image(const std::filesystem::path& path, const Image& im) {
     throw InputError(path.string() + ": image buffer does not match its size");
   int type = CV_MAKETYPE(im.bits == 16 ? CV_16U : CV_8U, im.channels);
   void* data = im.bits == 16 ? const_cast<uint16_t*>(im.u16.data()) : static_cast<void*>(const_cast<uint8_t*>(im.u8.data()));
+  // `out` is re-made when channels swap: converting in place would alter the caller's image.
   cv::Mat m(im.height, im.width, type, data), out = m;
-  if (im.channels == 3) cv::cvtColor(m, out, cv::COLOR_RGB2BGR);
-  if (im.channels == 4) cv::cvtColor(m, out, cv::COLOR_RGBA2BGRA);
+  if (im.channels == 3) out = cv::Mat(), cv::cvtColor(m, out, cv::COLOR_RGB2BGR);
+  if (im.channels == 4) out = cv::Mat(), cv::cvtColor(m, out, cv::COLOR_RGBA2BGRA);
   std::vector<uint8_t> buf;
   std::vector<int> params;
   if (jpg) params = {cv::IMWRITE_JPEG_QUALITY, 95};
