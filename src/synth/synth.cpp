@@ -180,6 +180,29 @@ std::string stamp(uint64_t drive_key, int f) {
 
 }  // namespace
 
+DebugFrame render_debug_frame(const std::string& preset, uint64_t seed, bool night, int frame, double k) {
+  Preset p = preset_by_name(preset);
+  Cameras cams;
+  cams.rig = make_rig(p.scale, seed);
+  cams.rig.thermal = cams.rig.thermal.scaled(k);
+  cams.left_rays = ray_table(cams.rig.left);
+  cams.thermal_rays = ray_table(cams.rig.thermal);
+  Drive d = generate_drive(mix(seed, 0xdeb), night, frame + 1);
+  View lv = left_view(d, frame, cams);
+  auto prims = prims_at(d, frame * d.step / kEgoSpeed, lv.pos.z);
+  std::vector<Surface> sl, st;
+  raycast(lv, prims, sl);
+  View tv = other_view(lv, cams.rig.thermal, cams.thermal_rays, cams.rig.thermal_from_left);
+  raycast(tv, prims, st);
+  DebugFrame f;
+  f.rig = cams.rig;
+  f.left_labels = to_fr13(vistas_labels(d, prims, sl));
+  f.thermal_labels = to_fr13(vistas_labels(d, prims, st));
+  f.depth = depths(sl);
+  f.thermal_raw = thermal_counts(temperatures(d, prims, tv, st), cams.rig.thermal.width, cams.rig.thermal.height, d.seed, 1);
+  return f;
+}
+
 SynthStats run_synth(const SynthOptions& opt) {
   auto t0 = std::chrono::steady_clock::now();
   Preset p = preset_by_name(opt.preset);

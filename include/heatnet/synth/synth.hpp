@@ -4,6 +4,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include "heatnet/synth/rig.hpp"
 
 namespace heatnet::synth {
 
@@ -33,5 +36,16 @@ struct SynthStats {
 // Renders everything under options.out (created; existing files are replaced atomically).
 // Deterministic: the same seed and preset give identical bytes, whatever the thread count.
 SynthStats run_synth(const SynthOptions& options);
+
+// One train frame rendered in memory, for geometry checks: the left camera's 13-class labels
+// and depth, and the thermal camera's raw counts and its own 13-class labels. The thermal camera
+// is rendered at `thermal_supersample` times its preset resolution (rig.thermal is that camera).
+struct DebugFrame {
+  Rig rig;
+  std::vector<uint8_t> left_labels, thermal_labels;
+  std::vector<float> depth;
+  std::vector<uint16_t> thermal_raw;
+};
+DebugFrame render_debug_frame(const std::string& preset, uint64_t seed, bool night, int frame, double thermal_supersample = 1);
 
 }  // namespace heatnet::synth
