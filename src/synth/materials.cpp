@@ -121,7 +121,7 @@ Look look_at(const Drive& d, const std::vector<Prim>& prims, const Surface& s) {
         int64_t wu = int64_t(std::floor(u / cw)), wv = int64_t(std::floor(v / fh));
         if (hash01(wu + 1000 * int64_t(p.id), wv, d.seed + 77) < p.hot) {  // lit at night
           l.emission = glm::vec3(1.0f, 0.78f, 0.45f) * (0.35f + 0.4f * hash01(wu, wv, seed));
-          if (d.night) l.delta_t = 3.5f;
+          if (d.night) l.delta_t = 1.0f;  // a lit room behind the cold glass
         }
       } else if (std::abs(fv - 0.1f) < 0.04f && v > fh) {
         l.albedo *= 0.7f;  // a ledge between floors

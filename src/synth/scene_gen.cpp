@@ -72,7 +72,7 @@ struct Builder {
     glm::vec3 col = rng.chance(0.3) ? glm::vec3(float(rng.uniform(0.05, 0.9))) : hsv(float(rng.uniform()), float(rng.uniform(0.4, 0.9)), float(rng.uniform(0.2, 0.85)));
     float yaw = oncoming ? kPi : 0;
     glm::vec3 vel{0, 0, oncoming ? -speed : speed};
-    float td = running ? amb_d() + 12 : amb_d() + 4, tn = running ? amb_n() + 14 : amb_n() + 1;
+    float td = running ? amb_d() + 12 : amb_d() + 3, tn = running ? amb_n() + 14 : amb_n() + 1;
     auto& body = box(v, Tex::CarBody, x, 0.3f, z, {wid, body_h, len}, col, td, tn);
     body.yaw = yaw;
     body.vel = vel;
@@ -102,7 +102,7 @@ struct Builder {
     float hgt = float(rng.uniform(4, 11)), r = float(rng.uniform(1.5, 3.5));
     cyl(vid::kVegetation, Tex::Bark, x, 0, z, float(rng.uniform(0.12, 0.3)), hgt - r, glm::vec3(0.25f, 0.18f, 0.12f), amb_d() - 1, amb_n() + 1);
     add(Shape::Ellipsoid, vid::kVegetation, Tex::Foliage, {x, hgt - r * 0.6f, z}, {r, r * float(rng.uniform(0.8, 1.3)), r},
-        hsv(float(rng.uniform(0.2, 0.33)), float(rng.uniform(0.5, 0.8)), float(rng.uniform(0.25, 0.5))), amb_d() - 2, amb_n() + 0.5f);
+        hsv(float(rng.uniform(0.2, 0.33)), float(rng.uniform(0.5, 0.8)), float(rng.uniform(0.25, 0.5))), amb_d() - 1, amb_n() + 0.5f);
   }
 
   void pole_with(float x, float z, int kind) {  // 0 sign, 1 traffic light, 2 street lamp
@@ -151,7 +151,7 @@ struct Builder {
       }
       float hgt = float(rng.uniform(5, 22)), depth = 12, setback = float(rng.uniform(0, 2));
       glm::vec3 col = hsv(float(rng.uniform(0.0, 0.15)), float(rng.uniform(0.05, 0.5)), float(rng.uniform(0.35, 0.9)));
-      auto& b = box(vid::kBuilding, Tex::Facade, side * (x_near + setback + depth / 2), 0, z + w / 2, {depth, hgt, w - 0.2f}, col, amb_d() + 2, amb_n() + 5);
+      auto& b = box(vid::kBuilding, Tex::Facade, side * (x_near + setback + depth / 2), 0, z + w / 2, {depth, hgt, w - 0.2f}, col, amb_d() + 2, amb_n() + 2.5f);
       b.hot = float(rng.uniform(0.2, 0.6));  // fraction of lit windows at night
       z += w;
     }
@@ -161,9 +161,9 @@ struct Builder {
     float rh = s.road_half, sw = float(rng.uniform(2, 4));
     float len = s.z1 - s.z0, zc = (s.z0 + s.z1) / 2;
     float curb_h = float(rng.uniform(0.1, 0.15));
-    box(vid::kCurb, Tex::Plain, side * (rh + 0.08f), 0, zc, {0.16f, curb_h, len}, glm::vec3(0.62f), amb_d() + 4, amb_n() + 1);
+    box(vid::kCurb, Tex::Plain, side * (rh + 0.08f), 0, zc, {0.16f, curb_h, len}, glm::vec3(0.62f), amb_d() + 3, amb_n() + 2.5f);
     box(vid::kSidewalk, Tex::Tiles, side * (rh + 0.16f + sw / 2), 0, zc, {sw, curb_h - 0.01f, len},
-        glm::vec3(float(rng.uniform(0.45, 0.7))) * glm::vec3(1, 0.97f, 0.93f), amb_d() + 6, amb_n() + 2);
+        glm::vec3(float(rng.uniform(0.45, 0.7))) * glm::vec3(1, 0.97f, 0.93f), amb_d() + 4, amb_n() + 3.5f);
     facade_row(side, rh + 0.16f + sw, s.z0, s.z1);
     float lamp_gap = float(rng.uniform(18, 30));
     for (float z = s.z0 + float(rng.uniform(2, 10)); z < s.z1; z += lamp_gap) pole_with(side * (rh + 0.5f), z, 2);
@@ -204,10 +204,10 @@ struct Builder {
       tree(side * (rh + float(rng.uniform(4, 25))), showcase && i < 2 ? float(rng.uniform(14, 30)) : float(rng.uniform(s.z0, s.z1)));
     if (rng.chance(0.5))
       box(vid::kVegetation, Tex::Foliage, side * (rh + float(rng.uniform(2, 6))), 0, float(rng.uniform(s.z0, s.z1)),
-          {1.2f, float(rng.uniform(0.8, 2.2)), float(rng.uniform(4, 15))}, hsv(0.27f, 0.6f, 0.3f), amb_d() - 2, amb_n() + 0.5f);
+          {1.2f, float(rng.uniform(0.8, 2.2)), float(rng.uniform(4, 15))}, hsv(0.27f, 0.6f, 0.3f), amb_d() - 1, amb_n() + 0.5f);
     if (rng.chance(0.7))  // a forest edge or a farm in the distance
       box(rng.chance(0.7) ? vid::kVegetation : vid::kBuilding, rng.chance(0.7) ? Tex::Foliage : Tex::Facade, side * float(rng.uniform(35, 60)), 0,
-          (s.z0 + s.z1) / 2, {10, float(rng.uniform(8, 20)), s.z1 - s.z0}, hsv(float(rng.uniform(0.2, 0.3)), 0.6f, 0.25f), amb_d() - 2, amb_n() + 0.5f);
+          (s.z0 + s.z1) / 2, {10, float(rng.uniform(8, 20)), s.z1 - s.z0}, hsv(float(rng.uniform(0.2, 0.3)), 0.6f, 0.25f), amb_d() - 1, amb_n() + 0.5f);
     for (float z = s.z0 + float(rng.uniform(0, 30)); z < s.z1; z += float(rng.uniform(30, 50)))
       cyl(vid::kUtilityPole, Tex::Bark, side * (rh + 1.5f), 0, z, 0.13f, 8, glm::vec3(0.3f, 0.22f, 0.15f), amb_d() - 1, amb_n());
     if (rng.chance(0.2) || showcase) pole_with(side * (rh + 0.7f), showcase ? float(rng.uniform(12, 20)) : float(rng.uniform(s.z0, s.z1)), 0);
@@ -232,7 +232,7 @@ Drive generate_drive(uint64_t seed, bool night, int frames) {
   d.cam_height = float(rng.uniform(1.6, 1.9));
   d.pitch = float(rng.uniform(-0.02, 0.04));
   d.ambient_temp_day = float(rng.uniform(10, 24));
-  d.ambient_temp_night = d.ambient_temp_day - float(rng.uniform(6, 12));
+  d.ambient_temp_night = d.ambient_temp_day - float(rng.uniform(3, 6));
   float el = float(rng.uniform(0.35, 1.1)), az = float(rng.uniform(-2.5, 2.5));
   d.sun_dir = {std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az)};
   float length = frames * d.step + 140;

@@ -163,20 +163,22 @@ std::vector<float> temperatures(const Drive& d, const std::vector<Prim>& prims, 
     if (su.prim == kSky) {
       glm::vec3 dir = glm::normalize(R * glm::vec3(rays[i], 1.f));
       float e = std::clamp(dir.y / 0.5f, 0.f, 1.f);
-      T[i] = -12 + 12 * (1 - e) * (1 - e) + (d.night ? 0 : 2);
+      T[i] = -12 + 12 * (1 - e) * (1 - e) + (d.night ? 0 : 1);
       continue;
     }
     Look l = look_at(d, prims, su);
     float sun = d.night ? 0 : std::max(0.f, glm::dot(su.normal, d.sun_dir));
     if (su.prim == kGround) {
       Ground g = ground_at(d, su.world);
-      float base = g == Ground::Terrain ? (d.night ? amb - 3 : amb + 3) : (d.night ? amb + 4 : amb + 10);
-      T[i] = base + sun * 4 + l.delta_t;
+      // Day/night offsets stay small (asphalt keeps its heat into the night), so thermal changes little.
+      float base = g == Ground::Terrain ? (d.night ? amb + 0.5f : amb + 1) : (d.night ? amb + 4.5f : amb + 5);
+      T[i] = base + sun * 1 + l.delta_t;
       continue;
     }
     const Prim& p = prims[size_t(su.prim)];
-    bool living = p.tex == Tex::Skin || p.tex == Tex::Cloth;
-    T[i] = (d.night ? p.temp_night : p.temp_day) + (living ? 0.f : sun * 6) + l.delta_t;
+    // Leaves stay near air temperature (transpiration); people regulate theirs: no sun load.
+    bool no_sun = p.tex == Tex::Skin || p.tex == Tex::Cloth || p.tex == Tex::Foliage;
+    T[i] = (d.night ? p.temp_night : p.temp_day) + (no_sun ? 0.f : sun * 1.5f) + l.delta_t;
   }
   (void)H;
   return T;
