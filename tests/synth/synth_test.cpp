@@ -7,6 +7,7 @@
 #include "heatnet/data/classes.hpp"
 #include "heatnet/data/freiburg.hpp"
 #include "heatnet/data/mf.hpp"
+#include "heatnet/data/rgb_sets.hpp"
 #include "heatnet/error.hpp"
 #include "heatnet/io/image.hpp"
 #include "heatnet/io/npy.hpp"
@@ -180,6 +181,12 @@ TEST_CASE("readers read back what synth wrote: Freiburg test, MF, calibration fi
   CHECK(mf == 4);
   CHECK(data::list_mf(t.path / "mf", "test_day").size() + data::list_mf(t.path / "mf", "test_night").size() ==
         data::list_mf(t.path / "mf", "test").size());
+  auto vt = data::list_vistas(t.path / "vistas", "training");
+  CHECK(vt.size() == 3);
+  CHECK(data::list_vistas(t.path / "vistas", "validation").size() == 1);
+  auto v = data::load_vistas(vt[0]);
+  CHECK(v.rgb.width == 240);
+  CHECK(*std::max_element(v.label.begin(), v.label.end()) <= data::kIgnore);
   std::string yaml = slurp(t.path / "camchain.yaml");
   for (const char* key : {"cam0:", "cam1:", "cam2:", "T_cn_cnm1", "distortion_model: radtan", "resolution: [80, 64]"})
     CHECK(yaml.find(key) != std::string::npos);
