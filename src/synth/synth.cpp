@@ -47,15 +47,16 @@ Preset preset_by_name(const std::string& name) {
     p.vistas_val = 20;
     p.mf_per_split = 40;
   } else if (name == "full") {
+    // Authors' image sizes; frame counts kept moderate (about 9 MB and 2-3 s per train frame here).
     p.scale = 1.0;
-    p.day_seqs = 3;
+    p.day_seqs = 2;
     p.night_seqs = 2;
     p.drives_per_seq = 2;
-    p.frames_per_drive = 100;
+    p.frames_per_drive = 50;
     p.test_per_split = 32;
-    p.vistas_train = 400;
-    p.vistas_val = 100;
-    p.mf_per_split = 200;
+    p.vistas_train = 200;
+    p.vistas_val = 50;
+    p.mf_per_split = 100;
   } else {
     throw UsageError("unknown preset '" + name + "' (tiny, small or full)");
   }
@@ -220,7 +221,9 @@ SynthStats run_synth(const SynthOptions& opt) {
   const Rig& rig = cams.rig;
   const int W = rig.left.width, H = rig.left.height;
   const fs::path out = opt.out;
-  fs::create_directories(out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out)) throw InputError(out.string() + ": cannot create the output folder" + (ec ? ": " + ec.message() : ""));
   write_rig_json(out / "calibration.json", rig);
   write_camchain_yaml(out / "camchain.yaml", rig);
 
