@@ -111,11 +111,11 @@ bool hit_local(const Prim& p, glm::vec3 o, glm::vec3 d, float& t_out, glm::vec3&
 // Local frame: origin at c, rotated by -yaw about y.
 glm::vec3 to_local(const Prim& p, glm::vec3 v, bool point) {
   if (point) v -= p.c;
-  float c = std::cos(p.yaw), s = std::sin(p.yaw);
+  float c = p.cos_yaw, s = p.sin_yaw;
   return {c * v.x - s * v.z, v.y, s * v.x + c * v.z};
 }
 glm::vec3 to_world_dir(const Prim& p, glm::vec3 v) {
-  float c = std::cos(p.yaw), s = std::sin(p.yaw);
+  float c = p.cos_yaw, s = p.sin_yaw;
   return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z};
 }
 
@@ -147,6 +147,8 @@ std::vector<Prim> prims_at(const Drive& d, double t, double z_cam) {
   for (const auto& p : d.prims) {
     Prim q = p;
     q.c += q.vel * float(t);
+    q.cos_yaw = std::cos(q.yaw);
+    q.sin_yaw = std::sin(q.yaw);
     float reach = std::max({q.h.x, q.h.y, q.h.z});
     if (q.c.z + reach < z_cam - 2 || q.c.z - reach > z_cam + 160) continue;
     out.push_back(q);

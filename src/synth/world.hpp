@@ -21,6 +21,7 @@ struct Prim {
   glm::vec3 c{0};  // box/ellipsoid centre; cylinder base centre
   glm::vec3 h{1};  // half extents / radii; cylinder: (radius, height, radius)
   float yaw = 0;   // about +Y
+  float cos_yaw = 1, sin_yaw = 0;  // cached by prims_at (the ray caster's inner loop needs them)
   glm::vec3 color{0.5f};
   glm::vec3 vel{0};       // m/s (people walking, cars driving)
   float temp_day = 20, temp_night = 10;  // degrees C
