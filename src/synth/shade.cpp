@@ -6,6 +6,7 @@
 
 #include "synth/materials.hpp"
 #include "synth/random.hpp"
+#include "synth/shadows.hpp"
 #include "synth/vistas_ids.hpp"
 
 namespace heatnet::synth {
@@ -64,6 +65,7 @@ std::vector<uint8_t> shade_rgb(const Drive& d, const std::vector<Prim>& prims, c
   glm::mat3 R(view.R_wc);
   std::vector<Light> lights;
   if (d.night) lights = night_lights(prims, view);
+  GroundShadows shadows(d.night ? std::vector<Prim>{} : prims, d.sun_dir);
   cv::Mat img(H, W, CV_32FC3);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
@@ -78,7 +80,9 @@ std::vector<uint8_t> shade_rgb(const Drive& d, const std::vector<Prim>& prims, c
         if (glm::dot(n, dir) > 0) n = -n;
         glm::vec3 light;
         if (!d.night) {
-          light = glm::vec3(1.15f, 1.1f, 1.0f) * std::max(0.f, glm::dot(n, d.sun_dir)) + glm::vec3(0.38f, 0.42f, 0.5f) * (0.65f + 0.35f * n.y);
+          float direct = std::max(0.f, glm::dot(n, d.sun_dir));
+          if (direct > 0 && n.y > 0.9f && su.world.y < 0.3f && shadows.shadowed(su.world)) direct = 0;
+          light = glm::vec3(1.15f, 1.1f, 1.0f) * direct + glm::vec3(0.38f, 0.42f, 0.5f) * (0.65f + 0.35f * n.y);
         } else {
           light = glm::vec3(0.010f, 0.011f, 0.016f) * (0.6f + 0.4f * n.y);
           for (const auto& L : lights) {
@@ -158,6 +162,7 @@ std::vector<float> temperatures(const Drive& d, const std::vector<Prim>& prims, 
   glm::mat3 R(view.R_wc);
   const float amb = d.night ? d.ambient_temp_night : d.ambient_temp_day;
   std::vector<float> T(size_t(W) * H);
+  GroundShadows shadows(d.night ? std::vector<Prim>{} : prims, d.sun_dir);
   for (size_t i = 0; i < T.size(); ++i) {
     const Surface& su = s[i];
     if (su.prim == kSky) {
@@ -168,6 +173,7 @@ std::vector<float> temperatures(const Drive& d, const std::vector<Prim>& prims, 
     }
     Look l = look_at(d, prims, su);
     float sun = d.night ? 0 : std::max(0.f, glm::dot(su.normal, d.sun_dir));
+    if (sun > 0 && su.normal.y > 0.9f && su.world.y < 0.3f && shadows.shadowed(su.world)) sun = 0;  // cooler in shade
     if (su.prim == kGround) {
       Ground g = ground_at(d, su.world);
       // Day/night offsets stay small (asphalt keeps its heat into the night), so thermal changes little.
