@@ -4,6 +4,9 @@
 #include "heatnet/data/classes.hpp"
 #include "heatnet/data/rgb_sets.hpp"
 #include "heatnet/error.hpp"
+#include <fstream>
+
+#include "io/palette_png.hpp"
 #include "io/temp_dir.hpp"
 
 using namespace heatnet;
@@ -28,7 +31,10 @@ std::string error_of(const std::function<void()>& f) {
 TEST_CASE("Vistas reader maps v1.2 ids to the 13 classes, both label layouts") {
   test::TempDir tmp("vistas");
   write(tmp.path / "training" / "images" / "a.jpg", 3, std::vector<uint8_t>(12, 90));
-  write(tmp.path / "training" / "v1.2" / "labels" / "a.png", 1, {13, 2, 27, 65});
+  // Vistas v1.2 labels are palettised PNGs: the reader must give the indices, not colours.
+  std::string png = test::palette_png(2, 2, {13, 2, 27, 65}, 66);
+  fs::create_directories(tmp.path / "training" / "v1.2" / "labels");
+  std::ofstream(tmp.path / "training" / "v1.2" / "labels" / "a.png", std::ios::binary).write(png.data(), std::streamsize(png.size()));
   auto s = data::list_vistas(tmp.path, "training");
   REQUIRE(s.size() == 1);
   CHECK(data::load_vistas(s[0]).label == std::vector<uint8_t>{data::kRoad, data::kCurb, data::kSky, data::kIgnore});

@@ -33,7 +33,8 @@ struct ImageExpect {
 // image, or does not match `expect`.
 Image read_image(const std::filesystem::path& path, ImageExpect expect = {});
 
-// An 8-bit single-channel label map; a palettised PNG gives its palette indices.
+// An 8-bit single-channel label map; a palettised PNG gives its palette indices (recovered from
+// the decoded colours: if two palette entries share a colour, the lower index is returned).
 Image read_label_png(const std::filesystem::path& path, ImageExpect expect = {});
 
 // Writes atomically; the format follows the extension (.png; .jpg/.jpeg for 8-bit 1/3-channel).
