@@ -21,7 +21,7 @@ void add_synth_command(CLI::App& app) {
   auto preset = std::make_shared<std::string>("small");
   auto seed = std::make_shared<uint64_t>(1);
   auto threads = std::make_shared<int>(0);
-  cmd->add_option("--out", *out, "Output folder (created)")->required()->type_name("DIR");
+  cmd->add_option("--out", *out, "Output folder (created; an earlier synth output there is replaced)")->required()->type_name("DIR");
   cmd->add_option("--preset", *preset, "tiny | small | full (default small)")
       ->check(CLI::IsMember({"tiny", "small", "full"}));
   cmd->add_option("--seed", *seed, "World seed (default 1); same seed and preset -> identical files");

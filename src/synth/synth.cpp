@@ -222,6 +222,13 @@ SynthStats run_synth(const SynthOptions& opt) {
   const int W = rig.left.width, H = rig.left.height;
   const fs::path out = opt.out;
   std::error_code ec;
+  // A rerun replaces an earlier synth output completely (no stale frames of another preset);
+  // any other non-empty folder is left alone.
+  if (fs::is_directory(out) && !fs::is_empty(out)) {
+    if (!fs::exists(out / "synth.json"))
+      throw InputError(out.string() + ": folder is not empty and holds no synth.json (not a synth output); refusing to write there");
+    for (const char* sub : {"freiburg", "freiburg_gt", "vistas", "mf"}) fs::remove_all(out / sub, ec);
+  }
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out)) throw InputError(out.string() + ": cannot create the output folder" + (ec ? ": " + ec.message() : ""));
   write_rig_json(out / "calibration.json", rig);

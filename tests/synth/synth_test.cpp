@@ -203,3 +203,15 @@ TEST_CASE("the thermal camera model: unproject inverts the radtan projection") {
     }
   CHECK_THROWS_AS(synth::preset_by_name("huge"), UsageError);
 }
+
+TEST_CASE("synth replaces its own earlier output and refuses a foreign non-empty folder") {
+  test::TempDir t("synout");
+  render_tiny(t.path, 1);
+  auto first = files_under(t.path);
+  render_tiny(t.path, 2);  // other stamps: the old frames must be gone
+  CHECK(files_under(t.path).size() == first.size());
+  test::TempDir f("synforeign");
+  std::ofstream(f.path / "mine.txt") << "keep me";
+  CHECK_THROWS_WITH(render_tiny(f.path, 1), Catch::Contains("not a synth output"));
+  CHECK(std::filesystem::exists(f.path / "mine.txt"));
+}

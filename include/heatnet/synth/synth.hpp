@@ -33,7 +33,8 @@ struct SynthStats {
   double seconds = 0;
 };
 
-// Renders everything under options.out (created; existing files are replaced atomically).
+// Renders everything under options.out: created if missing; an earlier synth output there is
+// replaced; any other non-empty folder is an InputError. Files are written atomically.
 // Deterministic: the same seed and preset give identical bytes, whatever the thread count.
 SynthStats run_synth(const SynthOptions& options);
 
