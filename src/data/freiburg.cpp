@@ -74,6 +74,11 @@ std::vector<FreiburgSample> list_freiburg_test(const fs::path& root, const std::
     FreiburgSample s;
     s.rgb = rgb;
     s.thermal = dir / "ImagesIR" / (stem + "_ir.png");
+    // The published test set's IR names drop the trailing 0 of the stamp.
+    if (!fs::exists(s.thermal) && stem.size() > 1 && stem.back() == '0') {
+      fs::path alt = dir / "ImagesIR" / (stem.substr(0, stem.size() - 1) + "_ir.png");
+      if (fs::exists(alt)) s.thermal = alt;
+    }
     s.label = dir / "SegmentationClass" / (stem + "_rgb.npy");
     if (!fs::exists(s.label)) s.label = dir / "SegmentationClass" / (stem + ".npy");
     if (!fs::exists(s.thermal)) throw InputError(s.thermal.string() + ": missing (thermal image for " + rgb.string() + ")");

@@ -100,6 +100,15 @@ TEST_CASE("Freiburg test reader takes int64 and uint8 .npy labels and checks the
   io::write_npy(day / "SegmentationClass" / "fl_ir_aligned_5_50_rgb.npy", {4, 2}, ids.data());
   CHECK(error_of([&] { data::load_freiburg(s[0]); }).find("wrong shape") != std::string::npos);
   CHECK(error_of([&] { data::list_freiburg_test(tmp.path, "night"); }).find("night/ImagesRGB: missing folder") != std::string::npos);
+  // The published IR names drop the stamp's trailing 0.
+  fs::path night = tmp.path / "night";
+  png(night / "ImagesRGB" / "fl_ir_aligned_7_8345710670_rgb.png", 4, 2, 3, 8);
+  png(night / "ImagesIR" / "fl_ir_aligned_7_834571067_ir.png", 4, 2, 1, 16);
+  io::write_npy(night / "SegmentationClass" / "fl_ir_aligned_7_8345710670_rgb.npy", {2, 4}, u8.data());
+  auto n = data::list_freiburg_test(tmp.path, "night");
+  REQUIRE(n.size() == 1);
+  CHECK(n[0].thermal.filename() == "fl_ir_aligned_7_834571067_ir.png");
+  CHECK(n[0].night);
 }
 
 TEST_CASE("MF reader follows the split lists and splits R,G,B,T") {
