@@ -8,14 +8,14 @@
 namespace heatnet::cli {
 
 void add_synth_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "synth",
-      "Render the synthetic RGB-thermal world (day and night drives, ground truth, true calibration).\n"
+  auto* cmd = app.add_subcommand("synth", "Render the synthetic RGB-thermal world in the real data-set layouts");
+  cmd->footer(
+      "Day and night drives with ground truth and the rig's true calibration, deterministic per seed.\n"
       "Writes under DIR: freiburg/train/seq_XX_{day|night}/NN/{fl_rgb,fr_rgb,fl_ir,fl_ir_aligned,fl_depth},\n"
       "freiburg_gt/train/.../fl_rgb_labels (13-class ground truth, never for training),\n"
       "freiburg/test/{day|night}/{ImagesRGB,ImagesIR,SegmentationClass}, vistas/{training,validation}/\n"
       "{images,v1.2/labels}, mf/{images,labels,*.txt}, calibration.json, camchain.yaml, synth.json.\n"
-      "Presets: tiny (unit tests: 240x81 RGB, 80x64 thermal, 3+3 train frames), small (demo: 480x162 RGB,\n"
+      "Presets: tiny (unit tests: 240x81 RGB, 80x64 thermal, 3+3 train frames), small (demo: 480x163 RGB,\n"
       "160x128 thermal, 160+160 train frames), full (authors' sizes: 1920x650 RGB, 640x512 thermal,\n200+200 train frames, about 4 GB).");
   auto out = std::make_shared<std::string>();
   auto preset = std::make_shared<std::string>("small");
