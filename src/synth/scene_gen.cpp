@@ -235,6 +235,7 @@ Drive generate_drive(uint64_t seed, bool night, int frames) {
   d.ambient_temp_night = d.ambient_temp_day - float(rng.uniform(3, 6));
   float el = float(rng.uniform(0.35, 1.1)), az = float(rng.uniform(-2.5, 2.5));
   d.sun_dir = {std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az)};
+  d.overcast = rng.chance(0.35) ? float(rng.uniform(0.5, 1.0)) : float(rng.uniform(0, 0.2));
   float length = frames * d.step + 140;
   Builder b{d, rng};
   for (float z = -30; z < length;) {

@@ -48,12 +48,13 @@ std::vector<Light> night_lights(const std::vector<Prim>& prims, const View& view
   return L;
 }
 
-glm::vec3 sky_colour(glm::vec3 dir, bool night, uint64_t seed) {
+glm::vec3 sky_colour(glm::vec3 dir, bool night, float overcast, uint64_t seed) {
   float el = std::clamp(dir.y, -0.2f, 1.f);
   if (night) return glm::mix(glm::vec3(0.030f, 0.024f, 0.02f), glm::vec3(0.004f, 0.005f, 0.010f), std::clamp(el * 4, 0.f, 1.f));
   glm::vec3 base = glm::mix(glm::vec3(0.80f, 0.85f, 0.92f), glm::vec3(0.30f, 0.48f, 0.85f), std::clamp(el * 2.5f, 0.f, 1.f));
   float cloud = fbm(dir.x / (el + 0.15f) * 2, dir.z / (el + 0.15f) * 2, seed);
-  return glm::mix(base, glm::vec3(0.92f), std::clamp((cloud - 0.55f) * 3, 0.f, 0.85f));
+  glm::vec3 clear = glm::mix(base, glm::vec3(0.92f), std::clamp((cloud - 0.55f) * 3, 0.f, 0.85f));
+  return glm::mix(clear, glm::vec3(0.70f, 0.72f, 0.75f) * (0.9f + 0.2f * cloud), overcast);
 }
 
 }  // namespace
@@ -73,16 +74,16 @@ std::vector<uint8_t> shade_rgb(const Drive& d, const std::vector<Prim>& prims, c
       const Surface& su = s[i];
       glm::vec3 dir = glm::normalize(R * glm::vec3(rays[i], 1.f)), c;
       if (su.prim == kSky) {
-        c = sky_colour(dir, d.night, d.seed);
+        c = sky_colour(dir, d.night, d.overcast, d.seed);
       } else {
         Look l = look_at(d, prims, su);
         glm::vec3 n = su.normal;
         if (glm::dot(n, dir) > 0) n = -n;
         glm::vec3 light;
         if (!d.night) {
-          float direct = std::max(0.f, glm::dot(n, d.sun_dir));
+          float direct = std::max(0.f, glm::dot(n, d.sun_dir)) * (1 - 0.85f * d.overcast);
           if (direct > 0 && n.y > 0.9f && su.world.y < 0.3f && shadows.shadowed(su.world)) direct = 0;
-          light = glm::vec3(1.15f, 1.1f, 1.0f) * direct + glm::vec3(0.38f, 0.42f, 0.5f) * (0.65f + 0.35f * n.y);
+          light = glm::vec3(1.15f, 1.1f, 1.0f) * direct + glm::vec3(0.38f, 0.42f, 0.5f) * (1 + 0.6f * d.overcast) * (0.65f + 0.35f * n.y);
         } else {
           light = glm::vec3(0.010f, 0.011f, 0.016f) * (0.6f + 0.4f * n.y);
           for (const auto& L : lights) {
@@ -97,7 +98,7 @@ std::vector<uint8_t> shade_rgb(const Drive& d, const std::vector<Prim>& prims, c
           }
         }
         c = l.albedo * light;
-        if (l.glass) c += sky_colour(glm::reflect(dir, n), d.night, d.seed) * 0.25f;
+        if (l.glass) c += sky_colour(glm::reflect(dir, n), d.night, d.overcast, d.seed) * 0.25f;
         if (d.night) c += l.emission;
       }
       img.at<cv::Vec3f>(y, x) = {c.x, c.y, c.z};
@@ -172,7 +173,7 @@ std::vector<float> temperatures(const Drive& d, const std::vector<Prim>& prims, 
       continue;
     }
     Look l = look_at(d, prims, su);
-    float sun = d.night ? 0 : std::max(0.f, glm::dot(su.normal, d.sun_dir));
+    float sun = d.night ? 0 : std::max(0.f, glm::dot(su.normal, d.sun_dir)) * (1 - 0.85f * d.overcast);
     if (sun > 0 && su.normal.y > 0.9f && su.world.y < 0.3f && shadows.shadowed(su.world)) sun = 0;  // cooler in shade
     if (su.prim == kGround) {
       Ground g = ground_at(d, su.world);

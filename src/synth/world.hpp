@@ -46,6 +46,7 @@ struct Drive {
   std::vector<Prim> prims;
   std::vector<Segment> segments;
   glm::vec3 sun_dir{0.3f, 0.8f, 0.4f};  // towards the sun
+  float overcast = 0;                   // 0 clear .. 1 grey sky, no direct sun
   float ambient_temp_day = 18, ambient_temp_night = 6;
   float cam_height = 1.7f, cam_x = 1.75f, pitch = 0, step = 2.0f;
 };
