@@ -37,7 +37,7 @@ TEST_CASE("normalisation follows the authors' worked numbers") {
   CHECK(data::normalise_rgb(51) == Approx(-0.6));
 }
 
-TEST_CASE("crop windows: test [148, 852) and train [150, 850) of 960x320, random 320x640 inside") {
+TEST_CASE("crop windows: test columns 148..852 and train 150..850 of 960x320, random 320x640 inside") {
   data::PreprocessConfig c;
   CHECK(c.test_columns == Window{148, 0, 704, 320});
   CHECK(c.train_columns == Window{150, 0, 700, 320});
