@@ -21,6 +21,7 @@
 #include "synth/random.hpp"
 #include "synth/raycast.hpp"
 #include "synth/shade.hpp"
+#include "synth/vistas_ids.hpp"
 
 namespace heatnet::synth {
 
@@ -321,7 +322,8 @@ SynthStats run_synth(const SynthOptions& opt) {
         for (int c = 0; c < 3; ++c) rgbt.u8[q * 4 + c] = rgb[q * 3 + c];
         double t = (raw[q] - 21800.0) / (25000.0 - 21800.0);
         rgbt.u8[q * 4 + 3] = uint8_t(std::clamp(std::lround(t * 255), 0l, 255l));
-        mfl.u8[q] = data::fr13_to_mf(data::vistas_to_fr13(lab[q]));
+        // MF labels guard rails (6) although the 13 classes fold them into fence.
+        mfl.u8[q] = lab[q] == vid::kGuardRail ? 6 : data::fr13_to_mf(data::vistas_to_fr13(lab[q]));
       }
       char name[16];
       std::snprintf(name, sizeof name, "%05d%c", i + 1, night ? 'N' : 'D');

@@ -174,7 +174,7 @@ TEST_CASE("readers read back what synth wrote: Freiburg test, MF, calibration fi
       auto m = data::load_mf(s);
       CHECK(m.rgb.width == 80);
       CHECK(m.rgb.height == 60);
-      CHECK(*std::max_element(m.label.begin(), m.label.end()) <= 4);
+      for (auto v : std::set<uint8_t>(m.label.begin(), m.label.end())) CHECK((v <= 4 || v == 6));
       ++mf;
     }
   }
