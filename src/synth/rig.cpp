@@ -142,10 +142,10 @@ std::string matrix_yaml(const Pose& p, const char* indent) {
   s << indent << "- [0.0, 0.0, 0.0, 1.0]\n";
   return s.str();
 }
-std::string camera_yaml(const Camera& c, const char* topic) {
+std::string camera_yaml(const Camera& c, const char* topic, const char* overlaps) {
   std::ostringstream s;
   s.precision(12);
-  s << "  camera_model: pinhole\n  intrinsics: [" << c.fx << ", " << c.fy << ", " << c.cx << ", " << c.cy << "]\n"
+  s << "  cam_overlaps: " << overlaps << "\n  camera_model: pinhole\n  intrinsics: [" << c.fx << ", " << c.fy << ", " << c.cx << ", " << c.cy << "]\n"
     << "  distortion_model: radtan\n  distortion_coeffs: [" << c.dist[0] << ", " << c.dist[1] << ", " << c.dist[2] << ", "
     << c.dist[3] << "]\n  resolution: [" << c.width << ", " << c.height << "]\n  rostopic: " << topic << "\n";
   return s.str();
@@ -168,10 +168,10 @@ void write_rig_json(const std::filesystem::path& path, const Rig& rig) {
 void write_camchain_yaml(const std::filesystem::path& path, const Rig& rig) {
   Pose ir_from_left = rig.thermal_from_left;
   Pose right_from_ir = rig.right_from_left * ir_from_left.inverse();
-  std::string y = "cam0:\n" + camera_yaml(rig.left, "/camera/fl_rgb/image_rect") + "cam1:\n  T_cn_cnm1:\n" +
-                  matrix_yaml(ir_from_left, "  ") + camera_yaml(rig.thermal, "/camera/fl_ir/image_raw") +
+  std::string y = "cam0:\n" + camera_yaml(rig.left, "/camera/fl_rgb/image_rect", "[1, 2]") + "cam1:\n  T_cn_cnm1:\n" +
+                  matrix_yaml(ir_from_left, "  ") + camera_yaml(rig.thermal, "/camera/fl_ir/image_raw", "[0, 2]") +
                   "cam2:\n  T_cn_cnm1:\n" + matrix_yaml(right_from_ir, "  ") +
-                  camera_yaml(rig.right, "/camera/fr_rgb/image_rect");
+                  camera_yaml(rig.right, "/camera/fr_rgb/image_rect", "[0, 1]");
   io::write_atomic(path, y);
 }
 
