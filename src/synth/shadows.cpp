@@ -31,7 +31,7 @@ GroundShadows::GroundShadows(const std::vector<Prim>& prims, glm::vec3 sun) {
   float zmin = 1e30f, zmax = -1e30f;
   for (const auto& p : prims) {
     // Low slabs (curbs, sidewalks) would shadow themselves; cut-outs are mostly holes.
-    float top = p.shape == Shape::Cylinder ? p.c.y + p.h.y : p.c.y + p.h.y;
+    float top = p.c.y + p.h.y;  // box: centre + half height; cylinder: base + height
     if (top < 0.3f || p.cut != Cut::None) continue;
     glm::vec3 lo = -p.h, hi = p.h;
     if (p.shape == Shape::Cylinder) lo = {-p.h.x, 0, -p.h.x}, hi = {p.h.x, p.h.y, p.h.x};
