@@ -25,6 +25,7 @@ struct Builder {
   Rng& rng;
   uint32_t next_id = 1;
 
+  // The returned reference is valid until the next add (the vector may grow).
   Prim& add(Shape s, uint8_t vistas, Tex tex, glm::vec3 c, glm::vec3 h, glm::vec3 color, float t_day, float t_night) {
     Prim p;
     p.shape = s;
@@ -57,11 +58,10 @@ struct Builder {
     glm::vec3 legs = hsv(float(rng.uniform(0.55, 0.7)), float(rng.uniform(0, 0.6)), float(rng.uniform(0.1, 0.5)));
     glm::vec3 skin = hsv(float(rng.uniform(0.03, 0.09)), float(rng.uniform(0.3, 0.6)), float(rng.uniform(0.35, 0.95)));
     // Clothes are a few degrees below skin; both are warm against the night.
-    Prim* parts[3];
-    parts[0] = &box(v, Tex::Cloth, x, base, z, {0.34f * s, 0.86f * s, 0.22f * s}, legs, 29, 28);
-    parts[1] = &cyl(v, Tex::Cloth, x, base + 0.86f * s, z, 0.21f * s, 0.64f * s, top, 30, 29);
-    parts[2] = &add(Shape::Ellipsoid, v, Tex::Skin, {x, base + (1.50f + 0.13f) * s, z}, glm::vec3(0.1f, 0.13f, 0.11f) * s, skin, 34, 33.5f);
-    for (auto* p : parts) p->vel = vel;
+    // Set each part's velocity right away: a later push_back may move the vector.
+    box(v, Tex::Cloth, x, base, z, {0.34f * s, 0.86f * s, 0.22f * s}, legs, 29, 28).vel = vel;
+    cyl(v, Tex::Cloth, x, base + 0.86f * s, z, 0.21f * s, 0.64f * s, top, 30, 29).vel = vel;
+    add(Shape::Ellipsoid, v, Tex::Skin, {x, base + (1.50f + 0.13f) * s, z}, glm::vec3(0.1f, 0.13f, 0.11f) * s, skin, 34, 33.5f).vel = vel;
   }
 
   void car(float x, float z, bool oncoming, bool running, float speed) {
