@@ -76,8 +76,15 @@ float B(uint k, uint n) {
 
 void main() {
   uint t = gl_LocalInvocationID.x, tx = t % 16u, ty = t / 16u;
-  uint m0 = gl_WorkGroupID.x * BM, n0 = gl_WorkGroupID.y * BN;
+#ifdef WGRAD
+  uint m0 = gl_WorkGroupID.x * BM;
+#else
+  // Row blocks past the device's group-count limit continue in z (large images).
+  uint m0 = (gl_WorkGroupID.z * gl_NumWorkGroups.x + gl_WorkGroupID.x) * BM;
+#endif
+  uint n0 = gl_WorkGroupID.y * BN;
   uint mt = M_TOTAL, nt = N_TOTAL, kb = K_BEGIN, ke = K_END;
+  if (m0 >= mt) return;  // the whole workgroup: no barrier is left waiting
   float acc[4][4];
   [[unroll]] for (int i = 0; i < 4; i++)
     [[unroll]] for (int j = 0; j < 4; j++) acc[i][j] = 0.0;

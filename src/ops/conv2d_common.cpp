@@ -62,30 +62,37 @@ int64_t batch_chunk(const gpu::DeviceProfile& prof, int64_t N, int64_t per_image
   return nb;
 }
 
-void split_k(const Geometry& g, const Tensor& dw, int64_t chunk, uint32_t splits, const SplitFn& fn) {
-  const auto& prof = dw.storage()->device().profile();
-  int64_t chunks = (g.N + chunk - 1) / chunk, slice = g.K * g.crs();
+void check_loop_trips(const gpu::Device& dev, int64_t trips, const char* what) {
+  if (dev.profile().is_cpu && trips > kMaxLoopTrips)
+    throw InputError(std::string("conv2d: ") + what + " needs " + std::to_string(trips) +
+                     " loop iterations per invocation; this CPU device stops loops after 65535");
+}
+
+void split_k(const Tensor& out, int64_t N, int64_t chunk, int64_t splits, int64_t min_splits, const SplitFn& fn) {
+  gpu::Device& dev = out.storage()->device();
+  const auto& prof = dev.profile();
+  int64_t chunks = (N + chunk - 1) / chunk, slice = out.numel();
   int64_t room = int64_t(std::min<uint64_t>(prof.max_storage_range / 4, prof.max_texel_elements) - 1024);
   int64_t most = std::max<int64_t>(1, room / (slice * chunks));
-  splits = u32(std::clamp<int64_t>(splits, 1, most));
+  if (min_splits > most) throw InputError("conv2d: reduction partials would exceed one device binding");
+  splits = std::clamp<int64_t>(std::max(splits, min_splits), 1, most);
   if (chunks * splits == 1) {
-    Bound b = bind(dw);
-    fn(0, g.N, b, b.off, 1);
+    Bound b = bind(out);
+    fn(0, N, b, b.off, 1);
     return;
   }
-  if (chunks * splits * slice > room) throw InputError("conv2d: grad-weight partials exceed one device binding");
-  Tensor part(dw.storage()->device(), {chunks * splits, g.K, g.C, g.R, g.S});
+  Tensor part(dev, {chunks * splits, slice});
   Bound pb = bind(part);
   for (int64_t c = 0; c < chunks; ++c) {
-    int64_t n0 = c * chunk, nb = std::min(chunk, g.N - n0);
-    fn(n0, nb, pb, pb.off + u32(c * splits * slice), splits);
+    int64_t n0 = c * chunk, nb = std::min(chunk, N - n0);
+    fn(n0, nb, pb, pb.off + u32(c * splits * slice), u32(splits));
   }
-  gpu::Stream& stream = dw.storage()->device().stream();
-  gpu::Kernel& k = dw.storage()->device().kernels().get("conv2d/reduce_splits");
+  gpu::Kernel& k = dev.kernels().get("conv2d/reduce_splits");
+  check_loop_trips(dev, chunks * splits, "the split reduction");
   ConvPush push{};
-  Bound ob = bind(dw);
+  Bound ob = bind(out);
   push.off0 = pb.off, push.off1 = ob.off, push.splits = u32(chunks * splits), push.count = u32(slice);
-  stream.dispatch(k, {pb.span, ob.span}, push, stream.groups_for(k, uint64_t(slice)));
+  dev.stream().dispatch(k, {pb.span, ob.span}, push, dev.stream().groups_for(k, uint64_t(slice)));
 }
 
 Tensor bias_grad(const Tensor& dy) {
@@ -94,15 +101,16 @@ Tensor bias_grad(const Tensor& dy) {
   Tensor db(dev, {K});
   gpu::Kernel& k = dev.kernels().get("conv2d/bias_grad");
   int64_t chunk = batch_chunk(dev.profile(), N, K * P * Q, 1);
-  Bound ob = bind(db);
-  for (int64_t n0 = 0; n0 < N; n0 += chunk) {
-    int64_t nb = std::min(chunk, N - n0);
+  // Workgroup z sums `span` consecutive (n, p, q) of each channel, each lane every 64th.
+  const int64_t per_chunk = std::min(chunk, N) * P * Q, span_max = kMaxLoopTrips * 64;
+  int64_t min_splits = (per_chunk + span_max - 1) / span_max;
+  split_k(db, N, chunk, 1, min_splits, [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp) {
     Bound ib = bind(dy, n0 * K * P * Q, nb * K * P * Q);
     ConvPush push{};
     push.N = u32(nb), push.K = u32(K), push.P = u32(P), push.Q = u32(Q);
-    push.off0 = ib.off, push.off1 = ob.off, push.has_bias = n0 > 0;  // later chunks add on
-    dev.stream().dispatch(k, {ib.span, ob.span}, push, {u32(K), 1, 1});
-  }
+    push.off0 = ib.off, push.off1 = out_off, push.split_rows = ceil_div(nb * P * Q, sp);
+    dev.stream().dispatch(k, {ib.span, part.span}, push, {u32(K), 1, sp});
+  });
   return db;
 }
 

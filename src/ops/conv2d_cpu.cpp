@@ -38,6 +38,7 @@ void tile(const Geometry& g, const Tensor& in, const Tensor& w, const Tensor* bi
   gpu::Device& dev = in.storage()->device();
   const int64_t oc = dgrad ? g.C : g.K, oh = dgrad ? g.H : g.P, ow = dgrad ? g.W : g.Q;
   const int64_t tk = tile_channels(oc);
+  check_loop_trips(dev, (dgrad ? g.K : g.C) * g.R * g.S + g.R * g.S + g.R, "the cpu-device tile");
   Tensor packed = pack(g, w, bias, dgrad);
   // grad-input runs one output phase (h % sh, w % sw) per workgroup z; phase 0 is the largest.
   const int64_t sy = dgrad ? g.p.stride_h : 1, sx = dgrad ? g.p.stride_w : 1;
@@ -84,9 +85,11 @@ void cpu_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const
   // Enough workgroups to keep every core busy; at least 8 output rows per split.
   const uint32_t gx = ceil_div(ceil_div(g.crs(), 4), kLanes), gy = ceil_div(g.K, kTile);
   int64_t want = (32 + gx * gy - 1) / (gx * gy), rows = std::min(chunk, g.N) * g.P;
-  uint32_t splits = u32(std::clamp<int64_t>(want, 1, std::max<int64_t>(1, rows / 8)));
+  int64_t splits = std::clamp<int64_t>(want, 1, std::max<int64_t>(1, rows / 8));
+  // Each invocation loops over split_rows rows of Q (or Q/4) columns: keep that in the limit.
+  const int64_t rows_max = std::max<int64_t>(1, kMaxLoopTrips / ((vec ? g.Q / 4 : g.Q) + 2));
   const VkFormat fmt = vec ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT;
-  split_k(g, dw, chunk, splits, [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp) {
+  split_k(dw, g.N, chunk, splits, (rows + rows_max - 1) / rows_max, [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp) {
     Bound yb = bind(dy, n0 * yi, nb * yi), xb = bind(x, n0 * xi, nb * xi);
     ConvPush push = g.push();
     push.N = u32(nb), push.off0 = yb.off, push.off1 = xb.off, push.off2 = out_off;

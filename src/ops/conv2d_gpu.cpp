@@ -8,13 +8,20 @@
 namespace heatnet::ops::conv {
 namespace {
 constexpr int64_t kBlock = 64;  // BM = BN in the shader
+
+// Row blocks along x, continuing in z past the group-count limit (the shader folds them).
+gpu::Groups row_blocks(const gpu::Device& dev, int64_t rows, int64_t cols) {
+  int64_t blocks = (rows + kBlock - 1) / kBlock, x = std::min<int64_t>(blocks, dev.profile().max_workgroup_count[0]);
+  return {u32(x), ceil_div(cols, kBlock), ceil_div(blocks, x)};
 }
+}  // namespace
 
 void gpu_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y) {
   gpu::Device& dev = x.storage()->device();
   gpu::Kernel& k = dev.kernels().get("conv2d/gpu_fwd");
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
-  int64_t chunk = batch_chunk(dev.profile(), g.N, std::max(xi, yi), (g.P * g.Q + kBlock - 1) / kBlock + 1);
+  int64_t chunk = batch_chunk(dev.profile(), g.N, std::max(xi, yi), 1);
+  check_loop_trips(dev, g.crs() / 16 + 2, "the gpu forward");
   Bound wb = bind(w), bb = bias ? bind(*bias) : wb;
   for (int64_t n0 = 0; n0 < g.N; n0 += chunk) {
     int64_t nb = std::min(chunk, g.N - n0);
@@ -23,7 +30,7 @@ void gpu_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tens
     push.N = u32(nb), push.off0 = xb.off, push.off1 = wb.off, push.off2 = bb.off, push.off3 = ob.off;
     push.has_bias = bias != nullptr;
     dev.stream().dispatch(k, {xb.span, wb.span, bb.span, ob.span}, push,
-                          {ceil_div(nb * g.P * g.Q, kBlock), ceil_div(g.K, kBlock), 1});
+                          row_blocks(dev, nb * g.P * g.Q, g.K));
   }
 }
 
@@ -31,7 +38,8 @@ void gpu_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const 
   gpu::Device& dev = dy.storage()->device();
   gpu::Kernel& k = dev.kernels().get("conv2d/gpu_dgrad");
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
-  int64_t chunk = batch_chunk(dev.profile(), g.N, std::max(xi, yi), (g.H * g.W + kBlock - 1) / kBlock + 1);
+  int64_t chunk = batch_chunk(dev.profile(), g.N, std::max(xi, yi), 1);
+  check_loop_trips(dev, g.K * g.R * g.S / 16 + 2, "the gpu grad-input");
   Bound wb = bind(w);
   for (int64_t n0 = 0; n0 < g.N; n0 += chunk) {
     int64_t nb = std::min(chunk, g.N - n0);
@@ -40,7 +48,7 @@ void gpu_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const 
     push.N = u32(nb), push.off0 = yb.off, push.off1 = wb.off, push.off3 = ob.off;
     // Binding 2 (bias) is unused in this variant; any valid range satisfies the layout.
     dev.stream().dispatch(k, {yb.span, wb.span, wb.span, ob.span}, push,
-                          {ceil_div(nb * g.H * g.W, kBlock), ceil_div(g.C, kBlock), 1});
+                          row_blocks(dev, nb * g.H * g.W, g.C));
   }
 }
 
@@ -52,8 +60,9 @@ void gpu_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const
   const uint32_t gx = ceil_div(g.K, kBlock), gy = ceil_div(g.crs(), kBlock);
   // About 256 workgroups in all, each reducing at least 256 pixels.
   int64_t pixels = std::min(chunk, g.N) * g.P * g.Q, want = (256 + gx * gy - 1) / (gx * gy);
-  uint32_t splits = u32(std::clamp<int64_t>(want, 1, std::max<int64_t>(1, pixels / 256)));
-  split_k(g, dw, chunk, splits, [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp) {
+  int64_t splits = std::clamp<int64_t>(want, 1, std::max<int64_t>(1, pixels / 256));
+  const int64_t pixels_max = kMaxLoopTrips * 16;  // the k loop steps 16 pixels
+  split_k(dw, g.N, chunk, splits, (pixels + pixels_max - 1) / pixels_max, [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp) {
     Bound yb = bind(dy, n0 * yi, nb * yi), xb = bind(x, n0 * xi, nb * xi);
     ConvPush push = g.push();
     push.N = u32(nb), push.off0 = yb.off, push.off1 = xb.off, push.off3 = out_off;

@@ -44,12 +44,21 @@ Bound bind(const Tensor& t, int64_t first = 0, int64_t count = -1);
 // `per_image_groups` workgroups along x stay inside the device's limits.
 int64_t batch_chunk(const gpu::DeviceProfile& prof, int64_t N, int64_t per_image_elems, int64_t per_image_groups);
 
-// grad-weight's split-K: for each batch chunk [n0, n0 + nb), `fn` records kernels that write
-// `splits` K x CRS partial slices from element `out_off` of `part` (slice z at out_off +
-// z*K*CRS). With one slice in all, `part` is dw itself; otherwise the slices are added in
-// a fixed order afterwards. `splits` is lowered to keep the partials inside one binding.
+// llvmpipe ends any shader invocation's loops after 65535 iterations in all (its loop
+// limiter counts every back-edge of every loop and is never reset), silently truncating
+// long reductions. Kernels are split so one invocation iterates at most this often.
+constexpr int64_t kMaxLoopTrips = 32768;
+// Throws InputError when a kernel cannot be split below the limit on this device.
+void check_loop_trips(const gpu::Device& dev, int64_t trips, const char* what);
+
+// Split-K reductions (grad-weight, grad-bias): for each batch chunk [n0, n0 + nb) of N
+// images, `fn` records kernels that write `splits` partial slices of out.numel() elements
+// from element `out_off` of `part` (slice z at out_off + z * out.numel()). With one slice in
+// all, `part` is `out` itself; otherwise reduce_splits adds the slices in a fixed order.
+// `splits` is at least `min_splits` (the loop-trip limit) and lowered towards it to keep
+// the partials inside one binding.
 using SplitFn = std::function<void(int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t splits)>;
-void split_k(const Geometry& g, const Tensor& dw, int64_t chunk, uint32_t splits, const SplitFn& fn);
+void split_k(const Tensor& out, int64_t N, int64_t chunk, int64_t splits, int64_t min_splits, const SplitFn& fn);
 
 // grad-bias for every path: a fixed-order reduction over n, p, q.
 Tensor bias_grad(const Tensor& grad_out);

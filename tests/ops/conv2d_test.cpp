@@ -2,6 +2,8 @@
 // the reference backward against finite differences, and run-to-run determinism.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -160,5 +162,38 @@ TEST_CASE("conv2d reads tensors that start inside their buffer") {
     CHECK(test::rel_l2(g.grad_input.to_vector<float>(), test::ref_conv_grad_input(s, dyd, wd)) <= 1e-5);
     CHECK(test::rel_l2(g.grad_weight.to_vector<float>(), test::ref_conv_grad_weight(s, dyd, xd)) <= 1e-5);
     CHECK(test::rel_l2(g.grad_bias.to_vector<float>(), test::ref_conv_grad_bias(s, dyd)) <= 1e-5);
+  }
+}
+
+// Tensors larger than one binding (128 MiB on lavapipe) run in batch chunks, and
+// reductions over 34M positions need many splits (llvmpipe stops any invocation's loops
+// after 65535 iterations). A 1x1 single-channel convolution keeps the expected values
+// cheap: y = w x + b, dx = w dy, dw = sum(dy x), db = sum(dy).
+TEST_CASE("conv2d splits tensors larger than one binding by batch") {
+  const int64_t N = 3, H = 2400, W = 4800, img = H * W;
+  const auto& prof = gpu::Device::global().profile();
+  REQUIRE(uint64_t(N * img * 4) > std::min<uint64_t>(prof.max_storage_range, prof.max_texel_elements * 4));
+  std::vector<float> xv = test::random_floats(size_t(N * img), 5), dyv = test::random_floats(size_t(N * img), 6);
+  Tensor x = Tensor::from({N, 1, H, W}, xv), dy = Tensor::from({N, 1, H, W}, dyv);
+  Tensor w = Tensor::from({1, 1, 1, 1}, std::vector<float>{0.75f}), b = Tensor::from({1}, std::vector<float>{0.25f});
+  double dw = 0, db = 0;
+  for (size_t i = 0; i < xv.size(); ++i) dw += double(dyv[i]) * xv[i], db += dyv[i];
+  auto max_err = [](const std::vector<float>& got, const std::vector<float>& in, double scale, double add) {
+    double e = 0;
+    for (size_t i = 0; i < got.size(); ++i) e = std::max(e, std::abs(double(got[i]) - (scale * in[i] + add)));
+    return e;
+  };
+  // The Gpu path's 64x64 tiles do 64x (4096x for grad-weight) the work of this 1x1
+  // single-channel problem: minutes on a CPU device, so it runs here only on a real GPU.
+  std::vector<ConvPath> paths = {ConvPath::Reference, ConvPath::CpuDevice};
+  if (!prof.is_cpu) paths.push_back(ConvPath::Gpu);
+  for (ConvPath path : paths) {
+    INFO(ops::conv_path_name(path));
+    Tensor y = ops::conv2d(x, w, &b, {}, path);
+    CHECK(max_err(y.to_vector<float>(), xv, 0.75, 0.25) <= 1e-6);
+    auto g = ops::conv2d_backward(dy, x, w, true, true, true, {}, path);
+    CHECK(max_err(g.grad_input.to_vector<float>(), dyv, 0.75, 0.0) <= 1e-6);
+    CHECK(std::abs(g.grad_weight.to_vector<float>()[0] - dw) <= 1e-5 * std::max(1.0, std::abs(dw)) + 0.05);
+    CHECK(std::abs(g.grad_bias.to_vector<float>()[0] - db) <= 1e-5 * std::max(1.0, std::abs(db)) + 0.05);
   }
 }
