@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "heatnet/calib/opencv_bridge.hpp"
 #include "heatnet/calib/se3.hpp"
@@ -172,4 +173,25 @@ TEST_CASE("se3: the small-angle form agrees with the full exp to second order") 
       CHECK(diff < 5 * e * e);       // so the forms agree to first order
     }
   }
+}
+
+TEST_CASE("se3: at xi = 0 both forms have the Jacobian [I, -X^]") {
+  const glm::dvec3 X(0.7, -0.4, 6.0);
+  const glm::dmat3 Xh = hat(X);
+  for (ExpForm form : {ExpForm::Full, ExpForm::SmallAngle}) {
+    Mat36 J;
+    glm::dvec3 Y = transform({0, 0, 0, 0, 0, 0}, X, &J, form);
+    CHECK(Y == X);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        CHECK(J[r][c] == (r == c ? 1.0 : 0.0));
+        CHECK(J[r][3 + c] == -Xh[c][r]);
+      }
+  }
+}
+
+TEST_CASE("se3: the OpenCV bridge refuses the small-angle form") {
+  ThermalParams p = initial_guess(13.0, 0.017, 640, 512);
+  p.form = ExpForm::SmallAngle;
+  CHECK_THROWS_AS(project_points_opencv(p, {{0, 0, 5}}), std::invalid_argument);
 }
