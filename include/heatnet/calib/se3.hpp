@@ -8,7 +8,7 @@
 // as Sophus orders its tangent), and exp(xi) = [[R(phi), V(phi) rho], [0, 1]] with
 //   R = I + A phi^ + B phi^2,  V = I + B phi^ + C phi^2,
 //   A = sin(th)/th, B = (1 - cos th)/th^2, C = (th - sin th)/th^3, th = |phi|,
-// and phi^ the cross-product matrix. Below th = 0.1 the coefficients (and their derivatives)
+// and phi^ the cross-product matrix. Below th = 0.3 the coefficients (and their derivatives)
 // are evaluated from their Taylor series, so the map is accurate to rounding at and near 0.
 //
 // The paper's small-angle form is the first-order expansion exp(xi) ~ I + xi^, i.e.
