@@ -2,9 +2,11 @@
 // unnormalise, floor, and the four weights nw, ne, sw, se (corner k at (x0 + k % 2, y0 + k / 2)).
 #ifndef HN_GRID_BILINEAR_GLSL
 #define HN_GRID_BILINEAR_GLSL
+#ifndef HN_GRID_PUSH_DECLARED
 layout(push_constant) uniform Push {
   uint N; uint C; uint Hin; uint Win; uint Hout; uint Wout; uint align_corners; uint count;
 } pc;
+#endif
 
 float unnormalize(float coord, uint size) {
   return pc.align_corners != 0u ? ((coord + 1.0) / 2.0) * float(size - 1u)

@@ -10,6 +10,7 @@ layout(std430, binding = 1) buffer Count { uint cnt[]; };
 #ifdef PLACE
 layout(std430, binding = 2) readonly buffer Offset { uint offset[]; };
 layout(std430, binding = 3) writeonly buffer Keys { uint keys[]; };
+layout(std430, binding = 4) writeonly buffer Owner { uint owner[]; };  // the list of each slot
 #endif
 #include "bilinear.glsl"
 void main() {
@@ -25,6 +26,7 @@ void main() {
 #ifdef PLACE
     uint left = atomicAdd(cnt[t], 0xffffffffu);  // countdown: slots left - 1 .. 0
     keys[offset[t] + left - 1u] = p * 4u + k;
+    owner[offset[t] + left - 1u] = t;
 #else
     atomicAdd(cnt[t], 1u);
 #endif

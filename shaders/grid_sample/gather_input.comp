@@ -1,14 +1,22 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // d/d input per (n, c, y, x): sum over the pixel's sorted (p, corner) list of weight * grad_out,
-// the weight recomputed exactly as the forward pass did.
+// the weight recomputed exactly as the forward pass did. llvmpipe ends an invocation's loops
+// after 65,535 iterations, so one pass sums at most `trips` entries, starting at entry
+// first_entry of each list and continuing the sum already in gin (first_entry > 0): the same
+// additions in the same order as one long loop, so the same bits.
 #include "hn_index.glsl"
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer G { float gout[]; };
 layout(std430, binding = 1) readonly buffer Grid { vec2 grid[]; };
 layout(std430, binding = 2) readonly buffer Offset { uint offset[]; };
 layout(std430, binding = 3) readonly buffer Keys { uint keys[]; };
-layout(std430, binding = 4) writeonly buffer Out { float gin[]; };
+layout(std430, binding = 4) buffer Out { float gin[]; };
+layout(push_constant) uniform Push {
+  uint N; uint C; uint Hin; uint Win; uint Hout; uint Wout; uint align_corners; uint count;
+  uint first_entry; uint trips;
+} pc;
+#define HN_GRID_PUSH_DECLARED
 #include "bilinear.glsl"
 void main() {
   uint i = hn_global_index();
@@ -16,8 +24,11 @@ void main() {
   uint plane = pc.Hin * pc.Win, hw = pc.Hout * pc.Wout;
   uint nc = i / plane, n = nc / pc.C, pix = i % plane;
   uint t = n * plane + pix;
-  float acc = 0.0;
-  for (uint e = offset[t]; e < offset[t + 1u]; ++e) {
+  uint begin = offset[t], end = offset[t + 1u];
+  if (pc.first_entry > 0u && end - begin <= pc.first_entry) return;  // list done in an earlier pass
+  float acc = pc.first_entry == 0u ? 0.0 : gin[i];
+  uint e0 = begin + pc.first_entry, e1 = end - e0 > pc.trips ? e0 + pc.trips : end;
+  for (uint e = e0; e < e1; ++e) {
     uint key = keys[e], p = key >> 2u, k = key & 3u;
     vec2 g = grid[n * hw + p];
     Bilinear b = bilinear(g.x, g.y);

@@ -13,9 +13,27 @@ struct ScanPush {
   uint32_t T, blocks;
 };
 struct SortPush {
-  uint32_t T;
+  uint32_t T, mode, d, gate, chunk;
+};
+struct GatherPush {
+  Push p;
+  uint32_t first_entry, trips;
 };
 constexpr uint64_t kScanBlock = 256;  // BLOCK in scan.comp
+constexpr uint64_t kSortGroup = 64;   // GROUP in bucket_sort.comp
+// llvmpipe ends an invocation's loops after 65,535 iterations in total; no invocation here loops
+// more than kMaxLoopTrips times: scan_top over <= kMaxLoopTrips blocks, the gather in passes of
+// kMaxLoopTrips entries, the sort's chunks of kSortChunk keys (chunk^2 / 2 + GROUP trips).
+constexpr uint64_t kMaxLoopTrips = 32768;
+constexpr uint32_t kSortChunk = 128;
+struct LoopLimits {
+  uint32_t sort_chunk = kSortChunk;
+  uint64_t gather_trips = kMaxLoopTrips, scan_blocks = kMaxLoopTrips;
+};
+LoopLimits& loop_limits() {
+  static LoopLimits l;
+  return l;
+}
 
 Push check(const Shape& input, const Tensor& grid, bool align, const char* op) {
   detail::check_dtype(grid, DType::F32, op, "grid");
@@ -42,23 +60,44 @@ void check_grad_out(const Tensor& g, const Push& p, const char* op) {
 // pixel t = (n, y, x) by count, scan, place and sort, then the gather.
 void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, const Push& push) {
   gpu::Device& dev = detail::device_of(grid);
+  const LoopLimits& lim = loop_limits();
   uint64_t T = uint64_t(push.N) * push.Hin * push.Win, blocks = (T + kScanBlock - 1) / kScanBlock;
+  detail::require(blocks <= lim.scan_blocks, "grid_sample_backward_input",
+                  "internal: scan over " + std::to_string(blocks) + " blocks exceeds the loop limit");
+  uint64_t nkeys = uint64_t(push.count) * 4;
   Tensor cnt(dev, {int64_t(T)}, DType::I32), offset(dev, {int64_t(T + 1)}, DType::I32);
   Tensor block_sum(dev, {int64_t(blocks)}, DType::I32);
-  Tensor keys(dev, {std::max<int64_t>(int64_t(push.count) * 4, 1)}, DType::I32);
+  Tensor keys(dev, {std::max<int64_t>(int64_t(nkeys), 1)}, DType::I32);
+  Tensor owner(dev, {std::max<int64_t>(int64_t(nkeys), 1)}, DType::I32);
   dev.stream().fill(cnt.span(), 0);
   detail::launch(grid, "grid_sample/bucket_count", {grid.span(), cnt.span()}, push, push.count);
   ScanPush sp{detail::u32(int64_t(T)), detail::u32(int64_t(blocks))};
   detail::launch(grid, "grid_sample/scan_sums", {cnt.span(), block_sum.span()}, sp, blocks);
   detail::launch(grid, "grid_sample/scan_top", {cnt.span(), block_sum.span()}, sp, 1);
   detail::launch(grid, "grid_sample/scan_apply", {cnt.span(), block_sum.span(), offset.span()}, sp, blocks);
-  detail::launch(grid, "grid_sample/bucket_place", {grid.span(), cnt.span(), offset.span(), keys.span()}, push,
-                 push.count);
-  detail::launch(grid, "grid_sample/bucket_sort", {offset.span(), keys.span()}, SortPush{sp.T}, T);
-  Push gp = push;
-  gp.count = detail::u32(gin.numel());
-  detail::launch(grid, "grid_sample/gather_input", {grad_out.span(), grid.span(), offset.span(), keys.span(), gin.span()},
-                 gp, gp.count);
+  detail::launch(grid, "grid_sample/bucket_place",
+                 {grid.span(), cnt.span(), offset.span(), keys.span(), owner.span()}, push, push.count);
+  // Bitonic merge sort of every list in bounded steps (bucket_sort.comp). A list holds at most
+  // one corner of each output pixel of its sample, so at most Hout * Wout keys.
+  const uint64_t longest = uint64_t(push.Hout) * push.Wout, groups = (nkeys + kSortGroup - 1) / kSortGroup;
+  const uint32_t chunk = lim.sort_chunk;
+  auto sort_step = [&](uint32_t mode, uint64_t d, uint64_t gate) {
+    SortPush s{sp.T, mode, detail::u32(int64_t(d)), detail::u32(int64_t(gate)), chunk};
+    detail::launch(grid, "grid_sample/bucket_sort", {offset.span(), owner.span(), keys.span()}, s, groups);
+  };
+  sort_step(0, 0, 1);
+  for (uint64_t B = chunk; B < longest; B *= 2) {  // merge sorted blocks of B into blocks of 2B
+    sort_step(1, B, B);
+    for (uint64_t d = B / 2; d >= chunk; d /= 2) sort_step(2, d, B);
+    sort_step(0, 0, B);
+  }
+  GatherPush gp{push, 0, detail::u32(int64_t(lim.gather_trips))};
+  gp.p.count = detail::u32(gin.numel());
+  for (uint64_t first = 0; first == 0 || first < longest; first += lim.gather_trips) {
+    gp.first_entry = detail::u32(int64_t(first));
+    detail::launch(grid, "grid_sample/gather_input",
+                   {grad_out.span(), grid.span(), offset.span(), keys.span(), gin.span()}, gp, gp.p.count);
+  }
 }
 
 }  // namespace
@@ -107,7 +146,15 @@ Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, co
     return gin;
   }
   uint64_t key_bytes = uint64_t(grid.dim(1) * grid.dim(2)) * 4 * sizeof(uint32_t);  // 4 corners per output pixel
-  detail::for_pieces(grid.dim(0), detail::batch_rows(op, {&grid, &grad_out, &gin}, key_bytes), [&](int64_t b, int64_t e) {
+  // scan_top loops over the pixels' blocks of kScanBlock: at most scan_blocks of them a piece.
+  const uint64_t plane = uint64_t(input_shape[2]) * uint64_t(input_shape[3]);
+  const uint64_t max_pixels = kScanBlock * loop_limits().scan_blocks;
+  detail::require(plane <= max_pixels, op,
+                  "input image of " + std::to_string(plane) + " pixels exceeds the " + std::to_string(max_pixels) +
+                      " pixels one sample's gradient lists can index within llvmpipe's loop limit");
+  const int64_t rows = std::min<int64_t>(detail::batch_rows(op, {&grid, &grad_out, &gin}, 2 * key_bytes),
+                                         int64_t(max_pixels / plane));
+  detail::for_pieces(grid.dim(0), rows, [&](int64_t b, int64_t e) {
     Push p = push;
     p.N = detail::u32(e - b);
     p.count = detail::u32((e - b) * grid.dim(1) * grid.dim(2));
@@ -115,5 +162,14 @@ Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, co
   });
   return gin;
 }
+
+namespace detail {
+void set_grid_sample_loop_limits_for_testing(uint32_t sort_chunk, uint64_t gather_trips, uint64_t scan_blocks) {
+  LoopLimits& l = loop_limits();
+  l.sort_chunk = sort_chunk ? sort_chunk : kSortChunk;
+  l.gather_trips = gather_trips ? gather_trips : kMaxLoopTrips;
+  l.scan_blocks = scan_blocks ? scan_blocks : kMaxLoopTrips;
+}
+}  // namespace detail
 
 }  // namespace heatnet::ops

@@ -80,3 +80,56 @@ TEST_CASE("grid_sample refuses a grid of the wrong shape") {
   REQUIRE_THROWS_WITH(ops::grid_sample(Tensor::zeros({1, 1, 4, 4}), Tensor::zeros({1, 4, 4, 3})), Catch::Matchers::Contains("(N, Hout, Wout, 2)"));
   REQUIRE_THROWS_WITH(ops::grid_sample(Tensor::zeros({2, 1, 4, 4}), Tensor::zeros({1, 4, 4, 2})), Catch::Matchers::Contains("input's N"));
 }
+
+namespace {
+// Lowers the input gradient's loop limits for one scope (restores the defaults after).
+struct SmallGridLimits {
+  SmallGridLimits(uint32_t chunk, uint64_t trips, uint64_t blocks) {
+    ops::detail::set_grid_sample_loop_limits_for_testing(chunk, trips, blocks);
+  }
+  ~SmallGridLimits() { ops::detail::set_grid_sample_loop_limits_for_testing(0, 0, 0); }
+};
+}  // namespace
+
+// llvmpipe ends an invocation's loops after 65,535 iterations: the per-pixel sort (once one
+// insertion sort, ~L^2 / 2 trips for a list of L) and the gather (L trips) must split.
+TEST_CASE("grid_sample input gradient sorts and sums lists longer than the loop limits") {
+  const int64_t N = 3, C = 2, H = 16, W = 16, Ho = 40, Wo = 40;
+  auto gv = random_floats(N * Ho * Wo * 2, 31, -1.05f, 1.05f);
+  for (size_t i = 0; i < gv.size() / 2; i += 3) gv[2 * i] = gv[2 * i + 1] = 0.03f;  // a third on one pixel
+  auto ov = random_floats(N * C * Ho * Wo, 32);
+  Tensor grid = Tensor::from<float>({N, Ho, Wo, 2}, gv), go = Tensor::from<float>({N, C, Ho, Wo}, ov);
+  Shape in_shape{N, C, H, W};
+  auto full = ops::grid_sample_backward_input(go, grid, in_shape).to_vector<float>();
+  ref::Vec gin, ggrid;
+  ref::grid_sample_backward(to_double(ov), ref::Vec(N * C * H * W, 1.0), to_double(gv),
+                            {size_t(N), size_t(C), size_t(H), size_t(W), size_t(Ho), size_t(Wo), false}, gin, ggrid);
+  CHECK(rel_l2(full, gin) <= 1e-5);
+  {
+    SmallGridLimits small(4, 16, 1);  // chunks of 4 keys, passes of 16 entries, one sample a piece
+    auto split = ops::grid_sample_backward_input(go, grid, in_shape).to_vector<float>();
+    CHECK(first_mismatch(split, full) == -1);  // the same sum order, so the same bits
+    for (int i = 0; i < 2; ++i)
+      CHECK(first_mismatch(ops::grid_sample_backward_input(go, grid, in_shape).to_vector<float>(), full) == -1);
+  }
+}
+
+TEST_CASE("grid_sample input gradient of 36000 output pixels on one input pixel") {
+  const int64_t Ho = 180, Wo = 200;  // every list holds 36,000 keys: more than 32,768 trips
+  std::vector<float> gv(Ho * Wo * 2, 0.05f);
+  auto ov = random_floats(Ho * Wo, 41);
+  Tensor grid = Tensor::from<float>({1, Ho, Wo, 2}, gv), go = Tensor::from<float>({1, 1, Ho, Wo}, ov);
+  auto first = ops::grid_sample_backward_input(go, grid, {1, 1, 3, 3}).to_vector<float>();
+  ref::Vec gin, ggrid;
+  ref::grid_sample_backward(to_double(ov), ref::Vec(9, 1.0), to_double(gv), {1, 1, 3, 3, size_t(Ho), size_t(Wo), false}, gin, ggrid);
+  CHECK(rel_l2(first, gin) <= 1e-5);
+  CHECK(first_mismatch(ops::grid_sample_backward_input(go, grid, {1, 1, 3, 3}).to_vector<float>(), first) == -1);
+}
+
+TEST_CASE("grid_sample input gradient refuses an input image beyond the scan's loop limit") {
+  SmallGridLimits small(0, 0, 1);  // 256 pixels a sample at most
+  Tensor grid = Tensor::zeros({1, 2, 2, 2}), go = Tensor::zeros({1, 1, 2, 2});
+  REQUIRE_THROWS_WITH(ops::grid_sample_backward_input(go, grid, {1, 1, 17, 16}),
+                      Catch::Matchers::Contains("grid_sample_backward_input") && Catch::Matchers::Contains("loop limit"));
+  CHECK(ops::grid_sample_backward_input(go, grid, {1, 1, 16, 16}).numel() == 256);
+}

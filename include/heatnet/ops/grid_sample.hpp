@@ -17,4 +17,10 @@ Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, co
 Tensor grid_sample_backward_grid(const Tensor& grad_out, const Tensor& input, const Tensor& grid,
                                  bool align_corners = false);
 
+namespace detail {
+// Lowers the input gradient's loop limits (sort chunk, gather pass length, scan blocks per
+// piece; 0 restores the default) so tests reach the split paths with small tensors.
+void set_grid_sample_loop_limits_for_testing(uint32_t sort_chunk, uint64_t gather_trips, uint64_t scan_blocks);
+}  // namespace detail
+
 }  // namespace heatnet::ops
