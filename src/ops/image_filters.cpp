@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "launch.hpp"
+#include "ops/op_checks.hpp"
 
 namespace heatnet::ops {
 namespace {
@@ -23,6 +24,17 @@ Tensor run(const Tensor& x, const std::vector<float>& taps, Axis axis, Border bo
   Tensor k(detail::device_of(x), {int64_t(taps.size())});
   for (size_t i = 0; i < taps.size(); ++i)
     detail::stream_of(x).fill(k.span().sub(i * 4, 4), std::bit_cast<uint32_t>(taps[i]));
+  {  // filter1d.comp: 2r + 1 taps, each folding into the line (reflect-101) up to r / (L - 1) + 1
+     // times; the adjoint adds the border outputs' folded taps (about r^2 a border).
+    const uint64_t r = taps.size() / 2, L = uint64_t(axis == Axis::Y ? x.dim(2) : x.dim(3));
+    const uint64_t folds = border == Border::Reflect101 && L > 1 ? r / (L - 1) + 2 : 1;
+    const uint64_t trips = adjoint ? (2 * r + 1) + (border == Border::Zero ? 0 : 2 * r * (r + 1) * folds)
+                                   : (2 * r + 1) * folds;
+    detail::require(trips <= detail::kMaxLoopTrips, op,
+                    std::to_string(taps.size()) + " taps on lines of " + std::to_string(L) + " need up to " +
+                        std::to_string(trips) + " loop iterations in one invocation, more than the " +
+                        std::to_string(detail::kMaxLoopTrips) + " llvmpipe's loop limit allows");
+  }
   Tensor out(detail::device_of(x), x.shape());
   static const char* names[2][2] = {{"image_filters/filter_x", "image_filters/filter_y"},
                                     {"image_filters/filter_x_adjoint", "image_filters/filter_y_adjoint"}};

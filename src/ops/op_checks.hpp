@@ -47,4 +47,13 @@ inline void require_channel_vector(const Tensor& p, uint64_t c, const char* op, 
                         ", 1, 1], got " + shape_string(p.shape()));
 }
 
+// llvmpipe silently ends an invocation's loops after 65,535 iterations in total; ops keep every
+// invocation at or below this many (ARCHITECTURE.md, Shaders) and refuse where they cannot.
+constexpr uint64_t kMaxLoopTrips = 32768;
+inline void require_loop_trips(uint64_t trips, const char* op, const std::string& what) {
+  if (trips > kMaxLoopTrips)
+    fail(op, what + " needs up to " + std::to_string(trips) + " loop iterations in one invocation, more than the " +
+                 std::to_string(kMaxLoopTrips) + " llvmpipe's loop limit allows");
+}
+
 }  // namespace heatnet::ops::detail

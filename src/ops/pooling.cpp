@@ -116,6 +116,11 @@ Tensor adaptive_avg_pool2d(const Tensor& x, int64_t out_h, int64_t out_w) {
   gpu::Kernel& k = dev.kernels().get("pooling/adaptive_avg_forward");
   gpu::Stream& s = dev.stream();
   PoolPush g{0, 0, 0, 0, uint32_t(x.dim(2)), uint32_t(x.dim(3)), uint32_t(out_h), uint32_t(out_w)};
+  {  // each output sums its window: at most (ceil(H / OH) + 1) rows of (ceil(W / OW) + 1)
+    const uint64_t wh = (g.H + g.OH - 1) / g.OH + 1, ww = (g.W + g.OW - 1) / g.OW + 1;
+    require_loop_trips(wh * (ww + 1), op, "pooling " + shape_string(x.shape()) + " to " + std::to_string(out_h) + "x" +
+                                               std::to_string(out_w));
+  }
   const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
   for_each_plane_chunk(dev, uint64_t(os[0] * os[1]), std::max(in_plane, out_plane), op, [&](uint64_t p0, uint64_t np) {
     Window wx = window(x, p0 * in_plane, np * in_plane), wy = window(y, p0 * out_plane, np * out_plane);
@@ -140,6 +145,11 @@ Tensor adaptive_avg_pool2d_backward(const Tensor& grad_out, const Shape& input_s
   gpu::Stream& s = dev.stream();
   PoolPush g{0, 0, 0, 0, uint32_t(input_shape[2]), uint32_t(input_shape[3]), uint32_t(grad_out.dim(2)),
              uint32_t(grad_out.dim(3))};
+  {  // each input visits the outputs whose windows may hold it
+    const uint64_t ch = (g.OH + g.H - 1) / g.H + 1, cw = (g.OW + g.W - 1) / g.W + 1;
+    require_loop_trips(ch * (cw + 1), op, "the gradient of " + shape_string(input_shape) + " pooled to " +
+                                              std::to_string(g.OH) + "x" + std::to_string(g.OW));
+  }
   const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
   for_each_plane_chunk(dev, uint64_t(input_shape[0] * input_shape[1]), std::max(in_plane, out_plane), op,
                        [&](uint64_t p0, uint64_t np) {

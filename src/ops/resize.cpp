@@ -88,6 +88,15 @@ Tensor resize_bilinear_backward(const Tensor& grad_out, const Shape& input_shape
   ResizePush g{0, 0, 0, uint32_t(input_shape[2]), uint32_t(input_shape[3]), uint32_t(oh), uint32_t(ow),
                align_corners ? 1u : 0u, source_scale(input_shape[2], oh, align_corners, scale_h),
                source_scale(input_shape[3], ow, align_corners, scale_w)};
+  // The gather visits, per input pixel, the candidate output rows and, in each row that taps
+  // it, the candidate columns (bilinear_backward.comp's `candidates`: 2 / scale + 6 a side).
+  auto span = [](float scale, uint32_t out) {
+    return scale <= 0.0f ? uint64_t(out) : std::min<uint64_t>(out, uint64_t(std::ceil(2.0 / scale)) + 6);
+  };
+  const uint64_t rows = span(g.rh, g.OH), cols = span(g.rw, g.OW);
+  require_loop_trips(rows * (1 + cols), op,
+                     "the gradient of " + shape_string(input_shape) + " resized to " + std::to_string(oh) + "x" +
+                         std::to_string(ow));
   const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
   for_each_plane_chunk(dev, uint64_t(input_shape[0] * input_shape[1]), std::max(in_plane, out_plane), op,
                        [&](uint64_t p0, uint64_t np) {

@@ -83,3 +83,13 @@ TEST_CASE("the reference adjoint is the transpose of the reference filter (finit
 TEST_CASE("filter1d refuses an even number of taps") {
   REQUIRE_THROWS_WITH(ops::filter1d(Tensor::zeros({1, 1, 3, 3}), {1, 1}, Axis::X, Border::Zero), Catch::Matchers::Contains("odd"));
 }
+
+TEST_CASE("filter1d refuses a filter beyond llvmpipe's loop limit") {
+  // Radius 200 on lines of 300: a pixel near the middle receives both borders' folded taps,
+  // about 2 x 20,100 loop trips with a fold each (~80k), which llvmpipe silently cut short.
+  std::vector<float> taps(401, 0.0f);
+  REQUIRE_THROWS_WITH(ops::filter1d_adjoint(Tensor::zeros({1, 1, 4, 300}), taps, Axis::X, Border::Reflect101),
+                      Catch::Matchers::Contains("filter1d_adjoint") && Catch::Matchers::Contains("loop limit"));
+  // 51 taps (HeatNet's blur) run.
+  CHECK(ops::filter1d_adjoint(Tensor::zeros({1, 1, 4, 650}), std::vector<float>(51, 0.0f), Axis::X, Border::Reflect101).numel() == 2600);
+}

@@ -130,3 +130,14 @@ TEST_CASE("pooling validates its arguments") {
   auto r = ops::max_pool2d(x, ops::Pool2d::square(2, 2));
   CHECK_THROWS_AS(ops::max_pool2d_backward(r.output, r.indices, {1, 2, 7, 7}, ops::Pool2d::square(2, 2)), Error);
 }
+
+// llvmpipe ends an invocation's loops after 65,535 iterations: one output summing a 300x300
+// window (90,300 trips) was silently cut short.
+TEST_CASE("adaptive_avg_pool2d refuses a window beyond llvmpipe's loop limit") {
+  REQUIRE_THROWS_WITH(ops::adaptive_avg_pool2d(Tensor::zeros({1, 1, 300, 300}), 1, 1),
+                      Catch::Matchers::Contains("adaptive_avg_pool2d") && Catch::Matchers::Contains("loop limit"));
+  REQUIRE_THROWS_WITH(ops::adaptive_avg_pool2d_backward(Tensor::zeros({1, 1, 300, 300}), {1, 1, 1, 1}),
+                      Catch::Matchers::Contains("adaptive_avg_pool2d_backward") && Catch::Matchers::Contains("loop limit"));
+  // Global pooling of a 1/8 feature map of 650x1920 (82x240) still runs.
+  CHECK(ops::adaptive_avg_pool2d(Tensor::full({1, 2, 82, 240}, 1.5f), 1, 1).to_vector<float>()[1] == Approx(1.5));
+}

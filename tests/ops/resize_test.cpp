@@ -77,3 +77,14 @@ TEST_CASE("bilinear resize validates its arguments") {
   CHECK_THROWS_WITH(ops::resize_bilinear(Tensor::zeros({1, 1, 4, 4}), 0, 2), Catch::Contains("positive"));
   CHECK_THROWS_AS(ops::resize_bilinear_backward(Tensor::zeros({1, 2, 8, 8}), {1, 3, 4, 4}), Error);
 }
+
+// llvmpipe ends an invocation's loops after 65,535 iterations: the gather for 1x1 -> 200x400
+// visits 200 rows of 400 columns (80,200 trips) and was silently cut short.
+TEST_CASE("resize_bilinear_backward refuses a gradient beyond llvmpipe's loop limit") {
+  Tensor g = Tensor::zeros({1, 1, 200, 400});
+  REQUIRE_THROWS_WITH(ops::resize_bilinear_backward(g, {1, 1, 1, 1}, false),
+                      Catch::Matchers::Contains("resize_bilinear_backward") && Catch::Matchers::Contains("loop limit"));
+  // The PSP head's largest case at 650x1920 input, 1x1 bins to 82x240, still runs.
+  auto v = ops::resize_bilinear_backward(Tensor::full({1, 1, 82, 240}, 1.0f), {1, 1, 1, 1}, false).to_vector<float>();
+  CHECK(v[0] == Approx(82.0 * 240.0));
+}
