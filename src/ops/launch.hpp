@@ -112,6 +112,13 @@ inline ChannelLayout channel_layout(const Tensor& x, const char* op, const char*
   int64_t C = x.dim(1), inner = 1;
   for (int i = 2; i < x.rank(); ++i) inner *= x.dim(i);
   require(C > 0 || x.numel() == 0, op, std::string(what) + " has no channels");
+  // The channel shaders loop over C up to kChannelPasses times in one invocation (softmax
+  // backward: 5, cross-entropy backward: 4); llvmpipe silently ends an invocation's loops after
+  // 65,535 iterations, and heatnet keeps them at or below 32,768.
+  constexpr int64_t kChannelPasses = 6, kMaxLoopTrips = 32768;
+  require(C * kChannelPasses <= kMaxLoopTrips, op,
+          std::string(what) + " has " + std::to_string(C) + " channels; the per-pixel channel loops allow at most " +
+              std::to_string(kMaxLoopTrips / kChannelPasses) + " (llvmpipe's loop limit)");
   return {u32(C), u32(inner), u32(x.dim(0) * inner)};
 }
 // The (N, ...) shape of per-pixel values for an (N, C, ...) tensor.

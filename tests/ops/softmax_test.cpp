@@ -54,3 +54,9 @@ TEST_CASE("softmax over a batch larger than one binding runs in batch pieces") {
     CHECK(first_mismatch(whole, alone) == -1);
   }
 }
+
+TEST_CASE("softmax refuses more channels than llvmpipe's loop limit allows") {
+  REQUIRE_THROWS_WITH(ops::softmax(Tensor::zeros({1, 6000, 1, 1})),
+                      Catch::Matchers::Contains("softmax") && Catch::Matchers::Contains("loop limit"));
+  CHECK(ops::softmax(Tensor::zeros({1, 2048, 1, 1})).numel() == 2048);  // HeatNet's widest feature map
+}
