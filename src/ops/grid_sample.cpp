@@ -42,6 +42,10 @@ Push check(const Shape& input, const Tensor& grid, bool align, const char* op) {
                   "grid must be (N, Hout, Wout, 2) with the input's N, got " + shape_string(grid.shape()) +
                       " for input " + shape_string(input));
   detail::require(input[2] > 0 && input[3] > 0, op, "input has an empty image: " + shape_string(input));
+  // forward.comp loops over C with 4 corners each (5 C + 4 trips): keep it within the limit
+  detail::require(5 * uint64_t(input[1]) + 4 <= kMaxLoopTrips, op,
+                  "input has " + std::to_string(input[1]) + " channels; the per-pixel channel loop allows at most " +
+                      std::to_string((kMaxLoopTrips - 4) / 5) + " (llvmpipe's loop limit)");
   detail::require(uint64_t(grid.dim(1)) * uint64_t(grid.dim(2)) * 4 < (uint64_t(1) << 32), op,
                   "output image too large for the gradient's 32-bit keys");
   return {detail::u32(input[0]), detail::u32(input[1]), detail::u32(input[2]), detail::u32(input[3]),

@@ -133,3 +133,9 @@ TEST_CASE("grid_sample input gradient refuses an input image beyond the scan's l
                       Catch::Matchers::Contains("grid_sample_backward_input") && Catch::Matchers::Contains("loop limit"));
   CHECK(ops::grid_sample_backward_input(go, grid, {1, 1, 16, 16}).numel() == 256);
 }
+
+TEST_CASE("grid_sample refuses more channels than llvmpipe's loop limit allows") {
+  REQUIRE_THROWS_WITH(ops::grid_sample(Tensor::zeros({1, 7000, 1, 1}), Tensor::zeros({1, 1, 1, 2})),
+                      Catch::Matchers::Contains("grid_sample") && Catch::Matchers::Contains("loop limit"));
+  CHECK(ops::grid_sample(Tensor::zeros({1, 2048, 1, 1}), Tensor::zeros({1, 1, 1, 2})).numel() == 2048);
+}
