@@ -34,7 +34,10 @@ void main() {
   uint e1 = min(e0 + GROUP, total);
   for (uint e = e0; e < e1; ++e) {
     uint t = owner[e], begin = offset[t], len = offset[t + 1u] - begin, i = e - begin;
-    if (len <= pc.gate) continue;
+    if (len <= pc.gate) {  // sorted already: skip the rest of this list
+      e = begin + len - 1u;
+      continue;
+    }
     if (pc.mode == 0u) {
       if (i % pc.chunk != 0u) continue;
       uint end = begin + min(i + pc.chunk, len);
