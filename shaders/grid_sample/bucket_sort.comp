@@ -16,6 +16,7 @@ layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Offset { uint offset[]; };
 layout(std430, binding = 1) readonly buffer Owner { uint owner[]; };
 layout(std430, binding = 2) buffer Keys { uint keys[]; };
+layout(std430, binding = 3) readonly buffer Longest { uint longest; };  // the longest list
 layout(push_constant) uniform Push { uint T; uint mode; uint d; uint gate; uint chunk; } pc;
 
 void exchange(uint a, uint b) {
@@ -27,6 +28,7 @@ void exchange(uint a, uint b) {
 }
 
 void main() {
+  if (longest <= pc.gate) return;  // every list is sorted at this step already
   uint g = hn_global_index();
   uint total = offset[pc.T];
   uint e0 = g * GROUP;

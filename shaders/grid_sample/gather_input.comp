@@ -3,7 +3,8 @@
 // d/d input per (n, c, y, x): sum over the pixel's sorted (p, corner) list of weight * grad_out,
 // the weight recomputed exactly as the forward pass did. llvmpipe ends an invocation's loops
 // after 65,535 iterations, so one pass sums at most `trips` entries, starting at entry
-// first_entry of each list and continuing the sum already in gin (first_entry > 0): the same
+// first_entry of each list and continuing the sum already in gin (first_entry > 0; only the
+// lists longer than one pass, listed by scan_sums, one invocation per list and channel): the same
 // additions in the same order as one long loop, so the same bits.
 #include "hn_index.glsl"
 layout(local_size_x = 64) in;
@@ -12,6 +13,7 @@ layout(std430, binding = 1) readonly buffer Grid { vec2 grid[]; };
 layout(std430, binding = 2) readonly buffer Offset { uint offset[]; };
 layout(std430, binding = 3) readonly buffer Keys { uint keys[]; };
 layout(std430, binding = 4) buffer Out { float gin[]; };
+layout(std430, binding = 5) readonly buffer Longest { uint longest; uint nlong; uint long_list[]; };
 layout(push_constant) uniform Push {
   uint N; uint C; uint Hin; uint Win; uint Hout; uint Wout; uint align_corners; uint count;
   uint first_entry; uint trips;
@@ -22,8 +24,18 @@ void main() {
   uint i = hn_global_index();
   if (i >= pc.count) return;
   uint plane = pc.Hin * pc.Win, hw = pc.Hout * pc.Wout;
-  uint nc = i / plane, n = nc / pc.C, pix = i % plane;
-  uint t = n * plane + pix;
+  uint t, nc;
+  if (pc.first_entry == 0u) {  // one invocation per element (n, c, y, x)
+    nc = i / plane;
+    t = (nc / pc.C) * plane + i % plane;
+  } else {  // later passes: one invocation per (long list, c)
+    uint l = i / pc.C;
+    if (l >= nlong) return;
+    t = long_list[l];
+    nc = (t / plane) * pc.C + i % pc.C;
+    i = nc * plane + t % plane;
+  }
+  uint n = nc / pc.C;
   uint begin = offset[t], end = offset[t + 1u];
   if (pc.first_entry > 0u && end - begin <= pc.first_entry) return;  // list done in an earlier pass
   float acc = pc.first_entry == 0u ? 0.0 : gin[i];

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Exclusive prefix sum of uint counts (exact: integers) in three passes over blocks of 256:
-// -DSUMS per-block totals, -DTOP one invocation scans the totals, -DAPPLY writes each
+// -DSUMS per-block totals (and the longest count), -DTOP one invocation scans the totals, -DAPPLY writes each
 // element's offset (and the grand total at offset[T]).
 #include "hn_index.glsl"
 #define BLOCK 256u
@@ -11,7 +11,11 @@ layout(std430, binding = 1) buffer Blocks { uint block_sum[]; };
 #ifdef APPLY
 layout(std430, binding = 2) writeonly buffer Offset { uint offset[]; };
 #endif
-layout(push_constant) uniform Push { uint T; uint blocks; } pc;
+#ifdef SUMS
+// The longest count, and the pixels whose count exceeds `trips` (zeroed first).
+layout(std430, binding = 2) buffer Longest { uint longest; uint nlong; uint long_list[]; };
+#endif
+layout(push_constant) uniform Push { uint T; uint blocks; uint trips; } pc;
 void main() {
   uint b = hn_global_index();
 #ifdef TOP
@@ -26,9 +30,15 @@ void main() {
   if (b >= pc.blocks) return;
   uint begin = b * BLOCK, end = min(begin + BLOCK, pc.T);
 #ifdef SUMS
-  uint s = 0u;
-  for (uint j = begin; j < end; ++j) s += cnt[j];
+  uint s = 0u, m = 0u;
+  for (uint j = begin; j < end; ++j) {
+    uint c = cnt[j];
+    s += c;
+    m = max(m, c);
+    if (c > pc.trips) long_list[atomicAdd(nlong, 1u)] = j;  // any order: each is summed alone
+  }
   block_sum[b] = s;
+  atomicMax(longest, m);
 #else
   uint run = block_sum[b];
   for (uint j = begin; j < end; ++j) {

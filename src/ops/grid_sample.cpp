@@ -10,7 +10,7 @@ struct Push {
   uint32_t N, C, Hin, Win, Hout, Wout, align_corners, count;
 };
 struct ScanPush {
-  uint32_t T, blocks;
+  uint32_t T, blocks, trips;
 };
 struct SortPush {
   uint32_t T, mode, d, gate, chunk;
@@ -71,23 +71,30 @@ void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin,
   uint64_t nkeys = uint64_t(push.count) * 4;
   Tensor cnt(dev, {int64_t(T)}, DType::I32), offset(dev, {int64_t(T + 1)}, DType::I32);
   Tensor block_sum(dev, {int64_t(blocks)}, DType::I32);
+  // The longest count, the number of lists longer than one gather pass, and those lists' pixels
+  // (at most nkeys / (gather_trips + 1) of them).
+  const uint64_t max_long = nkeys / (lim.gather_trips + 1);
+  Tensor longest_count(dev, {int64_t(2 + max_long)}, DType::I32);
   Tensor keys(dev, {std::max<int64_t>(int64_t(nkeys), 1)}, DType::I32);
   Tensor owner(dev, {std::max<int64_t>(int64_t(nkeys), 1)}, DType::I32);
   dev.stream().fill(cnt.span(), 0);
+  dev.stream().fill(longest_count.span(), 0);
   detail::launch(grid, "grid_sample/bucket_count", {grid.span(), cnt.span()}, push, push.count);
-  ScanPush sp{detail::u32(int64_t(T)), detail::u32(int64_t(blocks))};
-  detail::launch(grid, "grid_sample/scan_sums", {cnt.span(), block_sum.span()}, sp, blocks);
+  ScanPush sp{detail::u32(int64_t(T)), detail::u32(int64_t(blocks)), detail::u32(int64_t(lim.gather_trips))};
+  detail::launch(grid, "grid_sample/scan_sums", {cnt.span(), block_sum.span(), longest_count.span()}, sp, blocks);
   detail::launch(grid, "grid_sample/scan_top", {cnt.span(), block_sum.span()}, sp, 1);
   detail::launch(grid, "grid_sample/scan_apply", {cnt.span(), block_sum.span(), offset.span()}, sp, blocks);
   detail::launch(grid, "grid_sample/bucket_place",
                  {grid.span(), cnt.span(), offset.span(), keys.span(), owner.span()}, push, push.count);
   // Bitonic merge sort of every list in bounded steps (bucket_sort.comp). A list holds at most
-  // one corner of each output pixel of its sample, so at most Hout * Wout keys.
+  // one corner of each output pixel of its sample, so at most Hout * Wout keys; the steps a
+  // shorter longest list (counted by scan_sums) does not need return at once.
   const uint64_t longest = uint64_t(push.Hout) * push.Wout, groups = (nkeys + kSortGroup - 1) / kSortGroup;
   const uint32_t chunk = lim.sort_chunk;
   auto sort_step = [&](uint32_t mode, uint64_t d, uint64_t gate) {
     SortPush s{sp.T, mode, detail::u32(int64_t(d)), detail::u32(int64_t(gate)), chunk};
-    detail::launch(grid, "grid_sample/bucket_sort", {offset.span(), owner.span(), keys.span()}, s, groups);
+    detail::launch(grid, "grid_sample/bucket_sort", {offset.span(), owner.span(), keys.span(), longest_count.span()}, s,
+                   groups);
   };
   sort_step(0, 0, 1);
   for (uint64_t B = chunk; B < longest; B *= 2) {  // merge sorted blocks of B into blocks of 2B
@@ -99,8 +106,11 @@ void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin,
   gp.p.count = detail::u32(gin.numel());
   for (uint64_t first = 0; first == 0 || first < longest; first += lim.gather_trips) {
     gp.first_entry = detail::u32(int64_t(first));
+    if (first > 0) gp.p.count = detail::u32(int64_t(max_long * push.C));  // the long lists only
+    if (gp.p.count == 0) break;
     detail::launch(grid, "grid_sample/gather_input",
-                   {grad_out.span(), grid.span(), offset.span(), keys.span(), gin.span()}, gp, gp.p.count);
+                   {grad_out.span(), grid.span(), offset.span(), keys.span(), gin.span(), longest_count.span()}, gp,
+                   gp.p.count);
   }
 }
 
