@@ -2,6 +2,7 @@
 // beside a bare Vulkan loop doing the same dispatches; submit round trip; upload/download and
 // a shader copy beside memcpy.
 #include "bench_runtime.hpp"
+#include "bench_timing.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -21,18 +22,8 @@
 namespace heatnet::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-// Best of `repeats` timings of fn, in seconds.
-double best_of(int repeats, const std::function<void()>& fn) {
-  double best = 1e30;
-  for (int r = 0; r < repeats; ++r) {
-    auto t0 = Clock::now();
-    fn();
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
-  }
-  return best;
-}
+// Best wall time of `repeats` runs after a warm-up.
+double best_of(int repeats, const std::function<void()>& fn) { return best_seconds(repeats, fn).wall; }
 
 void check(VkResult r, const char* what) {
   if (r < 0) throw heatnet::VulkanError(std::string("bench: ") + what + " failed");
@@ -188,7 +179,6 @@ void add_bench_runtime(CLI::App& bench) {
       }
       stream.sync();
     };
-    shader_copy();
     double copy_s = best_of(3, shader_copy);
 
     auto gbs = [&](double s) { return double(bytes) / s / 1e9; };

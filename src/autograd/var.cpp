@@ -5,9 +5,7 @@
 #include <unordered_set>
 
 #include "heatnet/error.hpp"
-#include "heatnet/gpu/device.hpp"
-#include "heatnet/gpu/kernel.hpp"
-#include "heatnet/gpu/stream.hpp"
+#include "heatnet/ops/elementwise.hpp"
 
 namespace heatnet::autograd {
 
@@ -97,29 +95,9 @@ Var record(Tensor output, const std::vector<Var>& inputs, BackwardFn backward, c
   return out;
 }
 
-Tensor add_tensors(const Tensor& a, const Tensor& b) {
-  if (a.shape() != b.shape() || a.dtype() != DType::F32 || b.dtype() != DType::F32)
-    throw Error("add_tensors: shapes " + shape_string(a.shape()) + " and " + shape_string(b.shape()) +
-                " (f32 only)");
-  gpu::Device& device = a.storage()->device();
-  gpu::Stream& stream = device.stream();
-  Tensor c(device, a.shape(), DType::F32);
-  gpu::Kernel& k = device.kernels().get("autograd/add");
-  // One binding may not exceed maxStorageBufferRange: large tensors go in chunks.
-  uint64_t total = static_cast<uint64_t>(a.numel());
-  uint64_t chunk = std::min<uint64_t>(device.profile().max_storage_range, 64ull << 20) / 4;
-  for (uint64_t e0 = 0; e0 < total; e0 += chunk) {
-    uint64_t n = std::min(chunk, total - e0);
-    uint32_t count = static_cast<uint32_t>(n);
-    stream.dispatch(k, {a.span().sub(e0 * 4, n * 4), b.span().sub(e0 * 4, n * 4), c.span().sub(e0 * 4, n * 4)}, count,
-                    stream.groups_for(k, count));
-  }
-  return c;
-}
-
 static void accumulate(Tensor& slot, const Tensor& g) {
   // Out of place: the same gradient tensor may have been handed to several inputs.
-  slot = slot.defined() ? add_tensors(slot, g) : g;
+  slot = slot.defined() ? ops::add(slot, g) : g;
 }
 
 void backward(const Var& loss, Tensor seed) {

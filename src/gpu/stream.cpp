@@ -120,6 +120,17 @@ void Stream::barrier() {
   ++stats_.barriers;
 }
 
+bool Stream::conflicts(const BufferSpan& s, bool writes) const {
+  VkBuffer vb = s.buffer->handle();
+  uint64_t b0 = s.buffer->offset() + s.offset, e0 = b0 + s.bytes;
+  for (const Range& w : writes_)
+    if (w.buffer == vb && overlaps(b0, e0, w.begin, w.end)) return true;  // read or write after write
+  if (writes)
+    for (const Range& r : reads_)
+      if (r.buffer == vb && overlaps(b0, e0, r.begin, r.end)) return true;  // write after read
+  return false;
+}
+
 void Stream::touch(const BufferSpan& s, bool reads, bool writes) {
   Range r{s.buffer->handle(), s.buffer->offset() + s.offset, s.buffer->offset() + s.offset + s.bytes};
   if (reads) reads_.push_back(r);
@@ -184,14 +195,7 @@ void Stream::dispatch_raw(const Kernel& k, std::span<const Arg> args, const void
   // Hazards: this dispatch's writes against everything touched since the last barrier, its
   // reads against what was written.
   bool hazard = reads_.size() + writes_.size() > kMaxTrackedRanges;
-  for (size_t i = 0; i < args.size() && !hazard; ++i) {
-    const BufferSpan& s = args[i].span;
-    VkBuffer vb = s.buffer->handle();
-    uint64_t b0 = s.buffer->offset() + s.offset, e0 = b0 + s.bytes;
-    for (const Range& w : writes_) hazard |= w.buffer == vb && overlaps(b0, e0, w.begin, w.end);
-    if (in.bindings[i].writes)
-      for (const Range& r : reads_) hazard |= r.buffer == vb && overlaps(b0, e0, r.begin, r.end);
-  }
+  for (size_t i = 0; i < args.size() && !hazard; ++i) hazard = conflicts(args[i].span, in.bindings[i].writes);
   if (hazard) barrier();
   for (size_t i = 0; i < args.size(); ++i) touch(args[i].span, in.bindings[i].reads, in.bindings[i].writes);
 
@@ -286,12 +290,7 @@ void Stream::copy(const BufferSpan& src, const BufferSpan& dst) {
   begin_if_needed();
   VkBuffer s = src.buffer->handle(), d = dst.buffer->handle();
   uint64_t s0 = src.buffer->offset() + src.offset, d0 = dst.buffer->offset() + dst.offset;
-  bool hazard = reads_.size() + writes_.size() > kMaxTrackedRanges;
-  for (const Range& w : writes_)
-    hazard |= (w.buffer == s && overlaps(s0, s0 + src.bytes, w.begin, w.end)) ||
-              (w.buffer == d && overlaps(d0, d0 + dst.bytes, w.begin, w.end));
-  for (const Range& r : reads_) hazard |= r.buffer == d && overlaps(d0, d0 + dst.bytes, r.begin, r.end);
-  if (hazard) barrier();
+  if (reads_.size() + writes_.size() > kMaxTrackedRanges || conflicts(src, false) || conflicts(dst, true)) barrier();
   touch(src, true, false);
   touch(dst, false, true);
   VkBufferCopy region{s0, d0, src.bytes};
@@ -306,10 +305,7 @@ void Stream::fill(const BufferSpan& dst, uint32_t word) {
   begin_if_needed();
   VkBuffer d = dst.buffer->handle();
   uint64_t d0 = dst.buffer->offset() + dst.offset;
-  bool hazard = reads_.size() + writes_.size() > kMaxTrackedRanges;
-  for (const Range& w : writes_) hazard |= w.buffer == d && overlaps(d0, d0 + dst.bytes, w.begin, w.end);
-  for (const Range& r : reads_) hazard |= r.buffer == d && overlaps(d0, d0 + dst.bytes, r.begin, r.end);
-  if (hazard) barrier();
+  if (reads_.size() + writes_.size() > kMaxTrackedRanges || conflicts(dst, true)) barrier();
   touch(dst, false, true);
   vkCmdFillBuffer(current_.cmd, d, d0, dst.bytes, word);
   ++stats_.copies;

@@ -49,10 +49,12 @@ autograd::Var Conv2d::forward(const autograd::Var& x) {
 
 autograd::Var BatchNorm2d::forward(const autograd::Var& x) {
   if (training()) {
-    // num_batches_tracked counts on the host and is written to its (host-only) buffer, so
-    // counting never waits for the device.
-    int64_t n = num_batches_->to_vector<int64_t>()[0] + 1;
-    num_batches_->upload(&n);
+    if (num_batches_->storage() != counted_) {
+      batches_ = num_batches_->to_vector<int64_t>()[0];
+      counted_ = num_batches_->storage();
+    }
+    ++batches_;
+    num_batches_->upload(&batches_);  // mapped: a memcpy; staged: a recorded copy, no wait
   }
   return autograd::batch_norm(x, *weight_, *bias_, *running_mean_, *running_var_, training(), momentum_, eps_);
 }

@@ -52,12 +52,12 @@ TEST_CASE("a small network graph matches the hand-chained backward kernels bit f
   Tensor g_s = ops::mean_backward(one, s.shape());
   auto g_add = ops::add_backward(g_s, eb.shape());
   auto g_mul = ops::mul_backward(g_add.grad_a, fs, fs);
-  Tensor g_fs = autograd::add_tensors(g_mul.grad_a, g_mul.grad_b);
+  Tensor g_fs = ops::add(g_mul.grad_a, g_mul.grad_b);
   Tensor g_tf = ops::channel_slice_backward(g_fs, 4, 0);
   auto g_cat = ops::channel_concat_backward(g_tf, {3, 1});
   auto g_eb = ops::add_backward(g_add.grad_b, bias_t.shape());
   // te receives: concat part 0, the slice of concat part 1, and e + bias.
-  Tensor g_te = autograd::add_tensors(autograd::add_tensors(g_eb.grad_a, g_cat[0]), ops::channel_slice_backward(g_cat[1], 3, 1));
+  Tensor g_te = ops::add(ops::add(g_eb.grad_a, g_cat[0]), ops::channel_slice_backward(g_cat[1], 3, 1));
   Tensor g_td = ops::resize_bilinear_backward(g_te, td.shape());
   Tensor g_c = ops::adaptive_avg_pool2d_backward(g_td, mp.output.shape());
   Tensor g_tr = ops::max_pool2d_backward(g_c, mp.indices, tr.shape(), pool);

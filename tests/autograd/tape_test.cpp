@@ -6,6 +6,7 @@
 
 #include "heatnet/autograd/var.hpp"
 #include "heatnet/error.hpp"
+#include "heatnet/ops/elementwise.hpp"
 #include "support/op_check.hpp"
 
 using namespace heatnet;
@@ -45,7 +46,7 @@ Var scale(const Var& a, float c) {
 }
 
 Var plus(const Var& a, const Var& b) {
-  return record(add_tensors(a.value(), b.value()), {a, b},
+  return record(ops::add(a.value(), b.value()), {a, b},
                 [](const Tensor& g) { return std::vector<Tensor>{g, g}; }, "plus");
 }
 
@@ -141,13 +142,4 @@ TEST_CASE("leaf gradients accumulate across backward calls until zeroed") {
   CHECK_FALSE(x.grad().defined());
   backward(sum(scale(x, 5)), Tensor::full({1}, 2.0f));  // an explicit seed
   CHECK(host(x.grad()) == std::vector<float>{10, 10});
-}
-
-TEST_CASE("add_tensors matches the host sum exactly") {
-  for (int64_t n : {1, 7, 256, 1001, 70000}) {
-    auto a = test::random_floats(static_cast<size_t>(n), 1), b = test::random_floats(static_cast<size_t>(n), 2);
-    auto c = host(add_tensors(dev({n}, a), dev({n}, b)));
-    for (size_t i = 0; i < a.size(); ++i) REQUIRE(c[i] == a[i] + b[i]);
-  }
-  REQUIRE_THROWS_AS(add_tensors(dev({2}, {1, 2}), dev({3}, {1, 2, 3})), Error);
 }

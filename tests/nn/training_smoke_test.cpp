@@ -67,3 +67,21 @@ TEST_CASE("the discriminator scores 1/32 cells and can upsample to the input siz
   CHECK(d.forward(x).shape() == Shape{1, 1, 2, 1});
   CHECK(d.forward(x, true).shape() == Shape{1, 1, 64, 32});
 }
+
+TEST_CASE("num_batches_tracked counts training forwards and continues from a loaded value") {
+  Init init;
+  BatchNorm2d bn(2, init);
+  Var x(Tensor::from<float>({2, 2, 3, 3}, test::random_floats(36, 4)));
+  bn.train();
+  bn.forward(x);
+  bn.forward(x);
+  CHECK(bn.num_batches_tracked().to_vector<int64_t>()[0] == 2);
+  StateDict state = bn.state_dict();
+  state["num_batches_tracked"] = Tensor::from<int64_t>({}, std::vector<int64_t>{41});
+  bn.load_state_dict(state);
+  bn.forward(x);
+  CHECK(bn.num_batches_tracked().to_vector<int64_t>()[0] == 42);
+  bn.eval();
+  bn.forward(x);
+  CHECK(bn.num_batches_tracked().to_vector<int64_t>()[0] == 42);
+}

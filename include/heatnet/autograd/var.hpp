@@ -74,9 +74,6 @@ class NoGrad {
   bool previous_;
 };
 
-// out = a + b, elementwise, same shape (gradient accumulation; usable by ops too).
-Tensor add_tensors(const Tensor& a, const Tensor& b);
-
 // Nodes alive now (tests check that graphs free themselves).
 int64_t live_nodes();
 

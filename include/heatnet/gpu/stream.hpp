@@ -106,6 +106,8 @@ class Stream {
   };
   void begin_if_needed();
   void touch(const BufferSpan& span, bool reads, bool writes);
+  // Whether touching `span` (writing it if `writes`) needs a barrier first.
+  bool conflicts(const BufferSpan& span, bool writes) const;
   void barrier();
   void collect_timings(Batch& b);
   void recycle(uint64_t done);  // finished command buffers back to the spare list

@@ -62,6 +62,10 @@ class BatchNorm2d : public Module {
   float momentum_, eps_;
   autograd::Var *weight_ = nullptr, *bias_ = nullptr;
   Tensor *running_mean_ = nullptr, *running_var_ = nullptr, *num_batches_ = nullptr;
+  // num_batches_tracked counted on the host: the buffer is read back only when it was
+  // replaced (construction, load_state_dict), never on every forward.
+  int64_t batches_ = 0;
+  std::shared_ptr<gpu::Buffer> counted_;
 };
 
 // PReLU with one shared slope (PyTorch's default, 0.25) or one per channel.

@@ -1,1 +1,0 @@
-heatnet_shader(NAME autograd/add SOURCE add.comp)
