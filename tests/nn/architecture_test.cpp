@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "heatnet/nn/presets.hpp"
 #include "heatnet/nn/segmentation_net.hpp"
 
 using namespace heatnet;
@@ -92,4 +93,17 @@ TEST_CASE("output stride and the two dilation conventions") {
   c.output_stride = 32;
   CHECK(c.stride(3) == 2);
   CHECK(c.dilation(3, 1) == 1);
+}
+
+TEST_CASE("presets name the authors' networks and the small ones") {
+  using namespace heatnet::nn;
+  CHECK(segmentation_preset("heatnet-r50").modality == Modality::RgbtLateFusion);
+  CHECK(segmentation_preset("heatnet-early-r18").modality == Modality::RgbtEarlyFusion);
+  CHECK(segmentation_preset("pspnet-r50", Modality::Thermal).modality == Modality::Thermal);
+  CHECK(segmentation_preset("pspnet-r34").backbone.block == BlockKind::Basic);
+  CHECK(segmentation_preset("heatnet-tiny", Modality::Rgb, 5).classes == 5);
+  CHECK(discriminator_preset("heatnet-r50").ndf == 64);
+  CHECK(discriminator_preset("heatnet-tiny").ndf == 8);
+  for (const auto& name : segmentation_preset_names()) CHECK_NOTHROW(segmentation_preset(name));
+  CHECK_THROWS_WITH(segmentation_preset("heatnet-r51"), Catch::Contains("unknown architecture preset 'heatnet-r51'"));
 }
