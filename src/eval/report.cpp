@@ -6,16 +6,6 @@
 
 namespace heatnet::eval {
 
-Protocol freiburg_protocol() {
-  Protocol p;
-  p.name = "freiburg";
-  p.classes = 13;
-  for (int c = 0; c < 12; ++c) p.scored.push_back(c);
-  p.names = {"road", "sidewalk", "building", "curb", "fence", "pole", "vegetation",
-             "terrain", "sky", "person", "car", "bicycle", "background"};
-  return p;
-}
-
 SplitScore score(const ConfusionMatrix& m, const Protocol& p) {
   SplitScore s;
   s.iou = m.iou();

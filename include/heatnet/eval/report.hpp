@@ -4,20 +4,9 @@
 #include <vector>
 
 #include "heatnet/eval/confusion_matrix.hpp"
+#include "heatnet/eval/protocol.hpp"
 
 namespace heatnet::eval {
-
-// Which classes of a matrix are scored and what they are called.
-struct Protocol {
-  std::string name;
-  int classes = 0;                  // matrix size (predicted classes)
-  std::vector<int> scored;          // classes entering the mean
-  std::vector<std::string> names;   // one per matrix class
-};
-
-// Freiburg Thermal: 13 predicted classes, 0-11 scored (background 12 predicted, not scored),
-// ground-truth 13 ignored.
-Protocol freiburg_protocol();
 
 struct SplitScore {
   std::vector<double> iou;  // per matrix class, NaN where the union is empty
