@@ -7,5 +7,6 @@ namespace heatnet::cli {
 void add_devices_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_infer_command(CLI::App& app);
 
 }  // namespace heatnet::cli

@@ -41,14 +41,22 @@ void save_checkpoint(Module& module, const std::filesystem::path& path, const st
   io::write_safetensors(path, file);
 }
 
-StateDict read_checkpoint(const std::filesystem::path& path, Module& module) {
+StateDict read_checkpoint(const std::filesystem::path& path, Module& module, const std::string& part) {
   io::SafetensorsFile file = io::read_safetensors(path);
   std::map<std::string, bool> names;
   std::map<std::string, DType> dtypes;
   for (const auto& [name, t] : module.state_dict()) names[name] = true, dtypes[name] = t.dtype();
   StateDict out;
+  size_t kept = 0;
   for (const auto& [key, stored] : file.tensors) {
-    std::string name = strip_known_prefix(key, names);
+    std::string name = key;
+    if (!part.empty()) {
+      if (name.rfind("module.", 0) == 0) name = name.substr(7);
+      if (name.rfind(part, 0) != 0) continue;
+      name = name.substr(part.size());
+    }
+    ++kept;
+    name = strip_known_prefix(name, names);
     if (out.count(name)) throw InputError(path.string() + ": two entries map to '" + name + "'");
     Shape shape(stored.shape.begin(), stored.shape.end());
     DType want = dtypes.count(name) ? dtypes[name] : DType::F32;
@@ -63,11 +71,12 @@ StateDict read_checkpoint(const std::filesystem::path& path, Module& module) {
       out[name] = Tensor::from<float>(shape, stored.to_float());
     }
   }
+  if (!part.empty() && kept == 0) throw InputError(path.string() + ": no entry under '" + part + "'");
   return out;
 }
 
-Module::LoadReport load_checkpoint(Module& module, const std::filesystem::path& path, bool strict) {
-  return module.load_state_dict(read_checkpoint(path, module), strict, path.string());
+Module::LoadReport load_checkpoint(Module& module, const std::filesystem::path& path, bool strict, const std::string& part) {
+  return module.load_state_dict(read_checkpoint(path, module, part), strict, path.string());
 }
 
 }  // namespace heatnet::nn

@@ -25,7 +25,8 @@ std::vector<std::string> segmentation_preset_names() {
   return {"pspnet-r18",   "pspnet-r34",   "pspnet-r50",        "pspnet-r101",       "heatnet-r18",
           "heatnet-r34",  "heatnet-r50",  "heatnet-r101",      "heatnet-early-r18", "heatnet-early-r34",
           "heatnet-early-r50", "heatnet-early-r101", "pspnet-small", "heatnet-small", "pspnet-tiny",
-          "heatnet-tiny"};
+          "heatnet-tiny", "pspnet-zhao-r18", "pspnet-zhao-r34", "pspnet-zhao-r50", "pspnet-zhao-r101",
+          "pspnet-zhao-small", "pspnet-zhao-tiny"};
 }
 
 SegmentationConfig segmentation_preset(const std::string& name, Modality single, int64_t classes) {
@@ -34,7 +35,9 @@ SegmentationConfig segmentation_preset(const std::string& name, Modality single,
   SegmentationConfig c;
   std::string family, size;
   Modality multi = Modality::RgbtLateFusion;
-  if (starts_with(name, "pspnet-")) family = "pspnet", size = name.substr(7);
+  bool zhao = starts_with(name, "pspnet-zhao-");
+  if (zhao) family = "pspnet", size = name.substr(12);
+  else if (starts_with(name, "pspnet-")) family = "pspnet", size = name.substr(7);
   else if (starts_with(name, "heatnet-early-")) family = "heatnet", size = name.substr(14), multi = Modality::RgbtEarlyFusion;
   else if (starts_with(name, "heatnet-")) family = "heatnet", size = name.substr(8);
   bool known = !family.empty();
@@ -53,6 +56,10 @@ SegmentationConfig segmentation_preset(const std::string& name, Modality single,
     throw UsageError("unknown architecture preset '" + name + "' (known: " + list + ")");
   }
   c.modality = family == "pspnet" ? single : multi;
+  if (zhao) {  // the paper's PSPNet: every block of layer3/4 dilated, its head and aux head
+    c.backbone.convention = DilationConvention::AllBlocks;
+    c.head = HeadConfig::zhao(c.backbone);
+  }
   c.classes = classes;
   return c;
 }

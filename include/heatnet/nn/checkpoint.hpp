@@ -16,11 +16,14 @@ void save_checkpoint(Module& module, const std::filesystem::path& path,
                      const std::map<std::string, std::string>& metadata = {});
 
 // Reads a safetensors file into a StateDict of device tensors, converted to the dtypes the
-// module holds under the same (prefix-stripped) names.
-StateDict read_checkpoint(const std::filesystem::path& path, Module& module);
+// module holds under the same (prefix-stripped) names. A non-empty `part` keeps only the
+// entries under that prefix (after an optional "module."), e.g. "trgb_segnet." or
+// "critics.0." of the authors' checkpoints, which hold both networks in one file.
+StateDict read_checkpoint(const std::filesystem::path& path, Module& module, const std::string& part = "");
 
 // read_checkpoint + load_state_dict; strict by default (one error lists every problem).
-Module::LoadReport load_checkpoint(Module& module, const std::filesystem::path& path, bool strict = true);
+Module::LoadReport load_checkpoint(Module& module, const std::filesystem::path& path, bool strict = true,
+                                   const std::string& part = "");
 
 // The name a checkpoint key maps to for a module holding `names`: the key itself if known,
 // else the key without one of the accepted prefixes.

@@ -3,6 +3,8 @@
 //   pspnet-r18|r34|r50|r101   one modality (rgb or thermal), the authors' PSP head
 //   heatnet-r18|r34|r50|r101  the authors' late-fusion RGB-T student
 //   heatnet-early-r50 ...     early fusion (4-channel stem), for comparison
+//   pspnet-zhao-r18|...|tiny  the paper's PSPNet (Zhao et al.): every dilated block dilated,
+//                             BN in the pyramid, 3x3 classifier, auxiliary head on layer3
 //   pspnet-small / heatnet-small, pspnet-tiny / heatnet-tiny
 //                             narrow and shallow networks that still run every code path
 //                             (bottlenecks, both shortcuts, dilation, PSP, upsampling, dropout)
