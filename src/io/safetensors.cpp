@@ -70,6 +70,9 @@ const char* stored_type_name(StoredType t) {
 }
 
 int64_t StoredTensor::numel() const {
+  // A zero anywhere first: [huge, huge, 0] is empty and must not overflow on the way.
+  for (int64_t d : shape)
+    if (d == 0) return 0;
   int64_t n = 1;
   for (int64_t d : shape) n *= d;
   return n;
@@ -145,7 +148,12 @@ SafetensorsFile parse_safetensors(const std::vector<std::byte>& file, const std:
   const std::byte* data = file.data() + 8 + header_len;
   uint64_t data_len = file.size() - 8 - header_len;
   SafetensorsFile out;
-  std::vector<std::pair<uint64_t, uint64_t>> ranges;
+  struct Range {
+    uint64_t begin, end;
+    std::string key;
+    bool operator<(const Range& o) const { return begin != o.begin ? begin < o.begin : end < o.end; }
+  };
+  std::vector<Range> ranges;
   for (auto& [key, value] : j.items()) {
     if (key == "__metadata__") {
       if (!value.is_object()) fail("__metadata__ is not an object");
@@ -164,10 +172,18 @@ SafetensorsFile parse_safetensors(const std::vector<std::byte>& file, const std:
     const auto& shape = value["shape"];
     const auto& offsets = value["data_offsets"];
     if (!shape.is_array()) fail(what + " shape is not an array");
+    // Element count checked against the data as it grows: a huge shape must not overflow.
+    uint64_t count = 1;
     for (const auto& d : shape) {
       if (!d.is_number_integer() || d.get<int64_t>() < 0) fail(what + " has a bad dimension " + d.dump());
+      uint64_t dim = static_cast<uint64_t>(d.get<int64_t>());
+      if (dim != 0 && count > data_len / dim) count = data_len + 1;  // more elements than bytes
+      else count *= dim;
       t.shape.push_back(d.get<int64_t>());
     }
+    if (count > data_len && count != 0)
+      fail(what + " has shape " + shape.dump() + ", more elements than the " + std::to_string(data_len) +
+           "-byte data holds");
     if (!offsets.is_array() || offsets.size() != 2 || !offsets[0].is_number_unsigned() || !offsets[1].is_number_unsigned())
       fail(what + " data_offsets is not [begin, end]");
     uint64_t begin = offsets[0].get<uint64_t>(), end = offsets[1].get<uint64_t>();
@@ -178,16 +194,25 @@ SafetensorsFile parse_safetensors(const std::vector<std::byte>& file, const std:
     if (end - begin != expect)
       fail(what + " holds " + std::to_string(end - begin) + " bytes but its shape and dtype need " + std::to_string(expect));
     t.bytes.assign(data + begin, data + end);
-    ranges.push_back({begin, end});
+    ranges.push_back({begin, end, key});
     out.tensors.emplace(key, std::move(t));
   }
   std::sort(ranges.begin(), ranges.end());
   uint64_t at = 0;
-  for (auto [b, e] : ranges) {
-    if (b != at) fail(b < at ? "tensors overlap in the data" : "gap in the data before offset " + std::to_string(b));
-    at = e;
+  const std::string* previous = nullptr;
+  for (const Range& r : ranges) {
+    if (r.begin < at)
+      fail("tensor '" + r.key + "' data_offsets [" + std::to_string(r.begin) + ", " + std::to_string(r.end) +
+           "] overlap tensor '" + *previous + "' (ending at " + std::to_string(at) + ")");
+    if (r.begin > at)
+      fail("gap in the data before tensor '" + r.key + "' (bytes " + std::to_string(at) + " to " + std::to_string(r.begin) +
+           " belong to no tensor)");
+    at = r.end;
+    previous = &r.key;
   }
-  if (at != data_len) fail(std::to_string(data_len - at) + " trailing bytes after the last tensor");
+  if (at != data_len)
+    fail(std::to_string(data_len - at) + " trailing bytes after the last tensor" +
+         (previous ? " ('" + *previous + "')" : std::string()));
   return out;
 }
 
