@@ -115,7 +115,8 @@ StoredTensor StoredTensor::from_float(std::vector<int64_t> shape, const std::vec
   t.shape = std::move(shape);
   if (static_cast<int64_t>(values.size()) != t.numel()) throw Error("StoredTensor::from_float: value count does not match shape");
   t.bytes.resize(values.size() * 4);
-  std::memcpy(t.bytes.data(), values.data(), t.bytes.size());
+  // memcpy with a null pointer is undefined even for 0 bytes (an empty tensor's vectors).
+  if (!values.empty()) std::memcpy(t.bytes.data(), values.data(), t.bytes.size());
   return t;
 }
 
@@ -125,7 +126,7 @@ StoredTensor StoredTensor::from_int64(std::vector<int64_t> shape, const std::vec
   t.shape = std::move(shape);
   if (static_cast<int64_t>(values.size()) != t.numel()) throw Error("StoredTensor::from_int64: value count does not match shape");
   t.bytes.resize(values.size() * 8);
-  std::memcpy(t.bytes.data(), values.data(), t.bytes.size());
+  if (!values.empty()) std::memcpy(t.bytes.data(), values.data(), t.bytes.size());
   return t;
 }
 
@@ -221,7 +222,7 @@ SafetensorsFile read_safetensors(const std::filesystem::path& path) {
   if (!in) throw InputError(path.string() + ": cannot open (" + std::strerror(errno) + ")");
   std::vector<char> buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::vector<std::byte> bytes(buf.size());
-  std::memcpy(bytes.data(), buf.data(), buf.size());
+  if (!buf.empty()) std::memcpy(bytes.data(), buf.data(), buf.size());
   return parse_safetensors(bytes, path.string());
 }
 
@@ -243,7 +244,7 @@ std::vector<std::byte> serialize_safetensors(const SafetensorsFile& file) {
   std::memcpy(out.data() + 8, text.data(), text.size());
   std::byte* p = out.data() + 8 + text.size();
   for (const auto& [name, t] : file.tensors) {
-    std::memcpy(p, t.bytes.data(), t.bytes.size());
+    if (!t.bytes.empty()) std::memcpy(p, t.bytes.data(), t.bytes.size());
     p += t.bytes.size();
   }
   return out;

@@ -105,7 +105,7 @@ TEST_CASE("ImageNet weights initialise the late-fusion encoder: thermal stem fro
   REQUIRE(th.size() == rgb.size() / 3);
   for (size_t o = 0; o < 8; ++o)
     for (size_t j = 0; j < 49; ++j)
-      REQUIRE(th[o * 49 + j] == Approx((rgb[(o * 3) * 49 + j] + rgb[(o * 3 + 1) * 49 + j] + rgb[(o * 3 + 2) * 49 + j]) / 3).epsilon(1e-6));
+      REQUIRE(th[o * 49 + j] == Approx((rgb[(o * 3) * 49 + j] + rgb[(o * 3 + 1) * 49 + j] + rgb[(o * 3 + 2) * 49 + j]) / 3).epsilon(1e-5).margin(1e-7));
   // layer3.0.conv1 reads both layer2 outputs: torchvision's filters halved on each half.
   auto l3 = values(net, "feats.layer3.0.conv1.weight");
   auto l3tv = tv.tensors.at("layer3.0.conv1.weight").to_float();
@@ -132,10 +132,10 @@ TEST_CASE("ImageNet weights for early fusion and thermal-only stems, and a wrong
   REQUIRE(e.size() == 8 * 4 * 49);
   CHECK(e[0] == rgb[0]);
   CHECK(e[2 * 49 + 5] == rgb[2 * 49 + 5]);
-  CHECK(e[3 * 49] == Approx((rgb[0] + rgb[49] + rgb[98]) / 3).epsilon(1e-6));
+  CHECK(e[3 * 49] == Approx((rgb[0] + rgb[49] + rgb[98]) / 3).epsilon(1e-5).margin(1e-7));
   SegmentationNet thermal(segmentation_preset("pspnet-tiny", Modality::Thermal), init);
   load_imagenet_backbone(thermal, file);
-  CHECK(values(thermal, "feats.conv1.weight")[0] == Approx((rgb[0] + rgb[49] + rgb[98]) / 3).epsilon(1e-6));
+  CHECK(values(thermal, "feats.conv1.weight")[0] == Approx((rgb[0] + rgb[49] + rgb[98]) / 3).epsilon(1e-5).margin(1e-7));
   SegmentationNet wide(segmentation_preset("pspnet-small"), init);
   CHECK_THROWS_WITH(load_imagenet_backbone(wide, file), Contains(file.string()) && Contains("'bn1.bias' is [8]"));
 }

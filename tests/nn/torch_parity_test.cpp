@@ -115,26 +115,49 @@ TEST_CASE("heatnet-tiny's parameter gradients and running statistics match PyTor
   CHECK(std::abs(got_loss - want_loss) < 1e-5 * std::abs(want_loss));
 
   io::SafetensorsFile grads = io::read_safetensors(golden(c.name) / "grads.safetensors");
+  auto rms = [](const std::vector<float>& v) {
+    double s = 0;
+    for (float x : v) s += double(x) * double(x);
+    return std::sqrt(s / double(std::max<size_t>(v.size(), 1)));
+  };
   std::vector<float> all_got, all_want;
-  double worst = 0;
+  for (auto& [name, stored] : grads.tensors) {
+    auto v = stored.to_float();
+    all_want.insert(all_want.end(), v.begin(), v.end());
+  }
+  const double overall = rms(all_want);
+  all_want.clear();
+  double worst = 0, worst_zero = 0;
   std::string worst_name;
-  size_t checked = 0;
+  size_t checked = 0, zero = 0;
   for (auto& [name, p] : c.net->named_parameters()) {
     INFO(name);
     REQUIRE(grads.tensors.count(name));
     REQUIRE(p->grad().defined());
     auto got = p->grad().to_vector<float>();
     auto want = grads.tensors.at(name).to_float();
-    double e = rel_l2(got, want);
-    if (e > worst) worst = e, worst_name = name;
-    CHECK(e < 1e-3);
-    all_got.insert(all_got.end(), got.begin(), got.end());
-    all_want.insert(all_want.end(), want.begin(), want.end());
+    if (rms(want) < 1e-9 * overall) {
+      // Zero by construction: a conv bias right before a train-mode batch norm (the norm
+      // removes any constant). Only rounding is left; relative error means nothing, so the
+      // residue is measured against the gradients' overall scale.
+      double r = rms(got) / overall;
+      worst_zero = std::max(worst_zero, r);
+      CHECK(r < 1e-5);
+      ++zero;
+    } else {
+      double e = rel_l2(got, want);
+      if (e > worst) worst = e, worst_name = name;
+      CHECK(e < 1e-3);
+      all_got.insert(all_got.end(), got.begin(), got.end());
+      all_want.insert(all_want.end(), want.begin(), want.end());
+    }
     ++checked;
   }
   CHECK(checked == grads.tensors.size());
-  std::printf("parity %s gradients of %zu parameters: rel L2 overall %.3g, worst %.3g (%s)\n", c.name.c_str(), checked,
-              rel_l2(all_got, all_want), worst, worst_name.c_str());
+  CHECK(zero <= 3);  // up_1..3.conv.0.bias
+  std::printf("parity %s gradients of %zu parameters: rel L2 overall %.3g, worst %.3g (%s); %zu zero by construction, "
+              "residue %.3g of the gradients' RMS\n",
+              c.name.c_str(), checked, rel_l2(all_got, all_want), worst, worst_name.c_str(), zero, worst_zero);
 
   io::SafetensorsFile running = io::read_safetensors(golden(c.name) / "running_after_train.safetensors");
   double worst_running = 0;
