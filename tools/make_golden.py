@@ -5,12 +5,14 @@ compares heatnet against. Rerun with Debian's PyTorch:
     /usr/bin/python3 tools/make_golden.py [--out tests/golden]
 
 Each case is a folder with manifest.json, the inputs (.npy), PyTorch's logits in eval-mode and
-train-mode batch norm (dropout p = 0, so train mode is deterministic) and, for heatnet-tiny,
-the weights (weights.safetensors, drawn here), the cross-entropy loss, every parameter's
-gradient (grads.safetensors) and the running statistics after the train-mode forward. The
-other cases take their weights from the pattern in heatnet_torch.py (heatnet-r50's 217 MB are
-computed on both sides, not committed). PyTorch runs in float64 on float32 weights and inputs,
-so the files hold the exact network's outputs rounded to float32.
+train-mode batch norm (dropout p = 0, so train mode is deterministic), labels.npy and in the
+manifest the cross-entropy loss of the train-mode logits against them (the paper's
+CE + 0.4 CE(aux) for the Zhao head). heatnet-tiny also has its weights (weights.safetensors,
+drawn here), every parameter's gradient of that loss (grads.safetensors) and the running
+statistics after the train-mode forward. The other cases take their weights from the pattern
+in heatnet_torch.py (heatnet-r50's 217 MB are computed on both sides, not committed). PyTorch
+runs in float64 on float32 weights and inputs, so the files hold the exact network's outputs
+rounded to float32.
 """
 import argparse
 import json
@@ -111,8 +113,8 @@ def run_case(out, name, preset, single, n, h, w, weights, grads, seed):
         loss = F.cross_entropy(out_train, labels)
     save_npy(os.path.join(d, "logits_train.npy"), out_train.detach().float().numpy())
     manifest["loss_train"] = float(loss)
+    save_npy(os.path.join(d, "labels.npy"), labels.numpy().astype(np.int64))
     if grads:
-        save_npy(os.path.join(d, "labels.npy"), labels.numpy().astype(np.int64))
         loss.backward()
         ht.write_safetensors({k: p.grad.float() for k, p in params.items()}, os.path.join(d, "grads.safetensors"))
         running = {k: v.float() for k, v in model.state_dict().items() if k.endswith(("running_mean", "running_var"))}

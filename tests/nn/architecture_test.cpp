@@ -107,3 +107,29 @@ TEST_CASE("presets name the authors' networks and the small ones") {
   for (const auto& name : segmentation_preset_names()) CHECK_NOTHROW(segmentation_preset(name));
   CHECK_THROWS_WITH(segmentation_preset("heatnet-r51"), Catch::Contains("unknown architecture preset 'heatnet-r51'"));
 }
+
+TEST_CASE("pspnet-zhao-r50 has the paper's head: BN pyramid to 512, 3x3 classifier, aux on layer3, all blocks dilated") {
+  SegmentationConfig c = segmentation_preset("pspnet-zhao-r50");
+  CHECK(c.head.kind == HeadKind::Zhao);
+  CHECK(c.backbone.convention == DilationConvention::AllBlocks);
+  CHECK(c.backbone.dilation(2, 0) == 2);
+  CHECK(c.backbone.dilation(3, 0) == 4);
+  Init init;
+  SegmentationNet net(c, init);
+  auto have = ours(net);
+  for (int i = 0; i < 4; ++i) {
+    CHECK(have["ppm.features." + std::to_string(i) + ".1.weight"] == Shape{512, 2048, 1, 1});
+    CHECK(have["ppm.features." + std::to_string(i) + ".2.running_var"] == Shape{512});
+  }
+  CHECK(have["cls.0.weight"] == Shape{512, 4096, 3, 3});
+  CHECK(have["cls.1.weight"] == Shape{512});
+  CHECK(have["cls.4.weight"] == Shape{13, 512, 1, 1});
+  CHECK(have["cls.4.bias"] == Shape{13});
+  CHECK(have["aux.0.weight"] == Shape{256, 1024, 3, 3});
+  CHECK(have["aux.4.weight"] == Shape{13, 256, 1, 1});
+  CHECK(have.count("psp.bottleneck.weight") == 0);
+  CHECK(have.count("cls.0.bias") == 0);
+  CHECK(net.late == nullptr);
+  // The paper's loss weight for the auxiliary head.
+  CHECK(c.head.aux_weight == 0.4f);
+}

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "heatnet/autograd/loss_functions.hpp"
+#include "heatnet/autograd/nn_functions.hpp"
 #include "heatnet/io/npy.hpp"
 #include "heatnet/io/safetensors.hpp"
 #include "heatnet/nn/checkpoint.hpp"
@@ -199,6 +200,27 @@ TEST_CASE("the paper's PSPNet head (pspnet-zhao-tiny) and its auxiliary logits m
     std::printf("parity %s %s-mode BN: logits rel L2 %.3g, aux logits %.3g\n", c.name.c_str(), mode, e, ea);
     CHECK(e < 1e-4);
     CHECK(ea < 1e-4);
+  }
+}
+
+TEST_CASE("pspnet-zhao-tiny trains on the paper's loss: CE + 0.4 CE(aux) as PyTorch, a gradient for every parameter") {
+  Case c = load_case("pspnet-zhao-tiny");
+  io::NpyArray lab = io::read_npy(golden(c.name) / "labels.npy");
+  auto labels64 = io::npy_as<int64_t>(lab, golden(c.name) / "labels.npy");
+  Tensor labels = Tensor::from<int32_t>(Shape(lab.shape.begin(), lab.shape.end()),
+                                        std::vector<int32_t>(labels64.begin(), labels64.end()));
+  c.net->train();
+  Var aux;
+  Var out = c.net->forward(c.image, c.thermal, &aux);
+  Var loss = autograd::add(autograd::cross_entropy(out, labels),
+                           autograd::scale(autograd::cross_entropy(aux, labels), c.net->config.head.aux_weight));
+  autograd::backward(loss);
+  double got = loss.value().to_vector<float>()[0], want = c.m["loss_train"].get<double>();
+  std::printf("parity %s CE + 0.4 CE(aux) %.7g (PyTorch %.7g)\n", c.name.c_str(), got, want);
+  CHECK(std::abs(got - want) < 1e-5 * want);
+  for (auto& [name, p] : c.net->named_parameters()) {
+    INFO(name);
+    CHECK(p->grad().defined());
   }
 }
 
