@@ -79,21 +79,7 @@ void add_infer_command(CLI::App& app) {
   cmd->add_option("--color", a->color, "colour-coded mask")->type_name("COLOR.png");
   cmd->add_option("--logits", a->logits, "logits as .npy")->type_name("LOGITS.npy");
   cmd->add_flag("--no-resize", a->no_resize, "run at the image's own size (no preprocessing)");
-  cmd->callback([a] {
-    try {
-      run_infer(*a);
-    } catch (...) {
-      // Finish recorded GPU work before the error leaves: a stream still holding commands at
-      // exit would submit them after the Vulkan layers' own statics are gone (a crash).
-      if (auto* device = gpu::Device::global_if_created()) {
-        try {
-          device->stream().sync();
-        } catch (...) {
-        }
-      }
-      throw;
-    }
-  });
+  cmd->callback([a] { run_infer(*a); });
 }
 
 }  // namespace heatnet::cli

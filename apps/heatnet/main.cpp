@@ -6,28 +6,9 @@
 
 #include "commands.hpp"
 #include "heatnet/error.hpp"
+#include "heatnet/gpu/device.hpp"
 
-int main(int argc, char** argv) {
-  CLI::App app{"heatnet: HeatNet (RGB-thermal day/night segmentation) on Vulkan compute.\n"
-               "Environment: HEATNET_DEVICE=<index|name> picks the device, HEATNET_VALIDATE=1\n"
-               "turns on the Vulkan validation layers, HEATNET_PROFILE=1 times every dispatch.",
-               "heatnet"};
-  app.set_version_flag("--version", std::string("heatnet ") + HEATNET_VERSION);
-  app.require_subcommand(1);
-  heatnet::cli::add_devices_command(app);
-  heatnet::cli::add_bench_command(app);
-  heatnet::cli::add_synth_command(app);
-  heatnet::cli::add_eval_command(app);
-  heatnet::cli::add_infer_command(app);
-  if (argc > 1 && argv[1][0] != '-') {
-    bool known = false;
-    for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
-      known |= sub->get_name() == argv[1];
-    if (!known) {
-      std::fprintf(stderr, "heatnet: error: unknown command '%s' (see heatnet --help)\n", argv[1]);
-      return 2;
-    }
-  }
+static int run(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -51,3 +32,30 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+int main(int argc, char** argv) {
+  CLI::App app{"heatnet: HeatNet (RGB-thermal day/night segmentation) on Vulkan compute.\n"
+               "Environment: HEATNET_DEVICE=<index|name> picks the device, HEATNET_VALIDATE=1\n"
+               "turns on the Vulkan validation layers, HEATNET_PROFILE=1 times every dispatch.",
+               "heatnet"};
+  app.set_version_flag("--version", std::string("heatnet ") + HEATNET_VERSION);
+  app.require_subcommand(1);
+  heatnet::cli::add_devices_command(app);
+  heatnet::cli::add_bench_command(app);
+  heatnet::cli::add_synth_command(app);
+  heatnet::cli::add_eval_command(app);
+  heatnet::cli::add_infer_command(app);
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      known |= sub->get_name() == argv[1];
+    if (!known) {
+      std::fprintf(stderr, "heatnet: error: unknown command '%s' (see heatnet --help)\n", argv[1]);
+      return 2;
+    }
+  }
+  int status = run(app, argc, argv);
+  heatnet::gpu::Device::release_global();
+  return status;
+}
+

@@ -132,6 +132,16 @@ Device& Device::global() {
 
 Device* Device::global_if_created() { return g_device.get(); }
 
+void Device::release_global() noexcept {
+  if (!g_device) return;
+  try {
+    g_device->stream().sync();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "heatnet: at exit: %s\n", e.what());
+  }
+  g_device.reset();
+}
+
 void Device::create_instance() {
   VkDebugUtilsMessengerCreateInfoEXT messenger{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
   messenger.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |

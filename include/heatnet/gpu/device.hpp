@@ -80,6 +80,10 @@ class Device {
   static Device& global();
   // The global device if something already created it, else null (never creates one).
   static Device* global_if_created();
+  // Finishes the global device's recorded work and destroys it. Programs call this before
+  // returning from main (the command does, on success and on error): left to static
+  // destruction, the device would outlive the Vulkan layers' own statics and crash at exit.
+  static void release_global() noexcept;
 
   const DeviceProfile& profile() const { return profile_; }
   bool validation_enabled() const { return options_.validation; }
