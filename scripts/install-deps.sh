@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libopencv-dev libglm-dev catch2
   nlohmann-json3-dev libcli11-dev
   python3 python3-numpy python3-torch  # tools/ converters and the PyTorch cross-checks
+  libopenblas0  # a fast libblas.so.3 for PyTorch (tools/bench_torch_conv.py); Debian's default is the reference BLAS
 )
 missing=()
 for p in "${packages[@]}"; do

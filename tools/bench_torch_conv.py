@@ -8,6 +8,8 @@ Uses Debian's python3-torch. For a fair figure use OpenBLAS (libopenblas0 as the
 alternative), two threads (torch defaults to one here), and the malloc settings above
 (glibc's defaults cause page-fault storms in some convolutions). Prints GFLOP/s of forward,
 grad-input and grad-weight per shape (2 * multiply-adds / time, best of the repeats).
+With --heatnet FILE (the JSON of `heatnet bench conv --json` or `heatnet bench kernels --json`)
+it also prints heatnet's GFLOP/s beside PyTorch's and their ratio per shape and pass.
 """
 import argparse
 import json
@@ -38,12 +40,31 @@ def best(fn, repeats):
     return t
 
 
+def compare(path, rows):
+    """heatnet / PyTorch GFLOP/s per shape and pass (heatnet names its shapes 'conv <name> b<batch>')."""
+    with open(path) as f:
+        hn = json.load(f)
+    ours = {}
+    for r in hn["results"]:
+        if r.get("kernel", "conv2d") == "conv2d" and r.get("path", "cpu-device") != "reference":
+            ours[(r["shape"], r["pass"])] = r["gflops"]
+    print(f"\nheatnet ({hn.get('device', '?')}, FMA peak {hn.get('fma_peak_gflops', 0):.1f} GFLOP/s) vs PyTorch, GFLOP/s")
+    for row in rows:
+        name = f"conv {row['shape']} b{row['batch']}"
+        cells = []
+        for pas, key in (("forward", "fwd_gflops"), ("grad-input", "dgrad_gflops"), ("grad-weight", "wgrad_gflops")):
+            t, h = row[key], ours.get((name, pas))
+            cells.append(f"{pas} {h:6.1f}/{t:6.1f} = {h / t:5.2f}" if t and h else f"{pas}      -")
+        print(f"{name:34s} " + "   ".join(cells))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--batch", type=int, nargs="+", default=[4, 1])
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--json", default=None)
+    p.add_argument("--heatnet", default=None, help="heatnet bench JSON to compare with")
     a = p.parse_args()
     torch.set_num_threads(a.threads)
     rows = []
@@ -63,6 +84,8 @@ def main():
             rows.append(row)
             dg = f"{row['dgrad_gflops']:7.1f}" if dgrad else "      -"
             print(f"batch {n}  {name:26s} fwd {row['fwd_gflops']:7.1f}  dgrad {dg}  wgrad {row['wgrad_gflops']:7.1f} GFLOP/s")
+    if a.heatnet:
+        compare(a.heatnet, rows)
     if a.json:
         tmp = f"{a.json}.tmp-{os.getpid()}"
         with open(tmp, "w") as f:

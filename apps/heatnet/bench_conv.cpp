@@ -1,23 +1,16 @@
 // heatnet bench conv: forward, grad-input and grad-weight time and GFLOP/s of each conv2d
-// path on a few standard layer shapes, beside the FMA peak of this device measured in the
-// same run (shaders/conv2d/fma_peak.comp).
+// path on the benchmark layer shapes, beside the FMA peak of this device measured in the
+// same run (bench_peaks.hpp).
 #include "bench_conv.hpp"
-#include "bench_timing.hpp"
 
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
-#include <ctime>
-#include <utility>
 #include <vector>
 
-#include "heatnet/error.hpp"
+#include "bench_timing.hpp"
 #include "heatnet/gpu/device.hpp"
-#include "heatnet/gpu/kernel.hpp"
 #include "heatnet/gpu/stream.hpp"
 #include "heatnet/io/atomic_file.hpp"
 #include "heatnet/ops/conv2d.hpp"
@@ -26,98 +19,103 @@
 namespace heatnet::cli {
 namespace {
 
-struct FmaPush {
-  uint32_t iters;
-  float m, c;
-};
-
-// GFLOP per second (wall) and per CPU-second of independent vec4 FMA chains across 64K
-// invocations.
-std::pair<double, double> fma_peak_gflops(gpu::Device& dev) {
-  gpu::Kernel& k = dev.kernels().get("conv2d/fma_peak");
-  const uint32_t groups = 1024, iters = 256;
-  Tensor out(dev, {int64_t(groups) * 64 * 4});
-  Timing t = best_seconds(3, [&] {
-    dev.stream().dispatch(k, {out.span()}, FmaPush{iters, 0.9999f, 1e-4f}, {groups, 1, 1});
-    dev.stream().sync();
-  });
-  double flops = double(groups) * 64 * iters * 512;
-  return {flops / t.wall / 1e9, flops / t.cpu / 1e9};
-}
-
 struct BenchShape {
   const char* name;
-  Shape x, w;
+  int64_t C, K, kernel, H;  // square kernels and images
   ops::Conv2dParams p;
+  bool grad_input;  // the stem's grad-input is never needed
+};
+
+const BenchShape kShapes[] = {
+    {"conv 3x3 64->64 @64x64", 64, 64, 3, 64, {1, 1, 1, 1, 1, 1}, true},
+    {"conv 3x3 128->128 @32x32", 128, 128, 3, 32, {1, 1, 1, 1, 1, 1}, true},
+    {"conv 3x3 256->256 d2 @16x16", 256, 256, 3, 16, {1, 1, 2, 2, 2, 2}, true},
+    {"conv 7x7/2 3->64 @128x128", 3, 64, 7, 128, {2, 2, 3, 3, 1, 1}, false},
+    {"conv 1x1 512->128 @32x32", 512, 128, 1, 32, {1, 1, 0, 0, 1, 1}, true},
+    {"conv 1x1 2048->2048 @8x8", 2048, 2048, 1, 8, {1, 1, 0, 0, 1, 1}, true},
 };
 
 }  // namespace
+
+void run_conv_benchmarks(gpu::Device& dev, const FmaPeak& peak, const std::vector<std::string>& paths,
+                         const std::vector<int>& batches, const std::string& only, int repeats, nlohmann::json& results) {
+  gpu::Stream& stream = dev.stream();
+  const bool cpu = dev.profile().is_cpu;
+  for (int n : batches) {
+    for (const BenchShape& sh : kShapes) {
+      const std::string name = std::string(sh.name) + " b" + std::to_string(n);
+      if (name.find(only) == std::string::npos) continue;
+      const Shape xs{n, sh.C, sh.H, sh.H}, ws{sh.K, sh.C, sh.kernel, sh.kernel};
+      Tensor x = Tensor::full(xs, 0.5f), w = Tensor::full(ws, 0.01f), b = Tensor::full({sh.K}, 0.1f);
+      Tensor y = ops::conv2d(x, w, &b, sh.p);
+      Tensor dy = Tensor::full(y.shape(), 1.0f);
+      const double flops = ops::conv2d_flops(xs, ws, sh.p);
+      std::printf("\n%s  (%.3f GFLOP per pass)\n", name.c_str(), flops / 1e9);
+      for (const auto& pname : paths) {
+        ops::ConvPath path = pname == "reference"    ? ops::ConvPath::Reference
+                             : pname == "cpu-device" ? ops::ConvPath::CpuDevice
+                                                     : ops::ConvPath::Gpu;
+        const int reps = path == ops::ConvPath::Reference ? 1 : repeats;  // the oracle is slow
+        struct Pass {
+          const char* name;
+          std::function<void()> run;
+        };
+        std::vector<Pass> passes = {
+            {"forward", [&] { (void)ops::conv2d(x, w, &b, sh.p, path); stream.sync(); }},
+            {"grad-weight", [&] { (void)ops::conv2d_backward(dy, x, w, false, true, false, sh.p, path); stream.sync(); }},
+        };
+        if (sh.grad_input)
+          passes.insert(passes.begin() + 1, {"grad-input", [&] {
+                                               (void)ops::conv2d_backward(dy, x, w, true, false, false, sh.p, path);
+                                               stream.sync();
+                                             }});
+        for (const Pass& pass : passes) {
+          Timing t = best_seconds(reps, pass.run);
+          const double gf = flops / t.wall / 1e9, gf_cpu = flops / t.cpu / 1e9;
+          std::printf("  %-10s %-11s %9.2f ms %8.2f GFLOP/s  %5.1f%% of peak", pname.c_str(), pass.name, t.wall * 1e3,
+                      gf, 100 * gf / peak.gflops);
+          if (cpu) std::printf("  cpu%% %5.1f", 100 * gf_cpu / peak.gflops_per_cpu_second);
+          std::printf("\n");
+          results.push_back({{"kernel", "conv2d"}, {"shape", name}, {"x", xs}, {"w", ws}, {"path", pname},
+                             {"pass", pass.name}, {"ms", t.wall * 1e3}, {"gflops", gf},
+                             {"fraction_of_peak", gf / peak.gflops}, {"cpu_seconds", t.cpu},
+                             {"fraction_of_peak_per_cpu_second", gf_cpu / peak.gflops_per_cpu_second}});
+        }
+      }
+    }
+  }
+}
 
 void add_bench_conv(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("conv", "conv2d forward / grad-input / grad-weight GFLOP/s per path vs FMA peak");
   auto json_path = std::make_shared<std::string>();
   auto repeats = std::make_shared<int>(3);
-  auto paths = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"reference", "cpu-device", "gpu"});
+  auto paths = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"cpu-device"});
+  auto batches = std::make_shared<std::vector<int>>(std::vector<int>{4, 1});
+  auto only = std::make_shared<std::string>();
   cmd->add_option("--json", *json_path, "Also write the results to this JSON file");
   cmd->add_option("--repeats", *repeats, "Timed runs per figure (best is reported)")->check(CLI::Range(1, 100));
-  auto only = std::make_shared<std::string>();
-  cmd->add_option("--only", *only, "Only shapes whose name contains this text (e.g. 3x3, 1x1, stem)");
-  cmd->add_option("--paths", *paths, "Paths to measure: reference, cpu-device, gpu")
+  cmd->add_option("--only", *only, "Only shapes whose name contains this text (e.g. 3x3, 1x1, 7x7, b4)");
+  cmd->add_option("--paths", *paths, "Paths to measure: reference, cpu-device, gpu (default cpu-device)")
       ->check(CLI::IsMember({"reference", "cpu-device", "gpu"}));
+  cmd->add_option("--batch", *batches, "Batch sizes (default 4 1)")->check(CLI::Range(1, 64));
   cmd->callback([=] {
     gpu::Device& dev = gpu::Device::global();
-    gpu::Stream& stream = dev.stream();
     std::printf("device: %s (%s)\n", dev.profile().name.c_str(), dev.profile().driver.c_str());
-    const bool cpu = dev.profile().is_cpu;
-    const auto [peak, peak_cpu] = fma_peak_gflops(dev);
-    std::printf("FMA peak (fma_peak shader)  %8.1f GFLOP/s", peak);
-    if (cpu) std::printf("  (%.1f GFLOP per CPU-second)", peak_cpu);
-    std::printf("\n");
-    if (cpu) std::printf("cpu%%: work per CPU-second as a share of the FMA loop's: steady when other jobs share the cores\n");
-    const std::vector<BenchShape> shapes = {
-        {"resnet 3x3 64->64, 1x64x64x128", {1, 64, 64, 128}, {64, 64, 3, 3}, {1, 1, 1, 1, 1, 1}},
-        {"1x1 256->64, 1x256x64x128", {1, 256, 64, 128}, {64, 256, 1, 1}, {1, 1, 0, 0, 1, 1}},
-        {"stem 7x7/2 3->64, 1x3x256x512", {1, 3, 256, 512}, {64, 3, 7, 7}, {2, 2, 3, 3, 1, 1}},
-    };
-    nlohmann::json results = nlohmann::json::array();
-    for (const auto& sh : shapes) {
-      if (std::string(sh.name).find(*only) == std::string::npos) continue;
-      Tensor x = Tensor::full(sh.x, 0.5f), w = Tensor::full(sh.w, 0.01f), b = Tensor::full({sh.w[0]}, 0.1f);
-      Tensor y = ops::conv2d(x, w, &b, sh.p);
-      Tensor dy = Tensor::full(y.shape(), 1.0f);
-      const double flops = ops::conv2d_flops(sh.x, sh.w, sh.p);
-      std::printf("\n%s  (%.2f GFLOP per pass)\n", sh.name, flops / 1e9);
-      for (const auto& pname : *paths) {
-        ops::ConvPath path = pname == "reference" ? ops::ConvPath::Reference
-                             : pname == "cpu-device" ? ops::ConvPath::CpuDevice
-                                                     : ops::ConvPath::Gpu;
-        int reps = path == ops::ConvPath::Reference ? 1 : *repeats;  // the oracle is slow
-        struct Pass {
-          const char* name;
-          std::function<void()> run;
-        };
-        const Pass passes[] = {
-            {"forward", [&] { (void)ops::conv2d(x, w, &b, sh.p, path); stream.sync(); }},
-            {"grad-input", [&] { (void)ops::conv2d_backward(dy, x, w, true, false, false, sh.p, path); stream.sync(); }},
-            {"grad-weight", [&] { (void)ops::conv2d_backward(dy, x, w, false, true, false, sh.p, path); stream.sync(); }},
-        };
-        for (const Pass& pass : passes) {
-          Timing t = best_seconds(reps, pass.run);
-          double gf = flops / t.wall / 1e9, gf_cpu = flops / t.cpu / 1e9;
-          std::printf("  %-10s %-11s %9.2f ms %8.2f GFLOP/s  %5.1f%% of peak", pname.c_str(), pass.name, t.wall * 1e3,
-                      gf, 100 * gf / peak);
-          if (cpu) std::printf("  cpu%% %5.1f", 100 * gf_cpu / peak_cpu);
-          std::printf("\n");
-          results.push_back({{"shape", sh.name}, {"x", sh.x}, {"w", sh.w}, {"path", pname}, {"pass", pass.name},
-                             {"ms", t.wall * 1e3}, {"gflops", gf}, {"fraction_of_peak", gf / peak},
-                             {"cpu_seconds", t.cpu}, {"fraction_of_peak_per_cpu_second", gf_cpu / peak_cpu}});
-        }
-      }
+    const FmaPeak peak = measure_fma_peak(dev);
+    std::printf("FMA peak (best fma_peak shape: %s)  %8.1f GFLOP/s", peak.variant.c_str(), peak.gflops);
+    if (dev.profile().is_cpu) {
+      std::printf("  (%.1f GFLOP per CPU-second)\n", peak.gflops_per_cpu_second);
+      std::printf("cpu%%: work per CPU-second as a share of the FMA loop's: steadier when other jobs share the cores\n");
+    } else {
+      std::printf("\n");
     }
+    nlohmann::json results = nlohmann::json::array();
+    run_conv_benchmarks(dev, peak, *paths, *batches, *only, *repeats, results);
     if (!json_path->empty()) {
       nlohmann::json j = {{"device", dev.profile().name}, {"driver", dev.profile().driver},
-                          {"fma_peak_gflops", peak}, {"fma_peak_gflops_per_cpu_second", peak_cpu},
-                          {"results", results}};
+                          {"fma_peak_gflops", peak.gflops}, {"fma_peak_variant", peak.variant},
+                          {"fma_peak_gflops_per_cpu_second", peak.gflops_per_cpu_second}, {"results", results}};
       io::write_atomic(*json_path, j.dump(2) + "\n");
     }
   });

@@ -2,12 +2,23 @@
 // uniform texel buffers (shaders/conv2d/cpu_tile.comp, cpu_wgrad.comp). Weights are first
 // reordered so a tile reads 4 output channels of one tap as one vec4.
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 
 #include "ops/conv2d_internal.hpp"
 
 namespace heatnet::ops::conv {
 namespace {
+
+// HEATNET_CONV_LEGACY=1 runs only the older kernels below (cpu_tile, cpu_wgrad), so a
+// benchmark can show both in one session.
+bool legacy() {
+  static const bool on = [] {
+    const char* v = std::getenv("HEATNET_CONV_LEGACY");
+    return v && *v && std::string(v) != "0";
+  }();
+  return on;
+}
 
 constexpr int64_t kTile = 8;    // output channels per invocation in cpu_wgrad (TK)
 constexpr int64_t kLanes = 64;  // local_size_x of the CPU kernels
@@ -67,14 +78,17 @@ void tile(const Geometry& g, const Tensor& in, const Tensor& w, const Tensor* bi
 }  // namespace
 
 void cpu_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y) {
+  if (!legacy() && taps_forward(g, x, w, bias, y)) return;
   tile(g, x, w, bias, y, false);
 }
 
 void cpu_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const Tensor& dx) {
+  if (!legacy() && taps_grad_input(g, dy, w, dx)) return;
   tile(g, dy, w, nullptr, dx, true);
 }
 
 void cpu_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw) {
+  if (!legacy() && taps_grad_weight(g, dy, x, dw)) return;
   gpu::Device& dev = dy.storage()->device();
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   int64_t chunk = batch_chunk(dev.profile(), g.N, std::max(xi, yi), 1);

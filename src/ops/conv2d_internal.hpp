@@ -23,6 +23,16 @@ struct ConvPush {
 };
 static_assert(sizeof(ConvPush) == 96, "must match conv_push.glsl");
 
+// Push block of the shifted-pack kernels (shaders/conv2d/tap_push.glsl).
+struct TapPush {
+  uint32_t N, C, Cp, H, W, Hp;
+  uint32_t K, P, Q, Q4v, R, S;
+  int32_t sh, sw, dh, dw, ph, pw;
+  uint32_t off0, off1, off2;
+  uint32_t cols, split_rows, flags;
+};
+static_assert(sizeof(TapPush) == 96, "must match tap_push.glsl");
+
 struct Geometry {
   int64_t N, C, H, W, K, R, S, P, Q;
   Conv2dParams p;
@@ -74,6 +84,11 @@ void reference_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x,
 void cpu_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y);
 void cpu_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const Tensor& dx);
 void cpu_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw);
+// The shifted-pack CpuDevice kernels (conv2d_cpu_taps.cpp): each returns false, doing
+// nothing, where it does not apply (the cpu_tile / cpu_wgrad kernels run instead).
+bool taps_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y);
+bool taps_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const Tensor& dx);
+bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw);
 void gpu_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y);
 void gpu_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const Tensor& dx);
 void gpu_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw);

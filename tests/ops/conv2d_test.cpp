@@ -31,6 +31,10 @@ const std::vector<ConvShape> kShapes = {
     {2, 8, 16, 20, 12, 3, 3, 1, 1, 1, 1, 1, 1},  // enough rows for several grad-weight splits
     {1, 3, 10, 12, 6, 5, 5, 1, 1, 2, 2, 1, 1},   // vec4 reads at every misalignment
     {1, 4, 16, 16, 5, 3, 3, 2, 2, 1, 1, 1, 1},   // strided grad-input by phases, vec4 reads
+    // Shifted-pack kernels: two 32-channel output tiles with a ragged last one, an odd count
+    // of column vec4s (the second of a lane's pair clamped), 16-channel grad-weight tiles.
+    {1, 37, 9, 11, 36, 3, 3, 1, 1, 1, 1, 1, 1},
+    {2, 7, 12, 12, 33, 3, 3, 1, 1, 2, 2, 2, 2},  // dilated, Q % 4 == 0: grad-weight by vec4s
 };
 
 ops::Conv2dParams params_of(const ConvShape& s) { return {s.sh, s.sw, s.ph, s.pw, s.dh, s.dw}; }

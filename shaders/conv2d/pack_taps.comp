@@ -1,0 +1,35 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Weights for cpu_direct: dst[row][m] with row = (r*S + s)*Cp + c (c a source channel),
+// `cols` vec4s of output channels m per row (zero past K), and a last row of biases (or
+// zeros). Here C, K are the weight's own channels, R x S its taps. Forward: source c,
+// output k, dst = w[k][c][r][s]. Grad-input (flags & 2, stride 1): source k, output c,
+// taps flipped, dst = w[k][c][R-1-r][S-1-s].
+#include "hn_index.glsl"
+#include "tap_push.glsl"
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) readonly buffer Wt { float w[]; };
+layout(std430, binding = 1) readonly buffer B { float bias[]; };
+layout(std430, binding = 2) writeonly buffer Dst { float dst[]; };
+void main() {
+  uint i = hn_global_index();
+  uint width = pc.cols * 4u, rs = pc.R * pc.S, rows = rs * pc.Cp;
+  if (i >= (rows + 1u) * width) return;
+  uint row = i / width, m = i % width;
+  bool dgrad = (pc.flags & 2u) != 0u;
+  uint nsrc = dgrad ? pc.K : pc.C, nout = dgrad ? pc.C : pc.K;
+  float v = 0.0;
+  if (m < nout) {
+    if (row == rows) {
+      v = (pc.flags & 1u) != 0u ? bias[pc.off1 + m] : 0.0;
+    } else {
+      uint tap = row / pc.Cp, c = row % pc.Cp;
+      if (c < nsrc) {
+        uint t = dgrad ? rs - 1u - tap : tap;
+        uint k = dgrad ? c : m, ch = dgrad ? m : c;
+        v = w[pc.off0 + (k * pc.C + ch) * rs + t];
+      }
+    }
+  }
+  dst[pc.off2 + i] = v;
+}

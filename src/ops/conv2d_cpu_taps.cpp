@@ -1,0 +1,196 @@
+// The fast CpuDevice (lavapipe) convolution: the source is first rewritten into the shifted
+// pack (shaders/conv2d/tap_push.glsl), where every operand a tap needs is one aligned vec4,
+// so the GEMM kernels (cpu_direct.comp, cpu_wgrad_x.comp) run with no bounds checks and
+// no misaligned reads in their inner loops. The pack is skipped for 1x1 stride-1 layers
+// whose input already has that layout.
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "ops/conv2d_internal.hpp"
+
+namespace heatnet::ops::conv {
+namespace {
+
+constexpr int64_t kLanes = 64;     // local_size_x of the kernels
+constexpr int64_t kWideTile = 32;  // the widest output-channel tile of cpu_direct
+
+// Register tiles (shaders.cmake lists the compiled ones). HEATNET_CONV_TILE="m32_n2" or
+// HEATNET_WGRAD_TILE="k16_c8" override the choice, for tuning.
+struct DirectTile {
+  int64_t tm, tn;
+};
+DirectTile direct_tile(int64_t K, int64_t q4v) {
+  if (const char* e = std::getenv("HEATNET_CONV_TILE")) {
+    DirectTile t{};
+    if (std::sscanf(e, "m%" SCNd64 "_n%" SCNd64, &t.tm, &t.tn) == 2) return t;
+  }
+  if (K <= 8) return {8, 1};
+  if (K <= 16) return {16, q4v >= 2 ? 2 : 1};
+  return {32, q4v >= 2 ? 2 : 1};
+}
+struct WgradTile {
+  int64_t tk, tc;
+};
+WgradTile wgrad_tile(int64_t K) {
+  if (const char* e = std::getenv("HEATNET_WGRAD_TILE")) {
+    WgradTile t{};
+    if (std::sscanf(e, "k%" SCNd64 "_c%" SCNd64, &t.tk, &t.tc) == 2) return t;
+  }
+  return {K <= 8 ? 8 : 16, 8};
+}
+
+int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
+
+// A convolution as the kernels see it (tap_push.glsl): source C x H x W, output K x P x Q.
+struct Problem {
+  int64_t N, C, H, W, K, P, Q, R, S;
+  int sh, sw, dh, dw, ph, pw;
+  int64_t Cp() const { return round4(C); }
+  int64_t Q4v() const { return (Q + 3) / 4; }
+  int64_t Hp() const { return (P - 1) * sh + (R - 1) * dh + 1; }
+  int64_t pack_per_image() const { return S * Cp() * Hp() * Q4v() * 4; }
+  // The source already is its own pack: 1x1, stride 1, no padding, aligned rows.
+  bool identity() const { return R == 1 && S == 1 && sh == 1 && sw == 1 && ph == 0 && pw == 0 && C % 4 == 0 && W % 4 == 0; }
+  TapPush push() const {
+    TapPush t{};
+    t.C = u32(C), t.Cp = u32(Cp()), t.H = u32(H), t.W = u32(W), t.Hp = u32(Hp());
+    t.K = u32(K), t.P = u32(P), t.Q = u32(Q), t.Q4v = u32(Q4v()), t.R = u32(R), t.S = u32(S);
+    t.sh = sh, t.sw = sw, t.dh = dh, t.dw = dw, t.ph = ph, t.pw = pw;
+    return t;
+  }
+};
+
+Problem forward_problem(const Geometry& g) {
+  return {g.N, g.C, g.H, g.W, g.K, g.P, g.Q, g.R, g.S,
+          g.p.stride_h, g.p.stride_w, g.p.dilation_h, g.p.dilation_w, g.p.pad_h, g.p.pad_w};
+}
+
+int64_t max_binding_elems(const gpu::DeviceProfile& prof) {
+  return int64_t(std::min<uint64_t>(prof.max_storage_range / 4, prof.max_texel_elements)) - 1024;
+}
+
+// Whether one image's pack fits a binding and one invocation's loops stay in the limit.
+// The kernels share values across 8 subgroup lanes.
+bool usable(const gpu::Device& dev, const Problem& pr, int64_t loop_trips) {
+  if (dev.profile().subgroup_size < 8) return false;
+  if (loop_trips > kMaxLoopTrips) return false;
+  int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, pr.K * pr.P * pr.Q});
+  return biggest <= max_binding_elems(dev.profile());
+}
+
+// The pack of images [n0, n0 + nb) of src, or src itself where it already is one.
+struct Packed {
+  Tensor keep;  // the pack, when one was made
+  Bound b;
+};
+Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) {
+  gpu::Device& dev = src.storage()->device();
+  const int64_t img = pr.C * pr.H * pr.W;
+  Bound sb = bind(src, n0 * img, nb * img);
+  if (pr.identity() && sb.off % 4 == 0) return {Tensor(), sb};
+  Packed out;
+  out.keep = Tensor(dev, {nb * pr.pack_per_image()});
+  out.b = bind(out.keep);
+  gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift");
+  TapPush push = pr.push();
+  push.N = u32(nb), push.off0 = sb.off;
+  dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
+                        dev.stream().groups_for(k, uint64_t(out.keep.numel() / 4)));
+  return out;
+}
+
+// pack_taps.comp: rows (r, s, source channel) of `cols` vec4s of output channels + bias row.
+Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Tensor* bias, bool dgrad, uint32_t& cols) {
+  gpu::Device& dev = w.storage()->device();
+  cols = u32((pr.K + kWideTile - 1) / kWideTile * kWideTile / 4);
+  Tensor packed(dev, {(pr.R * pr.S * pr.Cp() + 1) * cols * 4});
+  gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps");
+  Bound wb = bind(w), bb = bias ? bind(*bias) : wb, pb = bind(packed);
+  TapPush push{};
+  push.C = u32(g.C), push.K = u32(g.K), push.R = u32(g.R), push.S = u32(g.S), push.Cp = u32(pr.Cp());
+  push.cols = cols, push.off0 = wb.off, push.off1 = bb.off, push.off2 = pb.off;
+  push.flags = (bias ? 1u : 0u) | (dgrad ? 2u : 0u);
+  dev.stream().dispatch(k, {wb.span, bb.span, pb.span}, push, dev.stream().groups_for(k, uint64_t(packed.numel())));
+  return packed;
+}
+
+// out = conv(src, packed weights) as `pr` describes; out is N x K x P x Q.
+bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tensor& w, const Tensor* bias,
+            const Tensor& out, bool dgrad) {
+  gpu::Device& dev = src.storage()->device();
+  if (!usable(dev, pr, pr.R * pr.S * (pr.Cp() / 4) + pr.R * pr.S + pr.R)) return false;
+  uint32_t cols = 0;
+  Tensor wp = pack_taps(g, pr, w, bias, dgrad, cols);
+  const DirectTile tile = direct_tile(pr.K, pr.Q4v());
+  gpu::Kernel& k =
+      dev.kernels().get("conv2d/cpu_direct_m" + std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
+  const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
+  const int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, out_img});
+  const int64_t chunk = batch_chunk(dev.profile(), pr.N, biggest, (cells + kLanes - 1) / kLanes + 1);
+  Bound wb = bind(wp);
+  for (int64_t n0 = 0; n0 < pr.N; n0 += chunk) {
+    const int64_t nb = std::min(chunk, pr.N - n0);
+    Packed xs = pack_shift(pr, src, n0, nb);
+    Bound ob = bind(out, n0 * out_img, nb * out_img);
+    TapPush push = pr.push();
+    push.N = u32(nb), push.off0 = xs.b.off, push.off1 = wb.off, push.off2 = ob.off, push.cols = cols;
+    dev.stream().dispatch(k,
+                          {gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT),
+                           gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), ob.span},
+                          push, {ceil_div(nb * cells, kLanes), ceil_div(pr.K, tile.tm), 1});
+  }
+  return true;
+}
+
+}  // namespace
+
+bool taps_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y) {
+  return direct(g, forward_problem(g), x, w, bias, y, false);
+}
+
+// At stride 1, grad-input is the forward convolution of dy with the weights transposed
+// (source k, output c), taps flipped, and padding dilation*(taps-1) - pad (may be < 0).
+bool taps_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const Tensor& dx) {
+  if (g.p.stride_h != 1 || g.p.stride_w != 1) return false;
+  const int dh = g.p.dilation_h, dw = g.p.dilation_w;
+  Problem pr{g.N, g.K, g.P, g.Q, g.C, g.H, g.W, g.R, g.S, 1, 1, dh, dw,
+             dh * int(g.R - 1) - g.p.pad_h, dw * int(g.S - 1) - g.p.pad_w};
+  return direct(g, pr, dy, w, nullptr, dx, true);
+}
+
+bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw) {
+  gpu::Device& dev = dy.storage()->device();
+  const Problem pr = forward_problem(g);
+  // dy is read as vec4s along q: whole, aligned rows.
+  if (g.Q % 4 != 0 || bind(dy).off % 4 != 0) return false;
+  const int64_t q4 = g.Q / 4;
+  const int64_t rows_max = kMaxLoopTrips / (q4 + 2);
+  if (rows_max < 1 || !usable(dev, pr, 0)) return false;
+  const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
+  const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pr.pack_per_image()}), 1);
+  const WgradTile tile = wgrad_tile(g.K);
+  gpu::Kernel& k = dev.kernels().get("conv2d/cpu_wgrad_x_k" + std::to_string(tile.tk) + "_c" + std::to_string(tile.tc));
+  const uint32_t gx = ceil_div(ceil_div(g.crs(), tile.tc), kLanes), gy = ceil_div(g.K, tile.tk);
+  // Enough workgroups for every core (and a few more for balance), at least 8 rows each.
+  const int64_t rows = std::min(chunk, g.N) * g.P;
+  const int64_t want = (32 + int64_t(gx) * gy - 1) / (int64_t(gx) * gy);
+  const int64_t splits = std::clamp<int64_t>(want, 1, std::max<int64_t>(1, rows / 8));
+  split_k(dw, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
+          [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp) {
+            Packed xs = pack_shift(pr, x, n0, nb);
+            Bound yb = bind(dy, n0 * yi, nb * yi);
+            TapPush push = pr.push();
+            push.N = u32(nb), push.off0 = yb.off, push.off1 = xs.b.off, push.off2 = out_off;
+            push.split_rows = ceil_div(nb * g.P, sp);
+            dev.stream().dispatch(k,
+                                  {gpu::texel(yb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
+                                   gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT), part.span},
+                                  push, {gx, gy, sp});
+          });
+  return true;
+}
+
+}  // namespace heatnet::ops::conv
