@@ -15,9 +15,9 @@ void main() {
   uint q4 = i % pc.Q4v, t = i / pc.Q4v;
   uint row = t % pc.Hp;
   t /= pc.Hp;
-  uint c = t % pc.Cp;
-  t /= pc.Cp;
-  uint n = t % pc.N, s = t / pc.N;
+  uint s = t % pc.S;
+  t /= pc.S;
+  uint c = t % pc.Cp, n = t / pc.Cp;
   int h = int(row) - pc.ph;
   vec4 v = vec4(0.0);
   if (c < pc.C && h >= 0 && h < int(pc.H)) {

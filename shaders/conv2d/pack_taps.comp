@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Weights for cpu_direct: dst[row][m] with row = (r*S + s)*Cp + c (c a source channel),
+// Weights for cpu_direct: dst[row][m] with row = ((c/4)*R*S + r*S + s)*4 + c%4 (c a source
+// channel: the kernel walks 4 channels at a time through all taps, reading rows in order),
 // `cols` vec4s of output channels m per row (zero past K), and a last row of biases (or
 // zeros). Here C, K are the weight's own channels, R x S its taps. Forward: source c,
 // output k, dst = w[k][c][r][s]. Grad-input (flags & 2, stride 1): source k, output c,
@@ -23,7 +24,7 @@ void main() {
     if (row == rows) {
       v = (pc.flags & 1u) != 0u ? bias[pc.off1 + m] : 0.0;
     } else {
-      uint tap = row / pc.Cp, c = row % pc.Cp;
+      uint tap = (row / 4u) % rs, c = row / (4u * rs) * 4u + row % 4u;
       if (c < nsrc) {
         uint t = dgrad ? rs - 1u - tap : tap;
         uint k = dgrad ? c : m, ch = dgrad ? m : c;

@@ -3,8 +3,10 @@
 // described as the kernels see it: a source of C channels of H x W (x for the forward,
 // dy for grad-input), K output channels of P x Q, taps R x S. The shifted pack holds, for
 // each column tap s, the source rows the taps read, columns already strided and shifted:
-//   xs[s][n][c][row][q] = src[n][c][row - ph][q*sw + s*dw - pw]   (zero outside),
-// c < Cp (C rounded up to 4), row < Hp, q < 4*Q4v (Q rounded up to 4).
+//   xs[n][c][s][row][q] = src[n][c][row - ph][q*sw + s*dw - pw]   (zero outside),
+// c < Cp (C rounded up to 4), row < Hp, q < 4*Q4v (Q rounded up to 4). The S copies of a
+// channel lie together, so one channel's taps stay in cache; with S = 1 and no padding or
+// stride it is the source itself.
 #ifndef HN_TAP_PUSH_GLSL
 #define HN_TAP_PUSH_GLSL
 layout(push_constant) uniform TapPush {

@@ -27,9 +27,7 @@ DirectTile direct_tile(int64_t K, int64_t q4v) {
     DirectTile t{};
     if (std::sscanf(e, "m%" SCNd64 "_n%" SCNd64, &t.tm, &t.tn) == 2) return t;
   }
-  if (K <= 8) return {8, 1};
-  if (K <= 16) return {16, q4v >= 2 ? 2 : 1};
-  return {32, q4v >= 2 ? 2 : 1};
+  return {K <= 8 ? 8 : K <= 16 ? 16 : 32, q4v >= 2 ? 2 : 1};
 }
 struct WgradTile {
   int64_t tk, tc;
@@ -39,7 +37,7 @@ WgradTile wgrad_tile(int64_t K) {
     WgradTile t{};
     if (std::sscanf(e, "k%" SCNd64 "_c%" SCNd64, &t.tk, &t.tc) == 2) return t;
   }
-  return {K <= 8 ? 8 : 16, 8};
+  return {K <= 8 ? 8 : 16, 8};  // measured best of the four on the benchmark layers
 }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
@@ -73,9 +71,7 @@ int64_t max_binding_elems(const gpu::DeviceProfile& prof) {
 }
 
 // Whether one image's pack fits a binding and one invocation's loops stay in the limit.
-// The kernels share values across 8 subgroup lanes.
 bool usable(const gpu::Device& dev, const Problem& pr, int64_t loop_trips) {
-  if (dev.profile().subgroup_size < 8) return false;
   if (loop_trips > kMaxLoopTrips) return false;
   int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, pr.K * pr.P * pr.Q});
   return biggest <= max_binding_elems(dev.profile());
@@ -121,7 +117,7 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
 bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tensor& w, const Tensor* bias,
             const Tensor& out, bool dgrad) {
   gpu::Device& dev = src.storage()->device();
-  if (!usable(dev, pr, pr.R * pr.S * (pr.Cp() / 4) + pr.R * pr.S + pr.R)) return false;
+  if (!usable(dev, pr, (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
   uint32_t cols = 0;
   Tensor wp = pack_taps(g, pr, w, bias, dgrad, cols);
   const DirectTile tile = direct_tile(pr.K, pr.Q4v());
