@@ -55,7 +55,14 @@ std::vector<MemKernel> memory_kernels(gpu::Stream& stream) {
   auto image = std::make_shared<Tensor>(Tensor::full(img, 0.5f));
   auto logits = std::make_shared<Tensor>(Tensor::full(logit_s, 0.1f));
   auto labels = std::make_shared<Tensor>(Tensor::zeros({4, 256, 512}, DType::I32));
-  auto grid = std::make_shared<Tensor>(Tensor::full({4, 256, 512, 2}, 0.1f));
+  // A near-identity warp (a few pixels of shift): what the day/night alignment samples.
+  std::vector<float> g(size_t(4) * 256 * 512 * 2);
+  for (size_t i = 0; i < g.size() / 2; ++i) {
+    const size_t w = i % 512, h = (i / 512) % 256;
+    g[2 * i] = (float(w) + 0.5f) / 256.0f - 1.0f + 0.01f;
+    g[2 * i + 1] = (float(h) + 0.5f) / 128.0f - 1.0f - 0.01f;
+  }
+  auto grid = std::make_shared<Tensor>(Tensor::from({4, 256, 512, 2}, g));
   auto small = std::make_shared<Tensor>(Tensor::full({4, 64, 64, 64}, 0.5f));
   auto one = std::make_shared<Tensor>(Tensor::full({1}, 1.0f));
   ops::Pool2d pool;

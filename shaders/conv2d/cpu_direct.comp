@@ -28,13 +28,15 @@ void main() {
   const uint cell = gl_GlobalInvocationID.x;  // (n, p, column group)
   if (cell >= cells) return;
   const uint g = cell % groups, p = (cell / groups) % pc.P, n = cell / (groups * pc.P);
-  const uint m0 = gl_WorkGroupID.y * TM, cols = pc.cols;
+  const uint m0 = gl_WorkGroupID.y * TM;
+  const int rows = int(pc.R * pc.S * pc.Cp);  // this workgroup's weight block: rows + bias
+  const int wbase = int(pc.off1 / 4u) + int(gl_WorkGroupID.y) * (rows + 1) * TM4;
   // Column vec4s past the row's end read a valid neighbour (clamped) and are not stored.
   int qofs[TN];
   [[unroll]] for (int u = 0; u < TN; u++) qofs[u] = int(min(g * TN + uint(u), pc.Q4v - 1u));
   vec4 acc[TN][TM];
   [[unroll]] for (int t = 0; t < TM4; t++) {
-    vec4 bias = texelFetch(wpk, int(pc.R * pc.S * pc.Cp * cols + m0 / 4u) + t);
+    vec4 bias = texelFetch(wpk, wbase + rows * TM4 + t);
     [[unroll]] for (int u = 0; u < TN; u++) {
       acc[u][4 * t + 0] = vec4(bias.x);
       acc[u][4 * t + 1] = vec4(bias.y);
@@ -42,14 +44,21 @@ void main() {
       acc[u][4 * t + 3] = vec4(bias.w);
     }
   }
-  int wi = int(m0 / 4u);
-  const int c4n = int(pc.Cp / 4u), wstep = int(cols);
+  int wi = wbase;
+  const int c4n = int(pc.Cp / 4u), wstep = TM4;
   const int plane = int(pc.Hp * pc.Q4v), chan = int(pc.S) * plane;
   // 4 channels at a time through all R x S taps: their rows stay in cache across the taps.
   const int img = int(pc.off0 / 4u) + int(n * pc.Cp) * chan + int(p * uint(pc.sh) * pc.Q4v);
   for (int c4 = 0; c4 < c4n; ++c4) {
+#ifdef ONE_TAP
+    // 1x1: no tap loops (llvmpipe pays for entering a loop, measured ~2x on 1x1 layers).
+    {
+      {
+        const uint r = 0u, s = 0u;
+#else
     for (uint r = 0; r < pc.R; ++r) {
-      for (uint s = 0; s < pc.S; ++s, wi += 4 * wstep) {
+      for (uint s = 0; s < pc.S; ++s) {
+#endif
         const int xi = img + 4 * c4 * chan + int(s) * plane + int(r * uint(pc.dh) * pc.Q4v);
         vec4 b[TN][4];
         [[unroll]] for (int u = 0; u < TN; u++)
@@ -65,6 +74,7 @@ void main() {
             }
           }
         }
+        wi += 4 * wstep;
       }
     }
   }

@@ -30,10 +30,12 @@ endforeach()
 # Shifted-pack kernels (tap_push.glsl): _mN / _kN_cM are register-tile sizes.
 heatnet_shader(NAME conv2d/pack_shift SOURCE pack_shift.comp)
 heatnet_shader(NAME conv2d/pack_taps SOURCE pack_taps.comp)
-foreach(tile "8;1" "8;2" "16;1" "16;2" "16;4" "32;2")
+# _1x1 variants drop the tap loops.
+foreach(tile "8;1" "8;2" "16;1" "16;2" "16;4" "32;1" "32;2")
   list(GET tile 0 tm)
   list(GET tile 1 tn)
   heatnet_shader(NAME conv2d/cpu_direct_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn})
+  heatnet_shader(NAME conv2d/cpu_direct_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP)
 endforeach()
 foreach(tile "8;4" "8;8" "16;4" "16;8")
   list(GET tile 0 tk)

@@ -14,8 +14,7 @@
 namespace heatnet::ops::conv {
 namespace {
 
-constexpr int64_t kLanes = 64;     // local_size_x of the kernels
-constexpr int64_t kWideTile = 32;  // the widest output-channel tile of cpu_direct
+constexpr int64_t kLanes = 64;  // local_size_x of the kernels
 
 // Register tiles (shaders.cmake lists the compiled ones). HEATNET_CONV_TILE="m32_n2" or
 // HEATNET_WGRAD_TILE="k16_c8" override the choice, for tuning.
@@ -98,16 +97,16 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
   return out;
 }
 
-// pack_taps.comp: rows (r, s, source channel) of `cols` vec4s of output channels + bias row.
-Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Tensor* bias, bool dgrad, uint32_t& cols) {
+// pack_taps.comp: blocks of `tm` output channels, each rows (source channel, tap) + bias.
+Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Tensor* bias, bool dgrad, int64_t tm) {
   gpu::Device& dev = w.storage()->device();
-  cols = u32((pr.K + kWideTile - 1) / kWideTile * kWideTile / 4);
-  Tensor packed(dev, {(pr.R * pr.S * pr.Cp() + 1) * cols * 4});
+  const int64_t blocks = (pr.K + tm - 1) / tm;
+  Tensor packed(dev, {blocks * (pr.R * pr.S * pr.Cp() + 1) * tm});
   gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps");
   Bound wb = bind(w), bb = bias ? bind(*bias) : wb, pb = bind(packed);
   TapPush push{};
   push.C = u32(g.C), push.K = u32(g.K), push.R = u32(g.R), push.S = u32(g.S), push.Cp = u32(pr.Cp());
-  push.cols = cols, push.off0 = wb.off, push.off1 = bb.off, push.off2 = pb.off;
+  push.cols = u32(tm / 4), push.off0 = wb.off, push.off1 = bb.off, push.off2 = pb.off;
   push.flags = (bias ? 1u : 0u) | (dgrad ? 2u : 0u);
   dev.stream().dispatch(k, {wb.span, bb.span, pb.span}, push, dev.stream().groups_for(k, uint64_t(packed.numel())));
   return packed;
@@ -118,11 +117,11 @@ bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tenso
             const Tensor& out, bool dgrad) {
   gpu::Device& dev = src.storage()->device();
   if (!usable(dev, pr, (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
-  uint32_t cols = 0;
-  Tensor wp = pack_taps(g, pr, w, bias, dgrad, cols);
   const DirectTile tile = direct_tile(pr.K, pr.Q4v());
+  Tensor wp = pack_taps(g, pr, w, bias, dgrad, tile.tm);
   gpu::Kernel& k =
-      dev.kernels().get("conv2d/cpu_direct_m" + std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
+      dev.kernels().get(std::string("conv2d/cpu_direct_") + (pr.R == 1 && pr.S == 1 ? "1x1_" : "") + "m" +
+                        std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
   const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
   const int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, out_img});
   const int64_t chunk = batch_chunk(dev.profile(), pr.N, biggest, (cells + kLanes - 1) / kLanes + 1);
@@ -132,7 +131,7 @@ bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tenso
     Packed xs = pack_shift(pr, src, n0, nb);
     Bound ob = bind(out, n0 * out_img, nb * out_img);
     TapPush push = pr.push();
-    push.N = u32(nb), push.off0 = xs.b.off, push.off1 = wb.off, push.off2 = ob.off, push.cols = cols;
+    push.N = u32(nb), push.off0 = xs.b.off, push.off1 = wb.off, push.off2 = ob.off, push.cols = u32(tile.tm / 4);
     dev.stream().dispatch(k,
                           {gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT),
                            gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), ob.span},
