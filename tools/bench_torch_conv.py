@@ -68,7 +68,10 @@ def main():
     a = p.parse_args()
     torch.set_num_threads(a.threads)
     rows = []
-    print(f"torch {torch.__version__}, {torch.get_num_threads()} threads, BLAS: {torch.__config__.show().count('OpenBLAS') and 'OpenBLAS' or 'see torch.__config__'}")
+    torch.ones(4, 4) @ torch.ones(4, 4)  # loads the BLAS
+    with open("/proc/self/maps") as f:
+        blas = sorted({l.split()[-1] for l in f if "blas" in l.lower()}) or ["none loaded"]
+    print(f"torch {torch.__version__}, {torch.get_num_threads()} threads, BLAS: {', '.join(blas)}")
     for n in a.batch:
         for name, c, k, r, s, pad, d, h, w, need_dx in SHAPES:
             x = torch.randn(n, c, h, w)

@@ -68,3 +68,21 @@ TEST_CASE("bench runtime writes its figures to JSON atomically") {
     CHECK_THAT(e.path().filename().string(), !Contains("heatnet_bench_runtime_test.json.tmp"));
   std::filesystem::remove(path);
 }
+
+TEST_CASE("bench kernels measures its peaks and the kernels --only selects") {
+  auto path = std::filesystem::temp_directory_path() / "heatnet_bench_kernels_test.json";
+  std::filesystem::remove(path);
+  auto r = run_command(kHeatnet + " bench kernels --only softmax --repeats 1 --json " + path.string());
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Contains("FMA peak") && Contains("copy bandwidth") && Contains("softmax channels"));
+  std::ifstream in(path);
+  auto j = nlohmann::json::parse(in);
+  CHECK(j["fma_peak_gflops"].get<double>() > 0);
+  CHECK(j["copy_gbs"].get<double>() > 0);
+  REQUIRE(j["results"].size() == 2);  // softmax and log-softmax; no conv shape matches
+  for (const auto& row : j["results"]) {
+    CHECK_THAT(row["kernel"].get<std::string>(), Contains("softmax"));
+    CHECK(row["gbs"].get<double>() > 0);
+  }
+  std::filesystem::remove(path);
+}
