@@ -118,11 +118,14 @@ bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tenso
   gpu::Device& dev = src.storage()->device();
   if (!usable(dev, pr, (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
   const DirectTile tile = direct_tile(pr.K, pr.Q4v());
+  const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
+  // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
+  // cpu_tile measured 1.6x faster there (fewer accumulators per lane, more lanes busy).
+  if (pr.N * cells < 32 && pr.C * pr.R * pr.S >= 1024) return false;
   Tensor wp = pack_taps(g, pr, w, bias, dgrad, tile.tm);
   gpu::Kernel& k =
       dev.kernels().get(std::string("conv2d/cpu_direct_") + (pr.R == 1 && pr.S == 1 ? "1x1_" : "") + "m" +
                         std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
-  const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
   const int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, out_img});
   const int64_t chunk = batch_chunk(dev.profile(), pr.N, biggest, (cells + kLanes - 1) / kLanes + 1);
   Bound wb = bind(wp);
