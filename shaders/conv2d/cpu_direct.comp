@@ -1,0 +1,91 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// CPU-device (lavapipe) convolution as a register-tiled GEMM over the shifted pack
+// (tap_push.glsl): forward, and grad-input at stride 1 (a forward convolution of dy with the
+// flipped, transposed weights). Each invocation owns TN vec4s of output columns of one
+// output row and TM output channels: TN*TM vec4 accumulators. Per 4 source channels of a tap
+// it fetches 4*TN source vec4s (aligned, no bounds checks: the pack holds the zeros) and TM
+// weight vec4s (the same for every lane), then does 4*TM*TN vec4 multiply-adds. Measured on
+// llvmpipe: two column vec4s per lane nearly double the rate of one; handing the weights
+// round with subgroupBroadcast instead of fetching them in every lane is 3x slower.
+#include "tap_push.glsl"
+#ifndef TM
+#define TM 16
+#endif
+#ifndef TN
+#define TN 1
+#endif
+layout(local_size_x = 64) in;
+layout(binding = 0) uniform samplerBuffer xs;   // RGBA32F shifted pack
+layout(binding = 1) uniform samplerBuffer wpk;  // RGBA32F pack_taps output
+layout(std430, binding = 2) writeonly buffer Out { float o[]; };
+
+#define TM4 (TM / 4)
+void main() {
+  const uint groups = (pc.Q4v + TN - 1) / TN;  // TN-vec4 column groups per row
+  const uint cells = pc.N * pc.P * groups;
+  const uint cell = gl_GlobalInvocationID.x;  // (n, p, column group)
+  if (cell >= cells) return;
+  const uint g = cell % groups, p = (cell / groups) % pc.P, n = cell / (groups * pc.P);
+  const uint m0 = gl_WorkGroupID.y * TM;
+  const int rows = int(pc.R * pc.S * pc.Cp);  // this workgroup's weight block: rows + bias
+  const int wbase = int(pc.off1 / 4u) + int(gl_WorkGroupID.y) * (rows + 1) * TM4;
+  // Column vec4s past the row's end read a valid neighbour (clamped) and are not stored.
+  int qofs[TN];
+  [[unroll]] for (int u = 0; u < TN; u++) qofs[u] = int(min(g * TN + uint(u), pc.Q4v - 1u));
+  vec4 acc[TN][TM];
+  [[unroll]] for (int t = 0; t < TM4; t++) {
+    vec4 bias = texelFetch(wpk, wbase + rows * TM4 + t);
+    [[unroll]] for (int u = 0; u < TN; u++) {
+      acc[u][4 * t + 0] = vec4(bias.x);
+      acc[u][4 * t + 1] = vec4(bias.y);
+      acc[u][4 * t + 2] = vec4(bias.z);
+      acc[u][4 * t + 3] = vec4(bias.w);
+    }
+  }
+  int wi = wbase;
+  const int c4n = int(pc.Cp / 4u), wstep = TM4;
+  const int plane = int(pc.Hp * pc.Q4v), chan = int(pc.S) * plane;
+  // 4 channels at a time through all R x S taps: their rows stay in cache across the taps.
+  const int img = int(pc.off0 / 4u) + int(n * pc.Cp) * chan + int(p * uint(pc.sh) * pc.Q4v);
+  for (int c4 = 0; c4 < c4n; ++c4) {
+#ifdef ONE_TAP
+    // 1x1: no tap loops (llvmpipe pays for entering a loop, measured ~2x on 1x1 layers).
+    {
+      {
+        const uint r = 0u, s = 0u;
+#else
+    for (uint r = 0; r < pc.R; ++r) {
+      for (uint s = 0; s < pc.S; ++s) {
+#endif
+        const int xi = img + 4 * c4 * chan + int(s) * plane + int(r * uint(pc.dh) * pc.Q4v);
+        vec4 b[TN][4];
+        [[unroll]] for (int u = 0; u < TN; u++)
+          [[unroll]] for (int j = 0; j < 4; j++) b[u][j] = texelFetch(xs, xi + j * chan + qofs[u]);
+        [[unroll]] for (int t = 0; t < TM4; t++) {
+          [[unroll]] for (int j = 0; j < 4; j++) {
+            vec4 wv = texelFetch(wpk, wi + j * wstep + t);
+            [[unroll]] for (int u = 0; u < TN; u++) {
+              acc[u][4 * t + 0] += b[u][j] * wv.x;
+              acc[u][4 * t + 1] += b[u][j] * wv.y;
+              acc[u][4 * t + 2] += b[u][j] * wv.z;
+              acc[u][4 * t + 3] += b[u][j] * wv.w;
+            }
+          }
+        }
+        wi += 4 * wstep;
+      }
+    }
+  }
+  [[unroll]] for (int u = 0; u < TN; u++) {
+    const uint q0 = (g * TN + uint(u)) * 4u;
+    [[unroll]] for (int j = 0; j < TM; j++) {
+      uint m = m0 + uint(j);
+      if (m >= pc.K) break;
+      uint base = pc.off2 + ((n * pc.K + m) * pc.P + p) * pc.Q + q0;
+      [[unroll]] for (int e = 0; e < 4; e++)
+        if (q0 + uint(e) < pc.Q) o[base + uint(e)] = acc[u][j][e];
+    }
+  }
+}
