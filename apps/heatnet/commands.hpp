@@ -7,5 +7,8 @@ namespace heatnet::cli {
 void add_devices_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
+void add_align_command(CLI::App& app);
+void add_calib_experiment_command(CLI::App& app);
 
 }  // namespace heatnet::cli

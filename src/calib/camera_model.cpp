@@ -155,6 +155,8 @@ std::string to_calib_json(const CalibResult& c) {
       {"distortion_model", "radtan (OpenCV k1 k2 p1 p2)"},
       {"T_thermal_from_rgb", {T[0], T[1], T[2], T[3]}},
   };
+  if (c.K_rgb) j["K_rgb"] = {{c.K_rgb->fx, 0, c.K_rgb->cx}, {0, c.K_rgb->fy, c.K_rgb->cy}, {0, 0, 1}};
+  if (c.baseline_m) j["baseline_m"] = *c.baseline_m;
   if (c.final_loss) j["final_loss"] = *c.final_loss;
   if (c.iterations) j["iterations"] = *c.iterations;
   return j.dump(2) + "\n";
@@ -194,6 +196,8 @@ CalibResult from_calib_json(const std::string& text, const std::string& source) 
     throw InputError(source + ": key \"T_thermal_from_rgb\": the 3x3 part is not a rotation");
   out.params.xi = log_se3(T);
   out.params.form = ExpForm::Full;
+  if (j.contains("K_rgb")) out.K_rgb = Pinhole::from_K(matrix<3, 3>(j, "K_rgb", source), source + ": key \"K_rgb\"");
+  if (auto it = j.find("baseline_m"); it != j.end() && it->is_number()) out.baseline_m = it->get<double>();
   if (auto it = j.find("final_loss"); it != j.end() && it->is_number()) out.final_loss = it->get<double>();
   if (auto it = j.find("iterations"); it != j.end() && it->is_number_integer()) out.iterations = it->get<long long>();
   return out;

@@ -70,8 +70,11 @@ ThermalParams initial_guess(const std::array<std::array<double, 3>, 3>& K_therma
 // (metres), "final_loss": x, "iterations": n}, matrices as row-major nested arrays (the layout
 // of synth's calibration.json). T is always the full exp(xi), a proper rigid transform, also
 // for ExpForm::SmallAngle (whose I + xi^ is no rotation; the two agree to first order).
+// `heatnet calibrate` adds "K_rgb" (3x3) and "baseline_m", which `heatnet align` needs.
 struct CalibResult {
   ThermalParams params;
+  std::optional<Pinhole> K_rgb;
+  std::optional<double> baseline_m;
   std::optional<double> final_loss;
   std::optional<long long> iterations;
 };

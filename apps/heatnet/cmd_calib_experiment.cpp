@@ -1,0 +1,157 @@
+// heatnet calib-experiment: the accuracy experiment of the target-less calibration on a
+// synthetic drive with known calibration (issue 7's "must show"): start 3 degrees and 5 cm off
+// in pose, 5% in focal length, 10 px in principal point, zero distortion; calibrate; report
+// the mean reprojection distance (valid true-depth pixels, estimated vs true calibration) and
+// the parameter errors, with timings.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "commands.hpp"
+#include "heatnet/calib/calibrator.hpp"
+#include "heatnet/calib/drive.hpp"
+#include "heatnet/error.hpp"
+#include "heatnet/gpu/device.hpp"
+#include "heatnet/io/atomic_file.hpp"
+#include "heatnet/synth/rig.hpp"
+
+namespace heatnet::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Metrics {
+  double reproj_px = 0, rot_deg = 0, trans_cm = 0, focal_pct = 0, pp_px = 0;
+};
+
+Metrics evaluate(const calib::ThermalParams& est, const calib::ThermalParams& truth, const calib::Pinhole& K,
+                 const std::vector<calib::FrameData>& frames) {
+  Metrics m;
+  double sum = 0;
+  long long n = 0;
+  for (const auto& f : frames)
+    for (int y = 0; y < f.height; y += 2)
+      for (int x = 0; x < f.width; x += 2) {
+        const float d = f.depth[size_t(y) * f.width + x];
+        if (!(d > 0)) continue;
+        glm::dvec2 qt, qe;
+        const glm::dvec3 X = calib::back_project(K, x, y, d);
+        if (!calib::project(truth, X, qt) || !(qt.x >= 0 && qt.x <= f.thermal_width - 1 && qt.y >= 0 && qt.y <= f.thermal_height - 1))
+          continue;
+        if (!calib::project(est, X, qe)) continue;
+        sum += glm::length(qe - qt);
+        ++n;
+      }
+  m.reproj_px = n ? sum / double(n) : NAN;
+  const calib::Pose Te = est.pose(), Tt = truth.pose();
+  const glm::dmat3 dR = Te.R * glm::transpose(Tt.R);
+  m.rot_deg = glm::length(calib::log_so3(dR)) * 180 / 3.14159265358979323846;
+  m.trans_cm = glm::length(Te.t - Tt.t) * 100;
+  m.focal_pct = 100 * std::max(std::abs(est.fx / truth.fx - 1), std::abs(est.fy / truth.fy - 1));
+  m.pp_px = std::hypot(est.cx - truth.cx, est.cy - truth.cy);
+  return m;
+}
+
+}  // namespace
+
+void add_calib_experiment_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("calib-experiment", "Accuracy and speed of the target-less calibration on a synthetic drive");
+  cmd->footer(
+      "DIR: a synth drive (e.g. OUT/freiburg/train/seq_00_day/00 of heatnet synth); TRUTH: that world's\n"
+      "calibration.json. The initial guess is the truth moved 3 degrees (random axis) and 5 cm (random\n"
+      "direction) in pose, focal lengths 5% off, principal point 10 px off in x and y (random signs), zero\n"
+      "distortion, all by --seed. Prints the five metrics: mean reprojection distance in thermal pixels\n"
+      "(every second true-depth pixel of the drive's chosen frames), rotation (deg), translation (cm),\n"
+      "focal (%), principal point (px).");
+  auto data = std::make_shared<std::vector<std::string>>();
+  auto truth_path = std::make_shared<std::string>(),
+       depth = std::make_shared<std::string>("stereo"), schedule = std::make_shared<std::string>("paper"),
+       json_out = std::make_shared<std::string>();
+  auto iterations = std::make_shared<int>(0), pairs = std::make_shared<int>(600), batch = std::make_shared<int>(10);
+  auto seed = std::make_shared<uint64_t>(1);
+  cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
+  cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
+  cmd->add_option("--depth", *depth, "stereo (default) or files")->check(CLI::IsMember({"stereo", "files"}));
+  cmd->add_option("--schedule", *schedule, "paper (default) or pyramid")->check(CLI::IsMember({"paper", "pyramid"}));
+  cmd->add_option("--iterations", *iterations, "Total iterations (default: the schedule's)");
+  cmd->add_option("--pairs", *pairs, "Pairs (default 600, or all the drive has)");
+  cmd->add_option("--batch", *batch, "Batch (default 10)");
+  cmd->add_option("--seed", *seed, "Seed of the initial error, pairs and batches (default 1)");
+  cmd->add_option("--json", *json_out, "Also write the result as JSON here");
+  cmd->callback([=] {
+    const synth::Rig rig = synth::read_rig_json(*truth_path);
+    calib::ThermalParams truth;
+    truth.xi = calib::log_se3(rig.thermal_from_left);
+    truth.fx = rig.thermal.fx;
+    truth.fy = rig.thermal.fy;
+    truth.cx = rig.thermal.cx;
+    truth.cy = rig.thermal.cy;
+    truth.dist = rig.thermal.dist;
+    std::mt19937_64 g(*seed * 7919 + 17);
+    std::normal_distribution<double> nd;
+    auto unit = [&] {
+      glm::dvec3 v(nd(g), nd(g), nd(g));
+      return glm::normalize(v);
+    };
+    auto sign = [&] { return (g() & 1) ? 1.0 : -1.0; };
+    const double deg = 3.14159265358979323846 / 180;
+    calib::Pose T = truth.pose();
+    T.R = calib::exp_so3(unit() * (3 * deg)) * T.R;
+    T.t += unit() * 0.05;
+    calib::ThermalParams init;
+    init.xi = calib::log_se3(T);
+    init.fx = truth.fx * (1 + 0.05 * sign());
+    init.fy = init.fx * truth.fy / truth.fx;
+    init.cx = truth.cx + 10 * sign();
+    init.cy = truth.cy + 10 * sign();
+    init.dist = {0, 0, 0, 0};
+    calib::RigFile rf;
+    rf.K_rgb = {rig.left.fx, rig.left.fy, rig.left.cx, rig.left.cy};
+    rf.baseline_m = rig.baseline();
+    rf.thermal_width = rig.thermal.width;
+    rf.thermal_height = rig.thermal.height;
+    rf.initial = init;
+    const calib::DepthSource ds = *depth == "files" ? calib::DepthSource::Files : calib::DepthSource::Stereo;
+    const auto t_load = std::chrono::steady_clock::now();
+    std::vector<std::string> keys;
+    const std::vector<fs::path> dirs(data->begin(), data->end());
+    const auto lp = calib::load_pairs(dirs, rf, ds, *pairs, *seed, &keys);
+    const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
+    // The metric uses the true depth of the same frames, whatever depth the calibration had.
+    std::vector<calib::FrameData> eval;
+    for (const fs::path& d : calib::find_drives(dirs))
+      for (const auto& f : calib::list_drive(d, calib::DepthSource::Files))
+        if (std::find(keys.begin(), keys.end(), (d / f.key).string()) != keys.end())
+          eval.push_back(calib::load_frame(f, rf, calib::DepthSource::Files));
+    calib::CalibOptions o;
+    o.stages = calib::named_schedule(*schedule, *iterations);
+    o.batch = *batch;
+    o.seed = *seed;
+    o.loss.K_rgb = rf.K_rgb;
+    o.progress = [](int it, int total, double loss) {
+      if (it % std::max(1, total / 20) == 0 || it == total) std::fprintf(stderr, "  %d/%d loss %.6g\n", it, total, loss);
+    };
+    const Metrics before = evaluate(init, truth, rf.K_rgb, eval);
+    const calib::CalibRun r = calib::calibrate(gpu::Device::global(), lp, init, o);
+    const Metrics after = evaluate(r.params, truth, rf.K_rgb, eval);
+    char line[1024];
+    std::snprintf(line, sizeof line,
+                  "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"pairs\": %zu, \"rgb\": [%d, %d], \"thermal\": [%d, %d], "
+                  "\"iterations\": %lld, \"seconds\": %.2f, \"ms_per_iteration\": %.2f, \"load_seconds\": %.2f, "
+                  "\"before\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
+                  "\"after\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
+                  "\"dist\": [%.5f, %.5f, %.6f, %.6f], \"dist_true\": [%.5f, %.5f, %.6f, %.6f], \"final_loss\": %.6g}",
+                  (unsigned long long)*seed, depth->c_str(), schedule->c_str(), lp.size(), lp[0].width, lp[0].height,
+                  lp[0].thermal_width, lp[0].thermal_height, r.iterations, r.seconds,
+                  1e3 * r.seconds / double(std::max(1LL, r.iterations)), load_s, before.reproj_px, before.rot_deg,
+                  before.trans_cm, before.focal_pct, before.pp_px, after.reproj_px, after.rot_deg, after.trans_cm,
+                  after.focal_pct, after.pp_px, r.params.dist[0], r.params.dist[1], r.params.dist[2], r.params.dist[3],
+                  truth.dist[0], truth.dist[1], truth.dist[2], truth.dist[3], r.final_loss);
+    std::printf("%s\n", line);
+    if (!json_out->empty()) io::write_atomic(*json_out, std::string(line) + "\n");
+  });
+}
+
+}  // namespace heatnet::cli

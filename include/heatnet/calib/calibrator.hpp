@@ -1,0 +1,58 @@
+#pragma once
+// The target-less calibrator: Adam on the 14 thermal parameters over random batches of
+// RGB/thermal pairs, with the GPU loss of calib/loss.hpp, optionally coarse to fine.
+//
+// Paper defaults (REFERENCE.md): 600 random pairs, batch 10, 8000 iterations, step halved
+// every 500. Adam runs on the host in double: 14 numbers, and a float focal length near 500
+// could not resolve the last steps of the schedule (float spacing there is 3e-5).
+// Step sizes are per parameter (Adam's step is about its learning rate, whatever the
+// gradient's scale): translation 1e-3 m, rotation 1e-3 rad, focal length and principal point
+// 0.5 px per 640 thermal columns, k1 2e-3, k2 1e-3, p1 p2 1e-4, times `lr_scale`.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "heatnet/calib/loss.hpp"
+
+namespace heatnet::gpu {
+class Device;
+}
+
+namespace heatnet::calib {
+
+struct Stage {
+  int level = 0;            // pyramid level: images halved `level` times
+  int iterations = 8000;
+  int halve_every = 500;    // step size halved every this many iterations of the stage
+  double lr_scale = 1;      // of the step sizes above at the stage's start
+};
+
+struct CalibOptions {
+  std::vector<Stage> stages{Stage{}};  // the paper's schedule: one full-resolution stage
+  int batch = 10;
+  uint64_t seed = 1;
+  LossConfig loss;                     // K_rgb of the finest level; blur 51 taps, sigma 3
+  // Called after every iteration: (iteration done, total, loss of the batch).
+  std::function<void(int, int, double)> progress;
+};
+
+// Named schedules: "paper" (8000 iterations at full resolution, halved every 500) and
+// "pyramid" (1/4 resolution 1200 iterations halved every 200, 1/2 resolution 300 halved every
+// 100 from a quarter step, full resolution 200 halved every 70 from an eighth). `iterations`
+// > 0 rescales the iteration counts (and halving periods) to that total.
+std::vector<Stage> named_schedule(const std::string& name, int iterations = 0);
+
+struct CalibRun {
+  ThermalParams params;
+  double final_loss = 0;       // mean batch loss of the last 10 iterations
+  long long iterations = 0;
+  std::vector<double> loss_curve;  // per iteration
+  double seconds = 0;
+};
+
+// `pairs` are the finest level; `init` the starting parameters at that level.
+CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, const ThermalParams& init,
+                   const CalibOptions& options);
+
+}  // namespace heatnet::calib

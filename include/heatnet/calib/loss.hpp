@@ -1,0 +1,84 @@
+#pragma once
+// The paper's target-less calibration loss (section IV-A) and its exact gradient with respect
+// to the 14 thermal parameters (camera_model.hpp order), on the GPU and as a double CPU
+// reference.
+//
+// For every left RGB pixel p with depth d > 0: X = d K_rgb^-1 [p, 1], thermal pixel
+// q(p) = project(params, X); S(p) = bilinear sample of the normalised thermal image at q(p)
+// (integer coordinates are pixel centres); M0(p) = 1 where d > 0, the point is in front and q
+// lies inside [0, Wt-1] x [0, Ht-1].
+// Edges: |g| = sqrt(gx^2 + gy^2 + 1e-6) of central differences (f(x+1) - f(x-1)) / 2 on the
+// RGB grid. The sign of an edge differs between visible and thermal (a warm wall can be dark),
+// so the loss compares gradient magnitudes: E(p) = M(p) (|grad R|(p) - |grad S|(p)), M(p) = 1
+// where p and its four neighbours have M0 = 1 (0 on the image border).
+// Normalisation (constants, independent of the parameters): R is grey in [0, 1] divided by
+// the mean |grad R| over the pixels with depth; the thermal image (raw counts less their mean)
+// is multiplied by (f_rgb / f_thermal_initial) / mean |grad T| (on the thermal grid): one RGB
+// pixel spans about f_thermal / f_rgb thermal pixels, so both edge maps have mean about 1 per
+// RGB pixel.
+// Loss: L = (1 / (B H W)) sum over the batch and pixels of (G * E)^2, G the 51-tap sigma-3
+// Gaussian (cv::getGaussianKernel) applied separably with a zero border.
+#include <memory>
+#include <vector>
+
+#include "heatnet/calib/camera_model.hpp"
+
+namespace heatnet::gpu {
+class Device;
+}
+
+namespace heatnet::calib {
+
+// One RGB/thermal pair prepared for the loss: normalised as above.
+struct LossPair {
+  int width = 0, height = 0;            // RGB grid
+  std::vector<float> grey;              // RGB as grey in [0, 1] (kept for the pyramid)
+  std::vector<float> depth;             // metres, 0 = none
+  std::vector<float> rgb_edge;          // |grad R| normalised, 0 on the border
+  int thermal_width = 0, thermal_height = 0;
+  std::vector<float> thermal;           // normalised thermal values
+};
+
+struct LossConfig {
+  Pinhole K_rgb;
+  int blur_taps = 51;
+  double blur_sigma = 3;
+};
+
+// |grad| of an image by central differences (0 on the one-pixel border), sqrt(gx^2+gy^2+1e-6).
+std::vector<float> edge_magnitude(const std::vector<float>& img, int width, int height);
+// Builds a LossPair from grey RGB in [0, 1], depth in metres and raw thermal counts.
+// `focal_ratio` is f_rgb / f_thermal of the initial guess (the scale of the thermal edges).
+LossPair make_loss_pair(const std::vector<float>& grey, const std::vector<float>& depth, int width, int height,
+                        const std::vector<float>& thermal_raw, int thermal_width, int thermal_height,
+                        double focal_ratio);
+// The pair at half resolution (2x2 means of grey and thermal; depth: the mean where all four
+// have depth, else 0; edges recomputed and renormalised); intrinsics follow scale_*(0.5).
+LossPair downsample(const LossPair& p, double focal_ratio);
+// Intrinsics of an image scaled by s (pixel centres stay pixel centres: c' = (c + 0.5) s - 0.5).
+ThermalParams scale_params(const ThermalParams& p, double s);
+Pinhole scale_pinhole(const Pinhole& K, double s);
+
+// Double-precision reference: the loss over `pairs` and, if grad is given, dL/dparams.
+double loss_reference(const std::vector<const LossPair*>& pairs, const ThermalParams& params,
+                      const LossConfig& cfg, ParamVec* grad = nullptr);
+
+// The GPU loss for batches of pairs of one size. Deterministic (fixed reduction trees).
+class GpuLoss {
+ public:
+  GpuLoss(gpu::Device& device, int width, int height, int thermal_width, int thermal_height, int max_batch,
+          LossConfig cfg);
+  ~GpuLoss();
+  GpuLoss(const GpuLoss&) = delete;
+  GpuLoss& operator=(const GpuLoss&) = delete;
+  // Uploads the batch (at most max_batch pairs, each of the sizes above).
+  void set_batch(const std::vector<const LossPair*>& pairs);
+  // Loss of the current batch and, if grad is given, its 14 gradients.
+  double evaluate(const ThermalParams& params, ParamVec* grad = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace heatnet::calib

@@ -1,0 +1,5 @@
+heatnet_shader(NAME calib/project SOURCE project.comp)
+heatnet_shader(NAME calib/edge_diff SOURCE edge_diff.comp)
+heatnet_shader(NAME calib/param_grad SOURCE param_grad.comp)
+heatnet_shader(NAME calib/blur_x SOURCE blur.comp)
+heatnet_shader(NAME calib/blur_y SOURCE blur.comp DEFINES AXIS_Y)

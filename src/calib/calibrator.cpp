@@ -1,0 +1,107 @@
+// Adam over the 14 thermal parameters with the paper's schedule or a coarse-to-fine one
+// (calib/calibrator.hpp). Each stage works on its pyramid level: the parameters and K_rgb are
+// scaled to it (scale_params, scale_pinhole) and the gradient brought back by the chain rule.
+#include "heatnet/calib/calibrator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "heatnet/error.hpp"
+
+namespace heatnet::calib {
+
+std::vector<Stage> named_schedule(const std::string& name, int iterations) {
+  std::vector<Stage> s;
+  if (name == "paper") {
+    s = {Stage{0, 8000, 500, 1.0}};
+  } else if (name == "pyramid") {
+    s = {Stage{2, 1200, 200, 1.0}, Stage{1, 300, 100, 0.25}, Stage{0, 200, 70, 0.125}};
+  } else {
+    throw UsageError("unknown schedule '" + name + "' (paper or pyramid)");
+  }
+  if (iterations > 0) {
+    int total = 0;
+    for (const Stage& st : s) total += st.iterations;
+    for (Stage& st : s) {
+      const double f = double(iterations) / total;
+      st.iterations = std::max(1, int(std::lround(st.iterations * f)));
+      st.halve_every = std::max(1, int(std::lround(st.halve_every * f)));
+    }
+  }
+  return s;
+}
+
+CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, const ThermalParams& init,
+                   const CalibOptions& o) {
+  if (pairs.empty()) throw InputError("calibrate: no image pairs");
+  if (o.batch < 1) throw UsageError("calibrate: batch must be at least 1");
+  const auto t0 = std::chrono::steady_clock::now();
+  int max_level = 0, total = 0;
+  for (const Stage& st : o.stages) {
+    if (st.level < 0 || st.iterations < 0 || st.halve_every < 1) throw UsageError("calibrate: bad schedule stage");
+    max_level = std::max(max_level, st.level);
+    total += st.iterations;
+  }
+  // The pyramid: levels[l][i] is pair i halved l times.
+  const double focal_ratio = o.loss.K_rgb.fx / init.fx;
+  std::vector<std::vector<LossPair>> levels(size_t(max_level) + 1);
+  levels[0] = pairs;
+  for (int l = 1; l <= max_level; ++l)
+    for (const LossPair& p : levels[size_t(l) - 1]) levels[size_t(l)].push_back(downsample(p, focal_ratio));
+
+  const double px = pairs[0].thermal_width / 640.0;
+  const double base_lr[kNumParams] = {1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 0.5 * px, 0.5 * px, 0.5 * px, 0.5 * px,
+                                      2e-3, 1e-3, 1e-4, 1e-4};
+  ParamVec theta = init.to_vector(), m{}, v{};
+  const double b1 = 0.9, b2 = 0.999, eps = 1e-12;
+  long long t = 0;
+  std::mt19937_64 rng(o.seed);
+  CalibRun run;
+  const int batch = std::min<int>(o.batch, int(pairs.size()));
+  for (const Stage& st : o.stages) {
+    if (st.iterations == 0) continue;
+    const double s = std::ldexp(1.0, -st.level);
+    const auto& lp = levels[size_t(st.level)];
+    LossConfig cfg = o.loss;
+    cfg.K_rgb = scale_pinhole(o.loss.K_rgb, s);
+    GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, batch, cfg);
+    std::vector<size_t> order(lp.size());
+    for (int it = 0; it < st.iterations; ++it) {
+      // A batch without repeats: the first `batch` of a fresh partial shuffle.
+      for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+      std::vector<const LossPair*> b;
+      for (int k = 0; k < batch; ++k) {
+        std::uniform_int_distribution<size_t> pick(size_t(k), order.size() - 1);
+        std::swap(order[size_t(k)], order[pick(rng)]);
+        b.push_back(&lp[order[size_t(k)]]);
+      }
+      loss.set_batch(b);
+      ParamVec g;
+      const ThermalParams level_params = scale_params(ThermalParams::from_vector(theta, init.form), s);
+      const double L = loss.evaluate(level_params, &g);
+      // d/d(full-resolution f, c) = s * d/d(level f, c).
+      for (int k = 6; k < 10; ++k) g[size_t(k)] *= s;
+      ++t;
+      const double lr_t = st.lr_scale * std::ldexp(1.0, -(it / st.halve_every));
+      for (int k = 0; k < kNumParams; ++k) {
+        const size_t K = size_t(k);
+        m[K] = b1 * m[K] + (1 - b1) * g[K];
+        v[K] = b2 * v[K] + (1 - b2) * g[K] * g[K];
+        const double mh = m[K] / (1 - std::pow(b1, double(t))), vh = v[K] / (1 - std::pow(b2, double(t)));
+        theta[K] -= lr_t * base_lr[k] * mh / (std::sqrt(vh) + eps);
+      }
+      run.loss_curve.push_back(L);
+      if (o.progress) o.progress(int(t), total, L);
+    }
+  }
+  run.params = ThermalParams::from_vector(theta, init.form);
+  run.iterations = t;
+  const size_t tail = std::min<size_t>(10, run.loss_curve.size());
+  for (size_t i = run.loss_curve.size() - tail; i < run.loss_curve.size(); ++i) run.final_loss += run.loss_curve[i] / double(tail);
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return run;
+}
+
+}  // namespace heatnet::calib

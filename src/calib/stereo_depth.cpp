@@ -1,0 +1,33 @@
+// Depth from the rectified RGB stereo pair with OpenCV's semi-global matcher. The disparity
+// range covers depths from 1.5 m (rounded up to OpenCV's multiple of 16, at most 256); a
+// left-right check and the speckle filter drop unreliable matches, which become "no depth".
+#include <algorithm>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+#include "heatnet/calib/drive.hpp"
+#include "heatnet/error.hpp"
+
+namespace heatnet::calib {
+
+std::vector<float> stereo_depth(const std::vector<uint8_t>& left, const std::vector<uint8_t>& right, int W, int H,
+                                double f, double baseline) {
+  if (left.size() != size_t(W) * H || right.size() != left.size()) throw Error("stereo_depth: image sizes differ");
+  const int max_disp = std::clamp(int(std::ceil(f * baseline / 1.5 / 16.0)) * 16, 16, 256);
+  const int block = 5;
+  auto sgbm = cv::StereoSGBM::create(0, max_disp, block, 8 * block * block, 32 * block * block, 1, 0, 10, 100, 1,
+                                     cv::StereoSGBM::MODE_SGBM);
+  cv::Mat l(H, W, CV_8UC1, const_cast<uint8_t*>(left.data())), r(H, W, CV_8UC1, const_cast<uint8_t*>(right.data()));
+  cv::Mat disp;
+  sgbm->compute(l, r, disp);  // CV_16S, disparity * 16; invalid < 0
+  std::vector<float> depth(size_t(W) * H, 0.0f);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const double d = disp.at<int16_t>(y, x) / 16.0;
+      if (d > 0.5) depth[size_t(y) * W + x] = float(f * baseline / d);
+    }
+  return depth;
+}
+
+}  // namespace heatnet::calib

@@ -1,0 +1,129 @@
+// calibration loss: the double reference's 14 analytic gradients against central finite
+// differences of its loss, and the GPU loss and gradients against the reference, on small
+// smooth synthetic pairs (a thermal field of sinusoids seen by the RGB camera through depth).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "heatnet/calib/loss.hpp"
+#include "heatnet/gpu/device.hpp"
+
+using namespace heatnet;
+using namespace heatnet::calib;
+
+namespace {
+
+struct Scene {
+  LossConfig cfg;
+  ThermalParams truth;
+  std::vector<LossPair> pairs;
+};
+
+double field(double u, double v, int k) {
+  return std::sin(0.31 * u + 0.7 * k) + 0.8 * std::cos(0.23 * v - 0.4 * u * 0.1 + k) + 0.5 * std::sin(0.5 * (u + v));
+}
+
+// RGB W x H, thermal Wt x Ht; grey is the thermal field seen through the true calibration.
+Scene make_scene(int W, int H, int Wt, int Ht, int n_pairs, uint64_t seed) {
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Scene s;
+  s.cfg.K_rgb = {0.9 * W, 0.9 * W, (W - 1) / 2.0, (H - 1) / 2.0};
+  s.truth.fx = 0.8 * Wt;
+  s.truth.fy = 0.81 * Wt;
+  s.truth.cx = Wt / 2.0 - 0.7;
+  s.truth.cy = Ht / 2.0 + 0.4;
+  s.truth.xi = {-0.06, 0.002, 0.013, 0.02, -0.035, 0.01};
+  s.truth.dist = {-0.2, 0.08, 0.002, -0.001};
+  for (int k = 0; k < n_pairs; ++k) {
+    std::vector<float> th(size_t(Wt) * Ht), grey(size_t(W) * H), depth(size_t(W) * H);
+    for (int y = 0; y < Ht; ++y)
+      for (int x = 0; x < Wt; ++x) th[size_t(y) * Wt + x] = float(22300 + 200 * field(x, y, k));
+    const double a = u(g), b = u(g);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const size_t i = size_t(y) * W + x;
+        depth[i] = float(6 + 2 * std::sin(0.1 * x + a) + 1.5 * std::cos(0.13 * y + b));
+        if ((x * 7 + y * 3 + k) % 23 == 0) depth[i] = 0;  // holes
+        glm::dvec2 q;
+        project(s.truth, back_project(s.cfg.K_rgb, x, y, depth[i] > 0 ? depth[i] : 6.0), q);
+        grey[i] = float(0.5 + 0.2 * field(q.x, q.y, k));
+      }
+    s.pairs.push_back(make_loss_pair(grey, depth, W, H, th, Wt, Ht, s.cfg.K_rgb.fx / s.truth.fx));
+  }
+  s.cfg.blur_taps = 11;  // small images: a 51-tap blur would span them several times over
+  s.cfg.blur_sigma = 2;
+  return s;
+}
+
+ThermalParams perturbed(const ThermalParams& t) {
+  ThermalParams p = t;
+  const double d[kNumParams] = {0.01, -0.008, 0.006, 0.012, -0.01, 0.007, 1.1, -0.9, 0.8, -0.6, 0.03, -0.02, 0.001, 0.0015};
+  auto v = p.to_vector();
+  for (int i = 0; i < kNumParams; ++i) v[size_t(i)] += d[i];
+  return ThermalParams::from_vector(v, t.form);
+}
+
+std::vector<const LossPair*> ptrs(const Scene& s) {
+  std::vector<const LossPair*> out;
+  for (const auto& p : s.pairs) out.push_back(&p);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("calib loss: reference gradients match central finite differences, both exp forms") {
+  for (ExpForm form : {ExpForm::Full, ExpForm::SmallAngle}) {
+    Scene s = make_scene(40, 30, 34, 28, 2, 5);
+    s.truth.form = form;
+    const ThermalParams p = perturbed(s.truth);
+    ParamVec grad;
+    const double L = loss_reference(ptrs(s), p, s.cfg, &grad);
+    REQUIRE(L > 0);
+    REQUIRE(loss_reference(ptrs(s), s.truth, s.cfg) < L);  // the truth fits better
+    const double steps[kNumParams] = {1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-4, 1e-4, 1e-4, 1e-4, 1e-6, 1e-6, 1e-7, 1e-7};
+    double worst = 0;
+    for (int k = 0; k < kNumParams; ++k) {
+      auto v = p.to_vector();
+      v[size_t(k)] += steps[k];
+      const double lp = loss_reference(ptrs(s), ThermalParams::from_vector(v, form), s.cfg);
+      v[size_t(k)] -= 2 * steps[k];
+      const double lm = loss_reference(ptrs(s), ThermalParams::from_vector(v, form), s.cfg);
+      const double fd = (lp - lm) / (2 * steps[k]);
+      const double err = std::abs(fd - grad[size_t(k)]) / std::max(std::abs(fd), 1e-12);
+      INFO("param " << k << " analytic " << grad[size_t(k)] << " fd " << fd << " rel " << err);
+      CHECK(err < 2e-3);
+      worst = std::max(worst, err);
+    }
+    WARN("reference gradient vs central differences, worst relative error " << worst);
+  }
+}
+
+TEST_CASE("calib loss: the GPU loss and its 14 gradients match the double reference") {
+  Scene s = make_scene(48, 36, 40, 32, 3, 9);
+  s.cfg.blur_taps = 51;  // the paper's aperture (wider than the image: the zero border)
+  s.cfg.blur_sigma = 3;
+  const ThermalParams p = perturbed(s.truth);
+  ParamVec gref, ggpu;
+  const double Lref = loss_reference(ptrs(s), p, s.cfg, &gref);
+  GpuLoss gl(gpu::Device::global(), 48, 36, 40, 32, 3, s.cfg);
+  gl.set_batch(ptrs(s));
+  const double Lgpu = gl.evaluate(p, &ggpu);
+  CHECK(std::abs(Lgpu - Lref) <= 1e-4 * Lref);
+  double worst = 0;
+  for (int k = 0; k < kNumParams; ++k) {
+    const double err = std::abs(ggpu[size_t(k)] - gref[size_t(k)]) / std::max(std::abs(gref[size_t(k)]), 1e-12);
+    INFO("param " << k << " gpu " << ggpu[size_t(k)] << " reference " << gref[size_t(k)]);
+    CHECK(err < 2e-3);
+    worst = std::max(worst, err);
+  }
+  WARN("GPU loss rel error " << std::abs(Lgpu - Lref) / Lref << ", gradients worst relative error " << worst);
+  // Deterministic: the same bits again; and a smaller batch after a larger one.
+  ParamVec again;
+  CHECK(gl.evaluate(p, &again) == Lgpu);
+  CHECK(again == ggpu);
+  gl.set_batch({&s.pairs[1]});
+  ParamVec g1, r1;
+  const double L1 = gl.evaluate(p, &g1);
+  CHECK(std::abs(L1 - loss_reference({&s.pairs[1]}, p, s.cfg, &r1)) <= 1e-4 * L1);
+}
