@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "commands.hpp"
@@ -14,6 +16,7 @@
 #include "heatnet/calib/drive.hpp"
 #include "heatnet/error.hpp"
 #include "heatnet/gpu/device.hpp"
+#include "heatnet/gpu/stream.hpp"
 #include "heatnet/io/atomic_file.hpp"
 #include "heatnet/synth/rig.hpp"
 
@@ -71,6 +74,8 @@ void add_calib_experiment_command(CLI::App& app) {
        json_out = std::make_shared<std::string>();
   auto iterations = std::make_shared<int>(0), pairs = std::make_shared<int>(600), batch = std::make_shared<int>(10);
   auto seed = std::make_shared<uint64_t>(1);
+  auto probe = std::make_shared<bool>(false);
+  cmd->add_flag("--probe", *probe, "Only print the loss between the truth and the initial guess, per pyramid level");
   cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
   cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
   cmd->add_option("--depth", *depth, "stereo (default) or files")->check(CLI::IsMember({"stereo", "files"}));
@@ -133,9 +138,37 @@ void add_calib_experiment_command(CLI::App& app) {
     o.progress = [](int it, int total, double loss) {
       if (it % std::max(1, total / 20) == 0 || it == total) std::fprintf(stderr, "  %d/%d loss %.6g\n", it, total, loss);
     };
+    if (*probe) {
+      // The loss landscape along the line from the truth to the initial guess, per level.
+      std::vector<calib::LossPair> level = lp;
+      for (int l = 0; l < 3; ++l) {
+        const double sc = std::ldexp(1.0, -l);
+        calib::LossConfig cfg;
+        cfg.K_rgb = calib::scale_pinhole(rf.K_rgb, sc);
+        const int nb = std::min<int>(10, int(level.size()));
+        calib::GpuLoss gl(gpu::Device::global(), level[0].width, level[0].height, level[0].thermal_width,
+                          level[0].thermal_height, nb, cfg);
+        std::vector<const calib::LossPair*> b;
+        for (int i = 0; i < nb; ++i) b.push_back(&level[size_t(i)]);
+        gl.set_batch(b);
+        std::fprintf(stderr, "level %d:", l);
+        const auto vt = truth.to_vector(), vi = init.to_vector();
+        for (double a : {0.0, 0.05, 0.1, 0.2, 0.4, 0.7, 1.0}) {
+          calib::ParamVec v;
+          for (int k = 0; k < calib::kNumParams; ++k) v[size_t(k)] = vt[size_t(k)] + a * (vi[size_t(k)] - vt[size_t(k)]);
+          std::fprintf(stderr, " %.2f:%.5f", a, gl.evaluate(calib::scale_params(calib::ThermalParams::from_vector(v), sc)));
+        }
+        std::fprintf(stderr, "\n");
+        for (auto& p : level) p = calib::downsample(p, rf.K_rgb.fx / init.fx);
+      }
+      return;
+    }
     const Metrics before = evaluate(init, truth, rf.K_rgb, eval);
     const calib::CalibRun r = calib::calibrate(gpu::Device::global(), lp, init, o);
     const Metrics after = evaluate(r.params, truth, rf.K_rgb, eval);
+    if (std::getenv("HEATNET_PROFILE"))
+      for (const auto& [name, t] : gpu::Device::global().stream().timings())
+        std::fprintf(stderr, "  %-28s %8llu dispatches %10.1f ms\n", name.c_str(), (unsigned long long)t.count, t.total_ms);
     char line[1024];
     std::snprintf(line, sizeof line,
                   "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"pairs\": %zu, \"rgb\": [%d, %d], \"thermal\": [%d, %d], "

@@ -78,7 +78,7 @@ void add_calibrate_command(CLI::App& app) {
       "Writes CALIB.json (K_thermal, dist_thermal, T_thermal_from_rgb, K_rgb, baseline_m, final_loss, iterations)\n"
       "and beside it <stem>_camchain.yaml, <stem>_loss.png, <stem>_before.png, <stem>_after.png.\n"
       "Schedules: paper (8000 iterations at full resolution, step halved every 500), pyramid (1/4, 1/2, 1/1\n"
-      "resolution, 1700 iterations); --iterations rescales either.");
+      "resolution, 1250 iterations); --iterations rescales either.");
   auto a = std::make_shared<CalibrateArgs>();
   cmd->add_option("--data", a->data, "Drive folder (or a folder of drives: all of them)")->required()->type_name("DIR");
   cmd->add_option("--rig", a->rig, "Rig file (JSON)")->required()->type_name("RIG.json");

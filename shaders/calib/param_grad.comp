@@ -3,60 +3,66 @@
 // Calibration loss, backward: from dL/dE (the blur's adjoint, done before), dL/dS at each
 // sampled pixel through the central differences, then through the sampler's coordinate
 // gradient and the 2x14 projection Jacobian to the 14 parameters. Each workgroup folds its
-// pixels' 14 values in a fixed shared-memory tree into one row of `partial` (no atomics).
+// WG * ITEMS pixels' 14 values in a fixed shared-memory tree into one row of `partial` (no
+// atomics). One invocation per ITEMS pixels: the host dispatches ceil(count / ITEMS).
 #include "hn_index.glsl"
 #define WG 128
 #define NP 14
+#define ITEMS 8
 layout(local_size_x = WG) in;
 layout(std430, binding = 0) readonly buffer Depth { float depth[]; };
 layout(std430, binding = 1) readonly buffer Sampled { float s[]; };  // S, Su, Sv, M0
 layout(std430, binding = 2) readonly buffer GradE { float ge[]; };
 layout(std430, binding = 3) readonly buffer C { float c[]; };        // cx, cy
-layout(std430, binding = 4) readonly buffer Params { float P[]; };
+layout(std140, binding = 4) uniform Params { vec4 P4[24]; };
+#define P(i) P4[(i) >> 2][(i) & 3]
 layout(std430, binding = 5) writeonly buffer Partial { float partial[]; };
 layout(push_constant) uniform Push { uint W; uint H; uint count; float scale; } pc;
 #include "calib_model.glsl"
 shared float part[NP * WG];
 
+// Adds pixel i's 14 parameter gradients to g.
+void accumulate(uint i, inout float g[NP]) {
+  if (i >= pc.count || s[3u * pc.count + i] <= 0.0) return;
+  uint x = i % pc.W, y = (i / pc.W) % pc.H;
+  uint n = pc.count;
+  float dS = 0.0;
+  if (x > 0u) dS += 0.5 * ge[i - 1u] * c[i - 1u];
+  if (x + 1u < pc.W) dS -= 0.5 * ge[i + 1u] * c[i + 1u];
+  if (y > 0u) dS += 0.5 * ge[i - pc.W] * c[n + i - pc.W];
+  if (y + 1u < pc.H) dS -= 0.5 * ge[i + pc.W] * c[n + i + pc.W];
+  dS *= pc.scale;
+  if (dS == 0.0) return;
+  vec3 X = calib_back_project(float(x), float(y), depth[i]);
+  vec3 Y = calib_transform(X);
+  float iz = 1.0 / Y.z;
+  vec2 xn = Y.xy * iz;
+  mat2 D;
+  vec2 xd = calib_distort(xn, D);
+  float fx = P(12), fy = P(13);
+  vec2 w = dS * vec2(s[n + i], s[2u * n + i]);  // dL/d(u, v)
+  // dL/d(xd, yd) = w diag(fx, fy); dL/d(x, y) = that D; dL/dY through the division by z.
+  vec2 wn = vec2(w.x * fx * D[0][0] + w.y * fy * D[0][1], w.x * fx * D[1][0] + w.y * fy * D[1][1]);
+  vec3 wy = vec3(wn.x * iz, wn.y * iz, -(wn.x * xn.x + wn.y * xn.y) * iz);
+  for (int k = 0; k < 6; ++k) g[k] += wy.x * calib_dY(X, 0, k) + wy.y * calib_dY(X, 1, k) + wy.z * calib_dY(X, 2, k);
+  float px = xn.x, py = xn.y, r2 = px * px + py * py;
+  g[6] += w.x * xd.x;
+  g[7] += w.y * xd.y;
+  g[8] += w.x;
+  g[9] += w.y;
+  g[10] += w.x * fx * px * r2 + w.y * fy * py * r2;
+  g[11] += (w.x * fx * px + w.y * fy * py) * r2 * r2;
+  g[12] += w.x * fx * 2.0 * px * py + w.y * fy * (r2 + 2.0 * py * py);
+  g[13] += w.x * fx * (r2 + 2.0 * px * px) + w.y * fy * 2.0 * px * py;
+}
+
 void main() {
-  uint i = hn_global_index();
   uint lid = gl_LocalInvocationID.x;
   uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
   float g[NP];
   for (int k = 0; k < NP; ++k) g[k] = 0.0;
-  if (i < pc.count && s[3u * pc.count + i] > 0.0) {
-    uint x = i % pc.W, y = (i / pc.W) % pc.H;
-    uint n = pc.count;
-    float dS = 0.0;
-    if (x > 0u) dS += 0.5 * ge[i - 1u] * c[i - 1u];
-    if (x + 1u < pc.W) dS -= 0.5 * ge[i + 1u] * c[i + 1u];
-    if (y > 0u) dS += 0.5 * ge[i - pc.W] * c[n + i - pc.W];
-    if (y + 1u < pc.H) dS -= 0.5 * ge[i + pc.W] * c[n + i + pc.W];
-    dS *= pc.scale;
-    if (dS != 0.0) {
-      vec3 X = calib_back_project(float(x), float(y), depth[i]);
-      vec3 Y = calib_transform(X);
-      float iz = 1.0 / Y.z;
-      vec2 xn = Y.xy * iz;
-      mat2 D;
-      vec2 xd = calib_distort(xn, D);
-      float fx = P[12], fy = P[13];
-      vec2 w = dS * vec2(s[n + i], s[2u * n + i]);  // dL/d(u, v)
-      // dL/d(xd, yd) = w * diag(fx, fy); dL/d(x, y) = that * D; dL/dY through the division.
-      vec2 wn = vec2(w.x * fx * D[0][0] + w.y * fy * D[0][1], w.x * fx * D[1][0] + w.y * fy * D[1][1]);
-      vec3 wy = vec3(wn.x * iz, wn.y * iz, -(wn.x * xn.x + wn.y * xn.y) * iz);
-      for (int k = 0; k < 6; ++k) g[k] = wy.x * calib_dY(X, 0, k) + wy.y * calib_dY(X, 1, k) + wy.z * calib_dY(X, 2, k);
-      float px = xn.x, py = xn.y, r2 = px * px + py * py;
-      g[6] = w.x * xd.x;
-      g[7] = w.y * xd.y;
-      g[8] = w.x;
-      g[9] = w.y;
-      g[10] = w.x * fx * px * r2 + w.y * fy * py * r2;
-      g[11] = (w.x * fx * px + w.y * fy * py) * r2 * r2;
-      g[12] = w.x * fx * 2.0 * px * py + w.y * fy * (r2 + 2.0 * py * py);
-      g[13] = w.x * fx * (r2 + 2.0 * px * px) + w.y * fy * 2.0 * px * py;
-    }
-  }
+  // ITEMS pixels a lane (strided by WG) so the tree below runs once per WG * ITEMS pixels.
+  for (uint j = 0u; j < ITEMS; ++j) accumulate(group * (WG * ITEMS) + j * WG + lid, g);
   for (int k = 0; k < NP; ++k) part[uint(k) * WG + lid] = g[k];
   barrier();
   for (uint st = WG / 2u; st > 0u; st >>= 1) {

@@ -7,7 +7,8 @@
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Depth { float depth[]; };
 layout(std430, binding = 1) readonly buffer Thermal { float th[]; };
-layout(std430, binding = 2) readonly buffer Params { float P[]; };
+layout(std140, binding = 2) uniform Params { vec4 P4[24]; };
+#define P(i) P4[(i) >> 2][(i) & 3]
 layout(std430, binding = 3) writeonly buffer Out { float o[]; };  // 4 planes: S, Su, Sv, M0
 layout(push_constant) uniform Push { uint W; uint H; uint Wt; uint Ht; uint count; } pc;
 #include "calib_model.glsl"
@@ -23,7 +24,7 @@ void main() {
     if (Y.z > 1e-6) {
       mat2 D;
       vec2 xd = calib_distort(Y.xy / Y.z, D);
-      float u = P[12] * xd.x + P[14], v = P[13] * xd.y + P[15];
+      float u = P(12) * xd.x + P(14), v = P(13) * xd.y + P(15);
       float wmax = float(pc.Wt - 1u), hmax = float(pc.Ht - 1u);
       if (u >= 0.0 && u <= wmax && v >= 0.0 && v <= hmax) {
         int x0 = min(int(floor(u)), int(pc.Wt) - 1), y0 = min(int(floor(v)), int(pc.Ht) - 1);

@@ -17,7 +17,7 @@ std::vector<Stage> named_schedule(const std::string& name, int iterations) {
   if (name == "paper") {
     s = {Stage{0, 8000, 500, 1.0}};
   } else if (name == "pyramid") {
-    s = {Stage{2, 1200, 200, 1.0}, Stage{1, 300, 100, 0.25}, Stage{0, 200, 70, 0.125}};
+    s = {Stage{2, 600, 200, 1.0}, Stage{1, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}};
   } else {
     throw UsageError("unknown schedule '" + name + "' (paper or pyramid)");
   }
@@ -52,7 +52,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     for (const LossPair& p : levels[size_t(l) - 1]) levels[size_t(l)].push_back(downsample(p, focal_ratio));
 
   const double px = pairs[0].thermal_width / 640.0;
-  const double base_lr[kNumParams] = {1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 0.5 * px, 0.5 * px, 0.5 * px, 0.5 * px,
+  const double base_lr[kNumParams] = {2e-4, 2e-4, 2e-4, 5e-4, 5e-4, 5e-4, 0.5 * px, 0.5 * px, 0.5 * px, 0.5 * px,
                                       2e-3, 1e-3, 1e-4, 1e-4};
   ParamVec theta = init.to_vector(), m{}, v{};
   const double b1 = 0.9, b2 = 0.999, eps = 1e-12;

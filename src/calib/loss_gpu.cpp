@@ -36,6 +36,7 @@ struct BlurPush {
   float inv_two_sigma2, norm;
 };
 constexpr int kParamFloats = 96;
+constexpr uint32_t kGradItems = 8;  // pixels per invocation of calib/param_grad (ITEMS)
 
 // The block calib_model.glsl reads.
 std::vector<float> param_block(const ThermalParams& p, const Pinhole& K) {
@@ -120,7 +121,7 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
     ch.tmp = Tensor(dev, {m});
     ch.blurred = Tensor(dev, {m});
     ch.grad_e = Tensor(dev, {m});
-    const gpu::Groups g = dev.stream().groups_for(kg, uint64_t(m));
+    const gpu::Groups g = dev.stream().groups_for(kg, (uint64_t(m) + kGradItems - 1) / kGradItems);
     ch.groups = g.x * g.y * g.z;
     ch.partial = Tensor(dev, {int64_t(ch.groups), kNumParams});
     impl_->chunks.push_back(std::move(ch));
@@ -183,7 +184,7 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
     // dL/dblurred = 2 blurred / N: the factor rides on the gradient kernel's scale.
     m.run_blur(ch, ch.blurred, ch.grad_e);
     st.dispatch(kg, {ch.depth.span(), ch.sampled.span(), ch.grad_e.span(), ch.c.span(), m.params.span(), ch.partial.span()},
-                GradPush{uint32_t(m.W), uint32_t(m.H), n, float(2.0 / N)}, st.groups_for(kg, n));
+                GradPush{uint32_t(m.W), uint32_t(m.H), n, float(2.0 / N)}, st.groups_for(kg, (n + kGradItems - 1) / kGradItems));
     grads.push_back(ops::sum_batch(ch.partial));
   }
   double L = 0;

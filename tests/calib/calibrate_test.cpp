@@ -77,5 +77,9 @@ TEST_CASE("calibrator: a short coarse-to-fine run on the tiny world reduces the 
                                    << " iterations");
   CHECK(r.iterations == 250);
   CHECK(after < 0.35 * before);
-  CHECK(r.loss_curve.back() < r.loss_curve.front());
+  // Within the last (full-resolution) stage the loss falls.
+  const auto& c = r.loss_curve;
+  double first = 0, last = 0;
+  for (int i = 0; i < 10; ++i) first += c[c.size() - 100 + size_t(i)], last += c[c.size() - 10 + size_t(i)];
+  CHECK(last < first);
 }

@@ -6,7 +6,7 @@
 // every 500. Adam runs on the host in double: 14 numbers, and a float focal length near 500
 // could not resolve the last steps of the schedule (float spacing there is 3e-5).
 // Step sizes are per parameter (Adam's step is about its learning rate, whatever the
-// gradient's scale): translation 1e-3 m, rotation 1e-3 rad, focal length and principal point
+// gradient's scale): translation 2e-4 m, rotation 5e-4 rad, focal length and principal point
 // 0.5 px per 640 thermal columns, k1 2e-3, k2 1e-3, p1 p2 1e-4, times `lr_scale`.
 #include <cstdint>
 #include <functional>
@@ -38,8 +38,8 @@ struct CalibOptions {
 };
 
 // Named schedules: "paper" (8000 iterations at full resolution, halved every 500) and
-// "pyramid" (1/4 resolution 1200 iterations halved every 200, 1/2 resolution 300 halved every
-// 100 from a quarter step, full resolution 200 halved every 70 from an eighth). `iterations`
+// "pyramid" (1/4 resolution 600 iterations halved every 200, 1/2 resolution 500 halved every
+// 170 from half the step, full resolution 150 halved every 50 from a quarter). `iterations`
 // > 0 rescales the iteration counts (and halving periods) to that total.
 std::vector<Stage> named_schedule(const std::string& name, int iterations = 0);
 
