@@ -85,7 +85,42 @@ void add_calib_experiment_command(CLI::App& app) {
   cmd->add_option("--batch", *batch, "Batch (default 10)");
   cmd->add_option("--seed", *seed, "Seed of the initial error, pairs and batches (default 1)");
   cmd->add_option("--json", *json_out, "Also write the result as JSON here");
+  auto bench = std::make_shared<std::vector<int>>();
+  cmd->add_option("--time-only", *bench, "Only time loss + gradient for a batch of --batch images of W H (RGB = thermal size)")
+      ->expected(2);
   cmd->callback([=] {
+    if (!bench->empty()) {
+      const int W = (*bench)[0], H = (*bench)[1];
+      calib::LossConfig cfg;
+      cfg.K_rgb = {0.8 * W, 0.8 * W, W / 2.0, H / 2.0};
+      std::vector<calib::LossPair> bench_pairs;
+      for (int k = 0; k < *batch; ++k) {
+        std::vector<float> g(size_t(W) * H), d(size_t(W) * H, 8.0f), t(size_t(W) * H);
+        for (int y = 0; y < H; ++y)
+          for (int x = 0; x < W; ++x) {
+            g[size_t(y) * W + x] = float(0.5 + 0.3 * std::sin(0.1 * x + k) * std::cos(0.13 * y));
+            t[size_t(y) * W + x] = float(22300 + 300 * std::sin(0.1 * x + k + 0.02) * std::cos(0.13 * y));
+          }
+        bench_pairs.push_back(calib::make_loss_pair(g, d, W, H, t, W, H, 1.0));
+      }
+      calib::GpuLoss gl(gpu::Device::global(), W, H, W, H, *batch, cfg);
+      std::vector<const calib::LossPair*> b;
+      for (const auto& p : bench_pairs) b.push_back(&p);
+      calib::ThermalParams prm = calib::initial_guess(cfg.K_rgb.fx * 0.01, 0.01, W, H);
+      calib::ParamVec grad;
+      gl.set_batch(b);
+      gl.evaluate(prm, &grad);  // warm-up: pipelines, allocations
+      const int reps = 3;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 0; i < reps; ++i) {
+        gl.set_batch(b);
+        gl.evaluate(prm, &grad);
+      }
+      const double ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
+      std::printf("{\"size\": [%d, %d], \"batch\": %d, \"ms_per_iteration\": %.1f, \"paper_schedule_s\": %.0f}\n", W, H,
+                  *batch, ms, ms * 8000 / 1e3);
+      return;
+    }
     const synth::Rig rig = synth::read_rig_json(*truth_path);
     calib::ThermalParams truth;
     truth.xi = calib::log_se3(rig.thermal_from_left);

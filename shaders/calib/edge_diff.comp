@@ -1,8 +1,10 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Calibration loss, step 2: E = M (|grad R| - |grad S|) with central differences on the RGB
-// grid, M = 1 where the pixel and its four neighbours are sampled (0 on the border); and the
-// backward coefficients c = dE / d(gx, gy) = -M (gx, gy) / |grad S|.
+// grid where the pixel and its four neighbours are sampled; E = |grad R| (no thermal edge)
+// where the pixel has depth but not all five are sampled, so that moving RGB pixels out of
+// the thermal image costs their edges instead of removing them from the loss; 0 without
+// depth and on the border. Backward coefficients c = dE / d(gx, gy) = -(gx, gy) / |grad S|.
 #include "hn_index.glsl"
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Sampled { float s[]; };  // S, Su, Sv, M0 planes
@@ -17,13 +19,16 @@ void main() {
   uint x = i % pc.W, y = (i / pc.W) % pc.H;
   float E = 0.0, cx = 0.0, cy = 0.0;
   uint m = 3u * pc.count;
-  if (x > 0u && x + 1u < pc.W && y > 0u && y + 1u < pc.H && s[m + i] > 0.0 && s[m + i - 1u] > 0.0 &&
-      s[m + i + 1u] > 0.0 && s[m + i - pc.W] > 0.0 && s[m + i + pc.W] > 0.0) {
+  bool inner = x > 0u && x + 1u < pc.W && y > 0u && y + 1u < pc.H;
+  if (inner && s[m + i] == 1.0 && s[m + i - 1u] == 1.0 && s[m + i + 1u] == 1.0 && s[m + i - pc.W] == 1.0 &&
+      s[m + i + pc.W] == 1.0) {
     float gx = 0.5 * (s[i + 1u] - s[i - 1u]), gy = 0.5 * (s[i + pc.W] - s[i - pc.W]);
     float mag = sqrt(gx * gx + gy * gy + 1e-6);
     E = redge[i] - mag;
     cx = -gx / mag;
     cy = -gy / mag;
+  } else if (inner && s[m + i] > 0.0) {
+    E = redge[i];
   }
   e[i] = E;
   c[i] = cx;

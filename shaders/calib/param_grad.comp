@@ -23,7 +23,7 @@ shared float part[NP * WG];
 
 // Adds pixel i's 14 parameter gradients to g.
 void accumulate(uint i, inout float g[NP]) {
-  if (i >= pc.count || s[3u * pc.count + i] <= 0.0) return;
+  if (i >= pc.count || s[3u * pc.count + i] != 1.0) return;
   uint x = i % pc.W, y = (i / pc.W) % pc.H;
   uint n = pc.count;
   float dS = 0.0;

@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // Calibration loss, step 1: every RGB pixel with depth goes into the thermal image; the
 // normalised thermal image is sampled there bilinearly (integer coordinates are pixel centres)
-// with the sampler's coordinate gradient. Outside, behind or without depth: mask 0, S = 0.
+// with the sampler's coordinate gradient. Mask plane: 1 sampled, 0.5 depth but outside or
+// behind the thermal camera, 0 no depth; S = 0 where not sampled.
 #include "hn_index.glsl"
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Depth { float depth[]; };
@@ -20,6 +21,7 @@ void main() {
   float S = 0.0, Su = 0.0, Sv = 0.0, M = 0.0;
   float d = depth[i];
   if (d > 0.0) {
+    M = 0.5;
     vec3 Y = calib_transform(calib_back_project(float(x), float(y), d));
     if (Y.z > 1e-6) {
       mat2 D;

@@ -56,6 +56,7 @@ double loss_reference(const std::vector<const LossPair*>& pairs, const ThermalPa
         const size_t i = size_t(y) * W + x;
         const double d = p.depth[i];
         if (!(d > 0)) continue;
+        M0[i] = 1;  // depth, not (yet) sampled
         glm::dvec2 q;
         if (!project(params, back_project(cfg.K_rgb, x, y, d), q)) continue;
         if (!(q.x >= 0 && q.x <= Wt - 1 && q.y >= 0 && q.y <= Ht - 1)) continue;
@@ -67,13 +68,16 @@ double loss_reference(const std::vector<const LossPair*>& pairs, const ThermalPa
         S[i] = (1 - ay) * ((1 - ax) * t00 + ax * t10) + ay * ((1 - ax) * t01 + ax * t11);
         Su[i] = (1 - ay) * (t10 - t00) + ay * (t11 - t01);
         Sv[i] = (1 - ax) * (t01 - t00) + ax * (t11 - t10);
-        M0[i] = 1;
+        M0[i] = 2;
       }
     std::vector<double> E(n, 0.0), cx(n, 0.0), cy(n, 0.0);
     for (int y = 1; y + 1 < H; ++y)
       for (int x = 1; x + 1 < W; ++x) {
         const size_t i = size_t(y) * W + x;
-        if (!(M0[i] && M0[i - 1] && M0[i + 1] && M0[i - W] && M0[i + W])) continue;
+        if (!(M0[i] == 2 && M0[i - 1] == 2 && M0[i + 1] == 2 && M0[i - W] == 2 && M0[i + W] == 2)) {
+          if (M0[i]) E[i] = p.rgb_edge[i];  // depth but no thermal edge here
+          continue;
+        }
         const double gx = 0.5 * (S[i + 1] - S[i - 1]), gy = 0.5 * (S[i + W] - S[i - W]);
         const double mag = std::sqrt(gx * gx + gy * gy + 1e-6);
         E[i] = p.rgb_edge[i] - mag;
@@ -88,7 +92,7 @@ double loss_reference(const std::vector<const LossPair*>& pairs, const ThermalPa
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x) {
         const size_t i = size_t(y) * W + x;
-        if (!M0[i]) continue;
+        if (M0[i] != 2) continue;
         auto ax = [&](size_t j) { return dE[j] * cx[j]; };
         auto ay = [&](size_t j) { return dE[j] * cy[j]; };
         double dS = 0;

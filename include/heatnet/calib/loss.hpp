@@ -9,8 +9,11 @@
 // lies inside [0, Wt-1] x [0, Ht-1].
 // Edges: |g| = sqrt(gx^2 + gy^2 + 1e-6) of central differences (f(x+1) - f(x-1)) / 2 on the
 // RGB grid. The sign of an edge differs between visible and thermal (a warm wall can be dark),
-// so the loss compares gradient magnitudes: E(p) = M(p) (|grad R|(p) - |grad S|(p)), M(p) = 1
-// where p and its four neighbours have M0 = 1 (0 on the image border).
+// so the loss compares gradient magnitudes: E(p) = |grad R|(p) - |grad S|(p) where p and its
+// four neighbours have M0 = 1; E(p) = |grad R|(p) where p has depth but not all five are
+// sampled (else pushing RGB pixels out of the thermal image would lower the loss: with a
+// constant-N mean it did, and focal lengths grew 10-30% on the synthetic rig); E = 0 without
+// depth and on the image border.
 // Normalisation (constants, independent of the parameters): R is grey in [0, 1] divided by
 // the mean |grad R| over the pixels with depth; the thermal image (raw counts less their mean)
 // is multiplied by (f_rgb / f_thermal_initial) / mean |grad T| (on the thermal grid): one RGB
