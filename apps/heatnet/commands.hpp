@@ -9,5 +9,8 @@ void add_bench_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_infer_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
+void add_align_command(CLI::App& app);
+void add_calib_experiment_command(CLI::App& app);
 
 }  // namespace heatnet::cli

@@ -1,0 +1,84 @@
+// The calibrator end to end on a smooth synthetic scene (a thermal field of sinusoids seen by
+// the RGB camera through depth, as in loss_test): from a perturbed guess, Adam on the GPU loss
+// must bring the mean reprojection error well down. The synthetic-world accuracy experiment is
+// `heatnet calib-experiment` (minutes, not a unit test).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "heatnet/calib/calibrator.hpp"
+#include "heatnet/gpu/device.hpp"
+
+using namespace heatnet;
+using namespace heatnet::calib;
+
+namespace {
+
+double field(double u, double v, int k) {
+  return std::sin(0.21 * u + 0.7 * k) + 0.8 * std::cos(0.17 * v - 0.03 * u + k) + 0.5 * std::sin(0.3 * (u + v));
+}
+
+double mean_reprojection(const ThermalParams& a, const ThermalParams& b, const Pinhole& K, const std::vector<LossPair>& pairs) {
+  double sum = 0;
+  long long n = 0;
+  for (const auto& p : pairs)
+    for (int y = 0; y < p.height; ++y)
+      for (int x = 0; x < p.width; ++x) {
+        const float d = p.depth[size_t(y) * p.width + x];
+        glm::dvec2 qa, qb;
+        if (!(d > 0) || !project(a, back_project(K, x, y, d), qa) || !project(b, back_project(K, x, y, d), qb)) continue;
+        sum += glm::length(qa - qb);
+        ++n;
+      }
+  return sum / double(n);
+}
+
+}  // namespace
+
+TEST_CASE("calibrator: Adam on the GPU loss recovers a perturbed calibration of a smooth scene") {
+  const int W = 96, H = 72, Wt = 80, Ht = 64;
+  const Pinhole K{86, 86, (W - 1) / 2.0, (H - 1) / 2.0};
+  ThermalParams truth;
+  truth.fx = 64;
+  truth.fy = 64.5;
+  truth.cx = Wt / 2.0 - 0.7;
+  truth.cy = Ht / 2.0 + 0.4;
+  truth.xi = {-0.06, 0.002, 0.013, 0.02, -0.035, 0.01};
+  std::vector<LossPair> pairs;
+  for (int k = 0; k < 6; ++k) {
+    std::vector<float> th(size_t(Wt) * Ht), grey(size_t(W) * H), depth(size_t(W) * H);
+    for (int y = 0; y < Ht; ++y)
+      for (int x = 0; x < Wt; ++x) th[size_t(y) * Wt + x] = float(22300 + 200 * field(x, y, k));
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const size_t i = size_t(y) * W + x;
+        depth[i] = float(4 + 2 * std::sin(0.05 * x + k) + 1.5 * std::cos(0.07 * y - k));
+        glm::dvec2 q;
+        project(truth, back_project(K, x, y, depth[i]), q);
+        grey[i] = float(0.5 + 0.2 * field(q.x, q.y, k));
+      }
+    pairs.push_back(make_loss_pair(grey, depth, W, H, th, Wt, Ht, K.fx / truth.fx));
+  }
+  ThermalParams init = truth;
+  Pose T = truth.pose();
+  T.R = exp_so3(glm::dvec3(0.6, -0.5, 0.62) * (1.0 * 3.14159265358979 / 180)) * T.R;
+  init.xi = log_se3(T);
+  init.fx *= 1.02;
+  init.fy *= 1.02;
+  init.cx += 1.5;
+  init.cy -= 1.5;
+  CalibOptions o;
+  o.stages = {Stage{0, 300, 100, 4.0}};
+  o.batch = 3;
+  o.loss.K_rgb = K;
+  o.loss.blur_taps = 21;  // an image of 96 columns: the 51-tap aperture would span half of it
+  const CalibRun r = calibrate(gpu::Device::global(), pairs, init, o);
+  const double before = mean_reprojection(init, truth, K, pairs), after = mean_reprojection(r.params, truth, K, pairs);
+  WARN("smooth scene: reprojection " << before << " px -> " << after << " px in " << r.iterations << " iterations, "
+                                     << r.seconds << " s");
+  CHECK(r.iterations == 300);
+  CHECK(after < 0.3 * before);
+  const auto& c = r.loss_curve;
+  double first = 0, last = 0;
+  for (int i = 0; i < 10; ++i) first += c[size_t(i)], last += c[c.size() - 10 + size_t(i)];
+  CHECK(last < first);
+}
