@@ -1,6 +1,7 @@
 // heatnet bench <what>: speed measurements, each beside the device's own peak from the same run.
 #include "bench_conv.hpp"
 #include "bench_runtime.hpp"
+#include "bench_train.hpp"
 #include "commands.hpp"
 
 namespace heatnet::cli {
@@ -10,6 +11,7 @@ void add_bench_command(CLI::App& app) {
   bench->require_subcommand(1);
   add_bench_runtime(*bench);
   add_bench_conv(*bench);
+  add_bench_train(*bench);
 }
 
 }  // namespace heatnet::cli

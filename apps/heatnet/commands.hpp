@@ -7,5 +7,8 @@ namespace heatnet::cli {
 void add_devices_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_train_command(CLI::App& app);
+void add_pseudo_label_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
 
 }  // namespace heatnet::cli

@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   heatnet::cli::add_devices_command(app);
   heatnet::cli::add_bench_command(app);
   heatnet::cli::add_synth_command(app);
+  heatnet::cli::add_train_command(app);
+  heatnet::cli::add_pseudo_label_command(app);
+  heatnet::cli::add_demo_command(app);
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))

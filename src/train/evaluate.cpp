@@ -1,0 +1,57 @@
+#include "heatnet/train/evaluate.hpp"
+
+#include "heatnet/autograd/var.hpp"
+#include "heatnet/ops/argmax.hpp"
+#include "heatnet/train/model_io.hpp"
+
+namespace heatnet::train {
+
+std::vector<std::vector<int32_t>> predict(nn::SegmentationNet& net, const std::string& modality,
+                                          const std::vector<data::Prepared>& frames, bool training_mode, int batch) {
+  autograd::NoGrad no_grad;
+  const bool was_training = net.training();
+  net.train(training_mode);
+  std::vector<std::vector<int32_t>> out;
+  for (size_t i = 0; i < frames.size();) {
+    // Frames of one split share their size; batch those that do.
+    size_t j = i;
+    std::vector<float> rgb, thermal;
+    while (j < frames.size() && j - i < size_t(batch) && frames[j].width == frames[i].width && frames[j].height == frames[i].height) {
+      rgb.insert(rgb.end(), frames[j].rgb.begin(), frames[j].rgb.end());
+      thermal.insert(thermal.end(), frames[j].thermal.begin(), frames[j].thermal.end());
+      ++j;
+    }
+    const int64_t n = int64_t(j - i), h = frames[i].height, w = frames[i].width;
+    autograd::Var r(Tensor::from<float>({n, 3, h, w}, rgb)), t(Tensor::from<float>({n, 1, h, w}, thermal));
+    auto labels = ops::argmax_confidence(run_model(net, modality, r, t).value()).labels.to_vector<int32_t>();
+    for (int64_t k = 0; k < n; ++k)
+      out.emplace_back(labels.begin() + k * h * w, labels.begin() + (k + 1) * h * w);
+    i = j;
+  }
+  net.train(was_training);
+  return out;
+}
+
+eval::ConfusionMatrix confusion(const std::vector<data::Prepared>& frames, const std::vector<std::vector<int32_t>>& predicted,
+                                int classes) {
+  eval::ConfusionMatrix m(classes);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    std::vector<int32_t> truth(frames[i].label.begin(), frames[i].label.end());
+    m.add(truth, predicted[i]);
+  }
+  return m;
+}
+
+eval::ModelRow evaluate_day_night(nn::SegmentationNet& net, const std::string& modality, const std::string& name,
+                                  const std::vector<data::Prepared>& day, const std::vector<data::Prepared>& night,
+                                  bool training_mode) {
+  const eval::Protocol p = eval::freiburg_protocol();
+  eval::ModelRow row;
+  row.model = name;
+  row.day = eval::score(confusion(day, predict(net, modality, day, training_mode), p.classes), p);
+  row.night = eval::score(confusion(night, predict(net, modality, night, training_mode), p.classes), p);
+  row.combined = eval::combine_day_night(row.day, row.night, p);
+  return row;
+}
+
+}  // namespace heatnet::train
