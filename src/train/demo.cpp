@@ -19,21 +19,25 @@ namespace {
 // through lavapipe and `tiny` in a few minutes (a test).
 struct Plan {
   std::string synth, size;
-  double scale = 0.25;
-  int batch = 4, teacher_epochs = 10, epochs = 10, max_iterations = 501, eval_every = 1;
-  float lr = 1e-3f;
+  double scale = 0.125;
+  int batch = 2, teacher_epochs = 10, epochs = 10, max_iterations = 501, eval_every = 1;
+  float lr = 1e-2f;
 };
 
 Plan plan_for(const std::string& preset) {
+  // Both use the narrowest networks (pspnet-tiny, heatnet-tiny) at an eighth of the authors'
+  // image size (crops 80x40, test windows 88x40): a heatnet-small step at 160x80 takes about
+  // 3 CPU-seconds here, too slow for nine stages in 30 minutes. small differs by its data: 160
+  // day + 160 night training frames, 60 Vistas frames and 16 + 16 test frames, against 3 + 3, 3, 2 + 2.
   Plan p;
   if (preset == "tiny") {
     p.synth = "tiny", p.size = "tiny", p.scale = 0.125;
-    p.batch = 2, p.teacher_epochs = 40, p.epochs = 40, p.eval_every = 40;
-    p.lr = 2e-3f;
+    p.batch = 2, p.teacher_epochs = 30, p.epochs = 25, p.eval_every = 25;
+    p.lr = 1e-2f;
   } else if (preset == "small") {
-    p.synth = "small", p.size = "small", p.scale = 0.25;
-    p.batch = 4, p.teacher_epochs = 8, p.epochs = 2, p.max_iterations = 40, p.eval_every = 1;
-    p.lr = 1e-3f;
+    p.synth = "small", p.size = "tiny", p.scale = 0.125;
+    p.batch = 2, p.teacher_epochs = 4, p.epochs = 2, p.max_iterations = 40, p.eval_every = 1;
+    p.lr = 1e-2f;
   } else {
     throw UsageError("unknown demo preset '" + preset + "' (tiny or small)");
   }

@@ -59,9 +59,13 @@ TrainFrames::TrainFrames(const TrainConfig& c) : spec_(c.data), pre_(preprocess_
   need_night_ = c.adversarial.enabled || !c.night_teacher.checkpoint.empty();
   if (need_night_ && night_.empty()) throw InputError(spec_.train_root.string() + ": no night frames (seq_XX_night)");
   if (spec_.preload) {
-    for (size_t i = 0; i < day_.size(); ++i) day_cache_.push_back(day_frame(i));
+    // Filled into locals: day_frame() reads the cache once it is non-empty.
+    std::vector<data::RgbtFrame> day, night;
+    for (size_t i = 0; i < day_.size(); ++i) day.push_back(day_frame(i));
     if (need_night_)
-      for (size_t i = 0; i < night_.size(); ++i) night_cache_.push_back(night_frame(i));
+      for (size_t i = 0; i < night_.size(); ++i) night.push_back(night_frame(i));
+    day_cache_ = std::move(day);
+    night_cache_ = std::move(night);
   }
 }
 
