@@ -15,8 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// How big the demo is: sized so that `small` finishes in well under 30 minutes on two cores
-// through lavapipe and `tiny` in a few minutes (a test).
+// How big the demo is: sized so that `small` finishes in under 30 minutes on two shared cores
+// through lavapipe (about 0.75 s per iteration of the tiny networks at batch 2) and `tiny` in a
+// few minutes (a test).
 struct Plan {
   std::string synth, size;
   double scale = 0.125;
@@ -33,11 +34,9 @@ Plan plan_for(const std::string& preset) {
   if (preset == "tiny") {
     p.synth = "tiny", p.size = "tiny", p.scale = 0.125;
     p.batch = 2, p.teacher_epochs = 30, p.epochs = 25, p.eval_every = 25;
-    p.lr = 1e-2f;
   } else if (preset == "small") {
     p.synth = "small", p.size = "tiny", p.scale = 0.125;
-    p.batch = 2, p.teacher_epochs = 4, p.epochs = 2, p.max_iterations = 40, p.eval_every = 1;
-    p.lr = 1e-2f;
+    p.batch = 2, p.teacher_epochs = 5, p.epochs = 3, p.max_iterations = 35, p.eval_every = 1;
   } else {
     throw UsageError("unknown demo preset '" + preset + "' (tiny or small)");
   }
@@ -69,6 +68,11 @@ DemoResult run_demo(const DemoOptions& o) {
     c.model.preset = family + "-" + p.size;
     c.model.modality = modality;
     c.model.init_seed = uint32_t(o.seed);
+    // Networks this narrow learn too slowly with whole channels dropped, and the rotation
+    // augmentation costs more iterations than the demo has.
+    c.model.dropout_bottleneck = 0;
+    c.model.dropout_up = 0;
+    c.data.rotate_p = 0;
     c.optimizer.name = "adam";
     c.optimizer.lr = p.lr;
     c.optimizer.schedule = "poly";

@@ -22,7 +22,7 @@ static void require_same_tensors(const fs::path& a, const fs::path& b) {
     CHECK(t.bytes == fb.tensors.at(name).bytes);
     floats += t.type == io::StoredType::F32;
   }
-  CHECK(floats > 10);
+  CHECK(floats >= 10);  // the discriminator: five convolutions with biases
 }
 
 TEST_CASE("a resumed run reaches bit-identical parameters to a straight run") {
