@@ -9,6 +9,7 @@
 #include "heatnet/train/model_io.hpp"
 #include "heatnet/train/optimizer.hpp"
 #include "heatnet/train/trainer.hpp"
+#include "support/run_command.hpp"
 #include "train_fixture.hpp"
 
 using namespace heatnet;
@@ -92,4 +93,19 @@ TEST_CASE("a missing data folder or checkpoint, or a checkpoint of another archi
   CHECK(m.find((dir / "other.safetensors").string() + ": a checkpoint of another architecture (") == 0);
   CHECK(m.find('\n') == std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir / "run"));  // no work was done
+}
+
+TEST_CASE("heatnet train and pseudo-label: a bad config or checkpoint is exit 2 with one line") {
+  auto dir = test::scratch("cli");
+  {
+    std::ofstream(dir / "bad.json") << R"({"data": {"train_root": "/x"}, "batchsize": 4})";
+  }
+  auto r = test::run_command(std::string(HEATNET_CLI) + " train --config " + (dir / "bad.json").string() + " --out " + (dir / "run").string());
+  CHECK(r.status == 2);
+  CHECK(r.output == "heatnet: error: " + (dir / "bad.json").string() + ": batchsize is not a known key\n");
+  auto p = test::run_command(std::string(HEATNET_CLI) + " pseudo-label --checkpoint " + (dir / "none.safetensors").string() + " --data " +
+                             dir.string() + " --out " + (dir / "labels").string());
+  CHECK(p.status == 2);
+  CHECK(p.output == "heatnet: error: " + (dir / "none.safetensors").string() + ": checkpoint not found\n");
+  CHECK(test::run_command(std::string(HEATNET_CLI) + " demo --help").status == 0);
 }
