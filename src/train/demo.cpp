@@ -33,7 +33,7 @@ Plan plan_for(const std::string& preset) {
   Plan p;
   if (preset == "tiny") {
     p.synth = "tiny", p.size = "tiny", p.scale = 0.125;
-    p.batch = 2, p.teacher_epochs = 60, p.epochs = 40, p.eval_every = 20;
+    p.batch = 2, p.teacher_epochs = 30, p.epochs = 25, p.eval_every = 25;
   } else if (preset == "small") {
     p.synth = "small", p.size = "tiny", p.scale = 0.125;
     p.batch = 2, p.teacher_epochs = 5, p.epochs = 3, p.max_iterations = 35, p.eval_every = 1;
