@@ -116,12 +116,13 @@ def main():
     ap.add_argument("--batch", type=int, default=8)
     ap.add_argument("--height", type=int, default=320)
     ap.add_argument("--width", type=int, default=640)
+    ap.add_argument("--preset", default="heatnet-r50", choices=sorted(PRESETS))
     ap.add_argument("--no-demo", action="store_true")
     a = ap.parse_args()
     torch.set_num_threads(a.threads)
-    time_case("heatnet-r50", a.batch, a.height, a.width, a.steps)
+    time_case(a.preset, a.batch, a.height, a.width, a.steps)
     if not a.no_demo:
-        time_case("heatnet-small", 4, 80, 160, a.steps)
+        time_case("heatnet-tiny", 2, 40, 80, a.steps)
 
 
 if __name__ == "__main__":

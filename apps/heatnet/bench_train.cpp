@@ -54,7 +54,7 @@ void time_case(const Case& k, int steps) {
 void add_bench_train(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("train", "Seconds per training step (forward, CE, backward, RMSprop)");
   cmd->footer("Default: heatnet-r50 at batch 8, 320x640 (the authors' setting), then the demo's network\n"
-              "(heatnet-small at batch 4, 80x160). Compare with tools/bench_torch_train.py.");
+              "(heatnet-tiny at batch 2, 40x80). Compare with tools/bench_torch_train.py.");
   auto preset = std::make_shared<std::string>();
   auto batch = std::make_shared<int>(8), height = std::make_shared<int>(320), width = std::make_shared<int>(640);
   auto steps = std::make_shared<int>(2);
@@ -67,7 +67,7 @@ void add_bench_train(CLI::App& bench) {
   cmd->add_flag("--no-demo", *skip_demo, "Skip the demo network");
   cmd->callback([=] {
     time_case({preset->empty() ? "heatnet-r50" : *preset, *batch, *height, *width}, *steps);
-    if (!*skip_demo) time_case({"heatnet-small", 4, 80, 160}, *steps);
+    if (!*skip_demo) time_case({"heatnet-tiny", 2, 40, 80}, *steps);
   });
 }
 
