@@ -2,6 +2,7 @@
 #include "bench_conv.hpp"
 #include "bench_kernels.hpp"
 #include "bench_runtime.hpp"
+#include "bench_train.hpp"
 #include "commands.hpp"
 
 namespace heatnet::cli {
@@ -12,6 +13,7 @@ void add_bench_command(CLI::App& app) {
   add_bench_runtime(*bench);
   add_bench_conv(*bench);
   add_bench_kernels(*bench);
+  add_bench_train(*bench);
 }
 
 }  // namespace heatnet::cli

@@ -12,5 +12,8 @@ void add_infer_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_align_command(CLI::App& app);
 void add_calib_experiment_command(CLI::App& app);
+void add_train_command(CLI::App& app);
+void add_pseudo_label_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
 
 }  // namespace heatnet::cli

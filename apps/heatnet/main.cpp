@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
   heatnet::cli::add_calibrate_command(app);
   heatnet::cli::add_align_command(app);
   heatnet::cli::add_calib_experiment_command(app);
+  heatnet::cli::add_train_command(app);
+  heatnet::cli::add_pseudo_label_command(app);
+  heatnet::cli::add_demo_command(app);
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
