@@ -2,7 +2,9 @@
 
 #include "heatnet/autograd/var.hpp"
 #include "heatnet/ops/argmax.hpp"
+#include "heatnet/nn/infer.hpp"
 #include "heatnet/train/model_io.hpp"
+#include "frames.hpp"
 
 namespace heatnet::train {
 
@@ -52,6 +54,25 @@ eval::ModelRow evaluate_day_night(nn::SegmentationNet& net, const std::string& m
   row.night = eval::score(confusion(night, predict(net, modality, night, training_mode), p.classes), p);
   row.combined = eval::combine_day_night(row.day, row.night, p);
   return row;
+}
+
+eval::ModelRow evaluate_checkpoint(const std::filesystem::path& checkpoint, const std::filesystem::path& test_root,
+                                   const std::string& name, double scale, bool training_mode, const std::string& arch,
+                                   const std::string& modality) {
+  LoadedModel m;
+  if (arch.empty()) {
+    m = load_model(checkpoint);
+  } else {
+    m.spec.preset = arch;
+    m.spec.modality = modality.empty() ? (arch.rfind("pspnet", 0) == 0 ? "rgb" : "rgbt") : modality;
+    m.net = build_model(m.spec);
+    nn::load_for_inference(*m.net, checkpoint, arch);
+  }
+  DataSpec d;
+  d.test_root = test_root;
+  d.scale = scale;
+  auto day = load_test_split(d, "day"), night = load_test_split(d, "night");
+  return evaluate_day_night(*m.net, m.spec.modality, name, day, night, training_mode);
 }
 
 }  // namespace heatnet::train
