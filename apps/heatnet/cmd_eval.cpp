@@ -11,7 +11,7 @@
 namespace heatnet::cli {
 
 void add_eval_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("eval", "Score predicted label maps against ground truth (mIoU day / night / combined)");
+  auto* cmd = app.add_subcommand("eval", "Score a checkpoint or predicted label maps against ground truth (mIoU day / night / combined)");
   cmd->footer(
       "Either a checkpoint on a Freiburg test layout (--checkpoint F --data DIR/freiburg/test: the\n"
       "authors' test preprocessing at --scale of their geometry, inference-mode batch norm unless\n"
