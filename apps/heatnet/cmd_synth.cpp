@@ -15,7 +15,7 @@ void add_synth_command(CLI::App& app) {
       "freiburg_gt/train/.../fl_rgb_labels (13-class ground truth, never for training),\n"
       "freiburg/test/{day|night}/{ImagesRGB,ImagesIR,SegmentationClass}, vistas/{training,validation}/\n"
       "{images,v1.2/labels}, mf/{images,labels,*.txt}, calibration.json, camchain.yaml, synth.json.\n"
-      "Presets: tiny (unit tests: 240x81 RGB, 80x64 thermal, 3+3 train frames), small (demo: 480x163 RGB,\n"
+      "Presets: tiny (unit tests: 240x81 RGB, 80x64 thermal, 3+3 train frames; the tiny demo renders 12 a drive), small (demo: 480x163 RGB,\n"
       "160x128 thermal, 160+160 train frames), full (authors' sizes: 1920x650 RGB, 640x512 thermal,\n200+200 train frames, about 4 GB).");
   auto out = std::make_shared<std::string>();
   auto preset = std::make_shared<std::string>("small");

@@ -208,6 +208,9 @@ DebugFrame render_debug_frame(const std::string& preset, uint64_t seed, bool nig
 SynthStats run_synth(const SynthOptions& opt) {
   auto t0 = std::chrono::steady_clock::now();
   Preset p = preset_by_name(opt.preset);
+  if (opt.frames_per_drive > 0) p.frames_per_drive = opt.frames_per_drive;
+  if (opt.test_per_split > 0) p.test_per_split = opt.test_per_split;
+  if (opt.vistas_train > 0) p.vistas_train = opt.vistas_train;
   if (opt.out.empty()) throw UsageError("--out is required");
   Cameras cams;
   cams.rig = make_rig(p.scale, opt.seed);

@@ -20,6 +20,7 @@ namespace {
 // few minutes (a test).
 struct Plan {
   std::string synth, size;
+  int frames_per_drive = 0, test_per_split = 0, vistas_train = 0;  // 0: the synth preset's
   double scale = 0.125;
   int batch = 2, teacher_epochs = 10, epochs = 10, max_iterations = 501, eval_every = 1;
   float lr = 1e-2f;
@@ -32,8 +33,11 @@ Plan plan_for(const std::string& preset) {
   // day + 160 night training frames, 60 Vistas frames and 16 + 16 test frames, against 3 + 3, 3, 2 + 2.
   Plan p;
   if (preset == "tiny") {
+    // tiny's images with 12 frames a drive and 6 + 6 test frames: with tiny's 3 and 2 + 2 every
+    // model stayed at the class prior and the night ordering could not show.
     p.synth = "tiny", p.size = "tiny", p.scale = 0.125;
-    p.batch = 2, p.teacher_epochs = 30, p.epochs = 25, p.eval_every = 25;
+    p.frames_per_drive = 12, p.test_per_split = 6, p.vistas_train = 12;
+    p.batch = 2, p.teacher_epochs = 10, p.epochs = 8, p.eval_every = 8;
   } else if (preset == "small") {
     p.synth = "small", p.size = "tiny", p.scale = 0.125;
     p.batch = 2, p.teacher_epochs = 5, p.epochs = 3, p.max_iterations = 35, p.eval_every = 1;
@@ -57,6 +61,9 @@ DemoResult run_demo(const DemoOptions& o) {
   so.out = data;
   so.preset = p.synth;
   so.seed = o.seed;
+  so.frames_per_drive = p.frames_per_drive;
+  so.test_per_split = p.test_per_split;
+  so.vistas_train = p.vistas_train;
   auto st = synth::run_synth(so);
   std::printf("  synth: %d day + %d night train frames, %d + %d test, %d vistas in %.0f s\n", st.train_day, st.train_night, st.test_day,
               st.test_night, st.vistas, st.seconds);

@@ -1,12 +1,14 @@
-// `heatnet demo --preset tiny`: the whole method end to end on the tiny synthetic world. Asserts
-// what a world of three training frames and 2 + 2 test frames can show: every stage lowers its
-// loss, every model is scored, and the run folders hold their pictures. The night ordering
-// (HeatNet above the RGB teacher) does not show at this size: every model stays near the class
-// prior (about 8-10 % mIoU day and night, measured); `heatnet demo --preset small` shows it.
+// `heatnet demo --preset tiny`: the whole method end to end on a small synthetic world (tiny's
+// images, 12 frames a drive, 6 + 6 test frames). Asserts what that world can show: every stage
+// lowers its loss, every model is scored above the class prior, the run folders hold their
+// pictures, the RGB teacher loses more at night than the thermal teacher, and HeatNet (V6)
+// beats the RGB teacher at night (measured: RGB teacher 13.4 / 10.1, thermal teacher
+// 13.0 / 12.6, V6 12.7 / 12.3 mIoU % day / night). `heatnet demo --preset small` shows the rest.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "heatnet/train/demo.hpp"
 #include "train_fixture.hpp"
@@ -32,6 +34,15 @@ TEST_CASE("demo tiny: every stage runs from its config, lowers its loss and is s
     CHECK(std::isfinite(row.night.miou));
     CHECK(row.combined.miou > 0.05);  // above the class prior: an all-road prediction scores about 3 %
   }
+  auto row = [&](const std::string& prefix) {
+    for (const auto& x : r.rows)
+      if (x.model.rfind(prefix, 0) == 0) return x;
+    FAIL("no row " << prefix);
+    return r.rows[0];
+  };
+  const auto rgb_teacher = row("RGB teacher"), thermal_teacher = row("Thermal teacher"), v6 = row("V6");
+  CHECK(rgb_teacher.day.miou - rgb_teacher.night.miou > std::abs(thermal_teacher.day.miou - thermal_teacher.night.miou));
+  CHECK(v6.night.miou > rgb_teacher.night.miou + 0.01);
   for (const char* stage : {"rgb_teacher", "thermal_teacher", "v5_rgbt_da", "v6_stage1", "distilled_rgb"})
     CHECK(std::filesystem::exists(o.out / "configs" / (std::string(stage) + ".json")));
   CHECK(std::filesystem::exists(o.out / "runs" / "v6_stage2" / "samples" / "night.png"));

@@ -26,6 +26,9 @@ struct SynthOptions {
   std::string preset = "small";
   uint64_t seed = 1;
   int threads = 0;  // 0 = all hardware threads
+  // Frame counts instead of the preset's (0 = the preset's): the tiny demo keeps tiny's image
+  // size but needs more than tiny's 3 frames a drive for its models to separate.
+  int frames_per_drive = 0, test_per_split = 0, vistas_train = 0;
 };
 
 struct SynthStats {
