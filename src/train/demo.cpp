@@ -30,7 +30,7 @@ Plan plan_for(const std::string& preset) {
   // Both use the narrowest networks (pspnet-tiny, heatnet-tiny) at an eighth of the authors'
   // image size (crops 80x40, test windows 88x40): a heatnet-small step at 160x80 takes about
   // 3 CPU-seconds here, too slow for nine stages in 30 minutes. small differs by its data: 160
-  // day + 160 night training frames, 60 Vistas frames and 16 + 16 test frames, against 3 + 3, 3, 2 + 2.
+  // day + 160 night training frames, 60 Vistas frames and 16 + 16 test frames, against tiny's 12 + 12, 12, 6 + 6.
   Plan p;
   if (preset == "tiny") {
     // tiny's images with 12 frames a drive and 6 + 6 test frames: with tiny's 3 and 2 + 2 every
