@@ -26,7 +26,7 @@ void add_eval_command(CLI::App& app) {
       "(predictions mapped to MF ids; mean over car, person, bike), mf-rtfnet (unlabeled counted in the\n"
       "mean), bdd (Cityscapes train ids mapped to the 13 classes, 255 ignored).");
   struct Args {
-    std::string checkpoint, data, arch, modality, predictions, labels, protocol = "freiburg", condition = "auto", model = "predictions", markdown, json;
+    std::string checkpoint, data, arch, modality, predictions, labels, protocol = "freiburg", condition = "auto", model, markdown, json;
     bool per_class = false, training_mode = false;
     double scale = 1;
   };
@@ -60,7 +60,7 @@ void add_eval_command(CLI::App& app) {
     std::vector<eval::ModelRow> rows;
     if (!a->checkpoint.empty()) {
       if (p.name != "freiburg") throw UsageError("eval --checkpoint scores the Freiburg test layout; for MF or BDD run infer and score the folder");
-      std::string name = a->model == "predictions" ? std::filesystem::path(a->checkpoint).stem().string() : a->model;
+      std::string name = a->model.empty() ? std::filesystem::path(a->checkpoint).stem().string() : a->model;
       rows.push_back(train::evaluate_checkpoint(a->checkpoint, a->data, name, a->scale, a->training_mode, a->arch, a->modality));
       std::printf("%s on %s, protocol %s\n\n", a->checkpoint.c_str(), a->data.c_str(), p.name.c_str());
     } else {
@@ -68,7 +68,7 @@ void add_eval_command(CLI::App& app) {
                           : a->condition == "night" ? eval::Condition::Night
                                                     : eval::Condition::Auto;
       eval::FolderScore s = eval::score_prediction_folders(a->predictions, a->labels, p, c);
-      rows.push_back(s.row(a->model, p));
+      rows.push_back(s.row(a->model.empty() ? "predictions" : a->model, p));
       std::printf("%s: %d day + %d night images, protocol %s\n\n", a->labels.c_str(), s.day_images, s.night_images,
                   p.name.c_str());
     }
