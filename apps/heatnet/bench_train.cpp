@@ -21,7 +21,7 @@ struct Case {
 void time_case(const Case& k, int steps) {
   train::ModelSpec spec;
   spec.preset = k.preset;
-  spec.modality = k.preset.rfind("pspnet", 0) == 0 ? "rgb" : "rgbt";
+  spec.modality = train::default_modality(k.preset);
   auto net = train::build_model(spec);
   net->train();
   train::OptimSpec os;

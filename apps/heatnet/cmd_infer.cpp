@@ -9,6 +9,7 @@
 #include "heatnet/gpu/stream.hpp"
 #include "heatnet/io/image.hpp"
 #include "heatnet/io/npy.hpp"
+#include "heatnet/nn/checkpoint.hpp"
 #include "heatnet/nn/infer.hpp"
 #include "heatnet/nn/presets.hpp"
 
@@ -37,7 +38,7 @@ void run_infer(const InferArgs& a) {
                                                 !a.no_resize, a.rgb, a.thermal);
   nn::Init init;
   nn::SegmentationNet net(cfg, init);
-  nn::load_for_inference(net, a.checkpoint, a.arch);
+  nn::load_weights(net, a.checkpoint, a.arch);
   nn::Prediction p = nn::predict(net, in.image, in.thermal);
 
   int w = int(p.width), h = int(p.height);

@@ -79,4 +79,24 @@ Module::LoadReport load_checkpoint(Module& module, const std::filesystem::path& 
   return module.load_state_dict(read_checkpoint(path, module, part), strict, path.string());
 }
 
+void load_weights(Module& module, const std::filesystem::path& path, const std::string& arch) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path.string() + ": checkpoint not found");
+  StateDict state = read_checkpoint(path, module);
+  for (auto it = state.begin(); it != state.end();) {
+    bool critic = it->first.rfind("critics.", 0) == 0 || it->first.rfind("module.critics.", 0) == 0;
+    it = critic ? state.erase(it) : std::next(it);
+  }
+  Module::LoadReport r = module.load_state_dict(state, false, path.string());
+  if (r.clean()) return;
+  std::string msg = path.string() + ": not a checkpoint of " + arch + ":";
+  auto part = [&](const char* what, const std::vector<std::string>& v) {
+    if (!v.empty()) msg += " " + std::to_string(v.size()) + " " + what + " (first '" + v.front() + "');";
+  };
+  part("missing", r.missing);
+  part("unexpected", r.unexpected);
+  part("mis-shaped", r.mismatched);
+  msg.pop_back();
+  throw InputError(msg);
+}
+
 }  // namespace heatnet::nn

@@ -6,6 +6,7 @@
 #include "heatnet/error.hpp"
 #include "heatnet/io/safetensors.hpp"
 #include "heatnet/nn/checkpoint.hpp"
+#include "heatnet/ops/argmax.hpp"
 
 namespace heatnet::nn {
 namespace {
@@ -76,49 +77,25 @@ InferenceInput prepare_inference(Modality modality, const io::Image* rgb, const 
   return in;
 }
 
-Prediction predict(SegmentationNet& net, const Tensor& image, const Tensor& thermal) {
-  bool was_training = net.training();
-  net.eval();
+Prediction predict(SegmentationNet& net, const Tensor& image, const Tensor& thermal, const PredictOptions& options) {
+  const bool was_training = net.training();
+  net.train(options.training_mode);
   Prediction p;
+  ops::ArgmaxResult am;
   {
     autograd::NoGrad no_grad;
     autograd::Var out = net.forward(autograd::Var(image), thermal.defined() ? autograd::Var(thermal) : autograd::Var());
     const Shape& s = out.shape();
     p.batch = s[0], p.classes = s[1], p.height = s[2], p.width = s[3];
-    p.logits = out.value().to_vector<float>();
+    if (options.logits) p.logits = out.value().to_vector<float>();
+    am = ops::argmax_confidence(out.value());
   }
   net.train(was_training);
-  size_t plane = size_t(p.height * p.width);
-  p.labels.resize(size_t(p.batch) * plane);
-  for (int64_t n = 0; n < p.batch; ++n) {
-    const float* l = p.logits.data() + size_t(n * p.classes) * plane;
-    for (size_t i = 0; i < plane; ++i) {
-      int best = 0;
-      for (int c = 1; c < p.classes; ++c)
-        if (l[size_t(c) * plane + i] > l[size_t(best) * plane + i]) best = c;
-      p.labels[size_t(n) * plane + i] = uint8_t(std::min(best, 255));
-    }
-  }
+  const auto labels = am.labels.to_vector<int32_t>();
+  p.labels.resize(labels.size());
+  std::transform(labels.begin(), labels.end(), p.labels.begin(), [](int32_t l) { return uint8_t(std::min(l, 255)); });
+  p.confidence = am.confidence.to_vector<float>();
   return p;
-}
-
-void load_for_inference(SegmentationNet& net, const std::filesystem::path& checkpoint, const std::string& arch) {
-  StateDict state = read_checkpoint(checkpoint, net);
-  for (auto it = state.begin(); it != state.end();) {
-    bool critic = it->first.rfind("critics.", 0) == 0 || it->first.rfind("module.critics.", 0) == 0;
-    it = critic ? state.erase(it) : std::next(it);
-  }
-  Module::LoadReport r = net.load_state_dict(state, false, checkpoint.string());
-  if (r.clean()) return;
-  std::string msg = checkpoint.string() + ": not a checkpoint of " + arch + ":";
-  auto part = [&](const char* what, const std::vector<std::string>& v) {
-    if (!v.empty()) msg += " " + std::to_string(v.size()) + " " + what + " (first '" + v.front() + "');";
-  };
-  part("missing", r.missing);
-  part("unexpected", r.unexpected);
-  part("mis-shaped", r.mismatched);
-  msg.pop_back();
-  throw InputError(msg);
 }
 
 }  // namespace heatnet::nn

@@ -187,6 +187,11 @@ json parse_json(const std::string& text, const std::string& source) {
 
 }  // namespace
 
+std::string default_modality(const std::string& preset) {
+  const nn::Modality m = nn::segmentation_preset(preset).modality;
+  return m == nn::Modality::RgbtLateFusion || m == nn::Modality::RgbtEarlyFusion ? "rgbt" : "rgb";
+}
+
 nn::SegmentationConfig ModelSpec::resolve() const {
   nn::Modality single = modality == "thermal" ? nn::Modality::Thermal : nn::Modality::Rgb;
   nn::SegmentationConfig c = nn::segmentation_preset(preset, single, classes);

@@ -1,7 +1,7 @@
 #include "heatnet/train/evaluate.hpp"
 
 #include "heatnet/autograd/var.hpp"
-#include "heatnet/ops/argmax.hpp"
+#include "heatnet/nn/checkpoint.hpp"
 #include "heatnet/nn/infer.hpp"
 #include "heatnet/train/model_io.hpp"
 #include "frames.hpp"
@@ -10,9 +10,6 @@ namespace heatnet::train {
 
 std::vector<std::vector<int32_t>> predict(nn::SegmentationNet& net, const std::string& modality,
                                           const std::vector<data::Prepared>& frames, bool training_mode, int batch) {
-  autograd::NoGrad no_grad;
-  const bool was_training = net.training();
-  net.train(training_mode);
   std::vector<std::vector<int32_t>> out;
   for (size_t i = 0; i < frames.size();) {
     // Frames of one split share their size; batch those that do.
@@ -24,13 +21,14 @@ std::vector<std::vector<int32_t>> predict(nn::SegmentationNet& net, const std::s
       ++j;
     }
     const int64_t n = int64_t(j - i), h = frames[i].height, w = frames[i].width;
-    autograd::Var r(Tensor::from<float>({n, 3, h, w}, rgb)), t(Tensor::from<float>({n, 1, h, w}, thermal));
-    auto labels = ops::argmax_confidence(run_model(net, modality, r, t).value()).labels.to_vector<int32_t>();
+    nn::PredictOptions options;
+    options.training_mode = training_mode;
+    options.logits = false;
+    const auto labels = predict(net, modality, Tensor::from<float>({n, 3, h, w}, rgb), Tensor::from<float>({n, 1, h, w}, thermal), options).labels;
     for (int64_t k = 0; k < n; ++k)
       out.emplace_back(labels.begin() + k * h * w, labels.begin() + (k + 1) * h * w);
     i = j;
   }
-  net.train(was_training);
   return out;
 }
 
@@ -64,9 +62,9 @@ eval::ModelRow evaluate_checkpoint(const std::filesystem::path& checkpoint, cons
     m = load_model(checkpoint);
   } else {
     m.spec.preset = arch;
-    m.spec.modality = modality.empty() ? (arch.rfind("pspnet", 0) == 0 ? "rgb" : "rgbt") : modality;
+    m.spec.modality = modality.empty() ? default_modality(arch) : modality;
     m.net = build_model(m.spec);
-    nn::load_for_inference(*m.net, checkpoint, arch);
+    nn::load_weights(*m.net, checkpoint, arch);
   }
   DataSpec d;
   d.test_root = test_root;

@@ -15,23 +15,6 @@ std::unique_ptr<nn::SegmentationNet> build_model(const ModelSpec& spec) {
   return std::make_unique<nn::SegmentationNet>(spec.resolve(), init);
 }
 
-void load_weights(nn::SegmentationNet& net, const fs::path& checkpoint) {
-  if (!fs::is_regular_file(checkpoint)) throw InputError(checkpoint.string() + ": checkpoint not found");
-  auto report = nn::load_checkpoint(net, checkpoint, false);
-  if (report.clean()) return;
-  // One line: the counts and the first name of each kind.
-  std::string msg = checkpoint.string() + ": a checkpoint of another architecture (";
-  auto part = [&](const char* what, const std::vector<std::string>& v) {
-    if (v.empty()) return;
-    msg += std::to_string(v.size()) + " " + what + ", e.g. " + v.front() + "; ";
-  };
-  part("missing", report.missing);
-  part("unexpected", report.unexpected);
-  part("mis-shaped", report.mismatched);
-  msg.resize(msg.size() - 2);
-  throw InputError(msg + ")");
-}
-
 LoadedModel load_model(const fs::path& checkpoint) {
   if (!fs::is_regular_file(checkpoint)) throw InputError(checkpoint.string() + ": checkpoint not found");
   auto file = io::read_safetensors(checkpoint);
@@ -42,7 +25,7 @@ LoadedModel load_model(const fs::path& checkpoint) {
   m.spec = model_from_json(it->second, checkpoint.string());
   m.spec.init_checkpoint.clear();
   m.net = build_model(m.spec);
-  load_weights(*m.net, checkpoint);
+  nn::load_weights(*m.net, checkpoint, m.spec.preset);
   return m;
 }
 
@@ -52,6 +35,12 @@ void save_model(nn::SegmentationNet& net, const ModelSpec& spec, const fs::path&
   s.init_checkpoint.clear();
   metadata["heatnet.model"] = model_to_json(s);
   nn::save_checkpoint(net, path, metadata);
+}
+
+nn::Prediction predict(nn::SegmentationNet& net, const std::string& modality, const Tensor& rgb, const Tensor& thermal,
+                       const nn::PredictOptions& options) {
+  if (modality == "thermal") return nn::predict(net, thermal, {}, options);
+  return nn::predict(net, rgb, modality == "rgbt" ? thermal : Tensor{}, options);
 }
 
 autograd::Var run_model(nn::SegmentationNet& net, const std::string& modality, const autograd::Var& rgb,

@@ -7,7 +7,6 @@
 #include "frames.hpp"
 #include "heatnet/error.hpp"
 #include "heatnet/io/image.hpp"
-#include "heatnet/ops/argmax.hpp"
 #include "heatnet/train/model_io.hpp"
 #include "run_folder.hpp"
 
@@ -19,7 +18,6 @@ PseudoLabelStats pseudo_label(const PseudoLabelOptions& o) {
   if (!fs::is_directory(o.train_root)) throw InputError(o.train_root.string() + ": folder not found (--data)");
   if (o.out.empty()) throw UsageError("no output folder (--out)");
   LoadedModel model = load_model(o.checkpoint);
-  model.net->eval();
   std::vector<data::FreiburgSample> samples;
   for (auto& s : data::list_freiburg_train(o.train_root))
     if (o.night || !s.night) samples.push_back(std::move(s));
@@ -28,7 +26,6 @@ PseudoLabelStats pseudo_label(const PseudoLabelOptions& o) {
   spec.scale = o.scale;
   data::PreprocessConfig pre = preprocess_for(spec);
   pre.test_columns = {0, 0, pre.resize_width, pre.resize_height};  // the whole resized frame
-  autograd::NoGrad no_grad;
   ProgressBar bar("pseudo-label", 0, int64_t(samples.size()), o.progress);
   for (size_t i = 0; i < samples.size(); i += size_t(o.batch)) {
     size_t j = std::min(samples.size(), i + size_t(o.batch));
@@ -41,10 +38,12 @@ PseudoLabelStats pseudo_label(const PseudoLabelOptions& o) {
       thermal.insert(thermal.end(), p.thermal.begin(), p.thermal.end());
     }
     const int64_t n = int64_t(j - i), h = pre.resize_height, w = pre.resize_width;
-    autograd::Var r(Tensor::from<float>({n, 3, h, w}, rgb)), t(Tensor::from<float>({n, 1, h, w}, thermal));
-    auto am = ops::argmax_confidence(run_model(*model.net, model.spec.modality, r, t).value());
-    auto labels = am.labels.to_vector<int32_t>();
-    auto conf = am.confidence.to_vector<float>();
+    nn::PredictOptions options;
+    options.logits = false;
+    nn::Prediction pred = predict(*model.net, model.spec.modality, Tensor::from<float>({n, 3, h, w}, rgb),
+                                  Tensor::from<float>({n, 1, h, w}, thermal), options);
+    const auto& labels = pred.labels;
+    auto& conf = pred.confidence;
     for (int64_t k = 0; k < n; ++k) {
       const auto& s = samples[i + size_t(k)];
       const int W = raw[size_t(k)].rgb.width, H = raw[size_t(k)].rgb.height;

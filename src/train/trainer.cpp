@@ -70,7 +70,7 @@ RunResult run_training(const TrainConfig& c, const RunOptions& o) {
 
   // Everything that can be wrong with the inputs is found here, before the first iteration.
   auto net = build_model(c.model);
-  if (!c.model.init_checkpoint.empty()) load_weights(*net, c.model.init_checkpoint);
+  if (!c.model.init_checkpoint.empty()) nn::load_weights(*net, c.model.init_checkpoint, c.model.preset);
   std::optional<LoadedModel> teacher;
   if (use_teacher) {
     teacher = load_model(c.night_teacher.checkpoint);
@@ -107,7 +107,7 @@ RunResult run_training(const TrainConfig& c, const RunOptions& o) {
   if (o.resume) {
     if (!fs::exists(latest) || !fs::exists(state_path))
       throw InputError(latest.string() + ": nothing to resume (no latest checkpoint and state)");
-    load_weights(*net, latest);
+    nn::load_weights(*net, latest, c.model.preset);
     auto state = io::read_safetensors(state_path);
     auto meta = [&](const std::string& k) {
       auto it = state.metadata.find(k);

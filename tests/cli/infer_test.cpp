@@ -70,7 +70,7 @@ TEST_CASE("heatnet infer writes the mask, colours and logits the library predict
   // The same prediction in-process.
   nn::Init init;
   nn::SegmentationNet net(nn::segmentation_preset("heatnet-tiny"), init);
-  nn::load_for_inference(net, ckpt, "heatnet-tiny");
+  nn::load_weights(net, ckpt, "heatnet-tiny");
   nn::InferenceInput in = nn::prepare_inference(nn::Modality::RgbtLateFusion, &rgb, &thermal, false);
   nn::Prediction want = nn::predict(net, in.image, in.thermal);
 

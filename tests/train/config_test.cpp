@@ -90,7 +90,7 @@ TEST_CASE("a missing data folder or checkpoint, or a checkpoint of another archi
   c.model.preset = "heatnet-tiny";
   c.model.init_checkpoint = dir / "other.safetensors";
   std::string m = message_of([&] { run_training(c, o); });
-  CHECK(m.find((dir / "other.safetensors").string() + ": a checkpoint of another architecture (") == 0);
+  CHECK(m.find((dir / "other.safetensors").string() + ": not a checkpoint of heatnet-tiny: ") == 0);
   CHECK(m.find('\n') == std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir / "run"));  // no work was done
 }

@@ -25,6 +25,13 @@ StateDict read_checkpoint(const std::filesystem::path& path, Module& module, con
 Module::LoadReport load_checkpoint(Module& module, const std::filesystem::path& path, bool strict = true,
                                    const std::string& part = "");
 
+// The one strict load of a network's weights (inference, pseudo-labelling, evaluation, a
+// training run's initial weights and its resume): every parameter and buffer present and
+// shaped as the module's; a discriminator stored alongside ("critics.", the authors' files)
+// is ignored. A missing file or a mismatch is one InputError naming the file, `arch` and the
+// first key of each kind of problem.
+void load_weights(Module& module, const std::filesystem::path& path, const std::string& arch);
+
 // The name a checkpoint key maps to for a module holding `names`: the key itself if known,
 // else the key without one of the accepted prefixes.
 std::string strip_known_prefix(const std::string& key, const std::map<std::string, bool>& names);

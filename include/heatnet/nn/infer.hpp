@@ -30,18 +30,21 @@ InferenceInput prepare_inference(Modality modality, const io::Image* rgb, const 
                                  const std::string& rgb_name = "rgb", const std::string& thermal_name = "thermal",
                                  const data::PreprocessConfig& preprocess = {});
 
-struct Prediction {
-  int64_t batch = 0, classes = 0, height = 0, width = 0;
-  std::vector<float> logits;   // (N, classes, H, W)
-  std::vector<uint8_t> labels; // (N, H, W), torch.argmax (the first maximum)
+struct PredictOptions {
+  bool training_mode = false;  // the authors' evaluation in training mode (batch statistics)
+  bool logits = true;          // also download the logits
 };
 
-// Eval-mode forward without gradients; the network's mode is restored afterwards.
-Prediction predict(SegmentationNet& net, const Tensor& image, const Tensor& thermal = {});
+struct Prediction {
+  int64_t batch = 0, classes = 0, height = 0, width = 0;
+  std::vector<float> logits;      // (N, classes, H, W), if asked
+  std::vector<uint8_t> labels;    // (N, H, W), torch.argmax (the first maximum)
+  std::vector<float> confidence;  // (N, H, W), the winning softmax probability
+};
 
-// Loads a checkpoint for inference: every parameter and buffer must be present and shaped as
-// the model's; a discriminator stored alongside ("critics.", the authors' files) is ignored.
-// A mismatch is one InputError naming the file, the architecture and the first problem key.
-void load_for_inference(SegmentationNet& net, const std::filesystem::path& checkpoint, const std::string& arch);
+// Forward without gradients in eval mode (or training mode if asked), argmax and confidence
+// on the device; the network's mode is restored afterwards. Every command that predicts
+// (infer, eval, pseudo-label, the trainer's evaluation) goes through here.
+Prediction predict(SegmentationNet& net, const Tensor& image, const Tensor& thermal = {}, const PredictOptions& options = {});
 
 }  // namespace heatnet::nn

@@ -27,6 +27,10 @@ struct ModelSpec {
   nn::SegmentationConfig resolve() const;             // UsageError naming model.preset / model.modality
 };
 
+// The modality a preset reads by default: "rgbt" for the RGB-T presets, else "rgb" (a
+// one-modality preset also runs on "thermal"). UsageError for an unknown preset.
+std::string default_modality(const std::string& preset);
+
 // "optimizer": torch.optim semantics; the schedule runs per epoch (step) or per iteration (poly).
 struct OptimSpec {
   std::string name = "rmsprop";  // rmsprop | sgd | adam | adamw

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "heatnet/nn/infer.hpp"
 #include "heatnet/nn/segmentation_net.hpp"
 #include "heatnet/train/config.hpp"
 
@@ -21,11 +22,12 @@ struct LoadedModel {
 // Architecture from the checkpoint's metadata, weights strictly loaded. InputError naming the
 // file if it is not a heatnet training checkpoint.
 LoadedModel load_model(const std::filesystem::path& checkpoint);
-// Strict load into an existing network; a checkpoint of another architecture is one InputError
-// naming the file and the first mismatching tensors.
-void load_weights(nn::SegmentationNet& net, const std::filesystem::path& checkpoint);
 void save_model(nn::SegmentationNet& net, const ModelSpec& spec, const std::filesystem::path& path,
                 std::map<std::string, std::string> metadata = {});
+
+// nn::predict on the inputs `modality` reads (rgb, thermal or both).
+nn::Prediction predict(nn::SegmentationNet& net, const std::string& modality, const Tensor& rgb, const Tensor& thermal,
+                       const nn::PredictOptions& options = {});
 
 // Runs the network on the inputs its modality reads (rgb, thermal or both).
 autograd::Var run_model(nn::SegmentationNet& net, const std::string& modality, const autograd::Var& rgb,
