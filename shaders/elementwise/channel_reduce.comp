@@ -1,11 +1,16 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Per-plane sums over a chunk of (n, c) planes of an [N, C, inner] tensor: workgroup g sums
-// plane p = plane0 + g and writes out[p], which channel_combine then adds over n. One
-// workgroup a plane keeps a GPU busy even with few channels. Lanes stride over positions in a fixed order, then a shared-memory tree, so
-// results are deterministic (no float atomics). Variants pick the summand:
+// Partial sums over a chunk of (n, c) planes of an [N, C, inner] tensor: each plane is cut
+// into `segments` interleaved strands (strand s holds positions s, s + segments, ...), and
+// invocation (plane g, strand s) sums its strand in order into
+// part[(plane0 + g) * segments + s]; channel_combine adds them over n and s in a fixed order,
+// so results are deterministic without float atomics. No shared memory and no barriers:
+// lavapipe runs a workgroup's barriers as coroutine switches, which made the earlier
+// one-workgroup-a-plane tree the slowest kernel of a small network's step. Neighbouring
+// strands read neighbouring floats, so a GPU's loads coalesce. Variants pick the summand:
 //   SUM x;  SQDEV (x - mean)^2;  DOTDEV dy * (x - mean);  PRELU_GRAD x <= 0 ? x * dy : 0.
-layout(local_size_x = 256) in;
+#include "hn_index.glsl"
+layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer X { float x[]; };
 #if defined(DOTDEV) || defined(PRELU_GRAD)
 layout(std430, binding = 1) readonly buffer DY { float dy[]; };
@@ -19,19 +24,18 @@ layout(std430, binding = NEXT_BINDING + 1) writeonly buffer O { float o[]; };
 #else
 layout(std430, binding = NEXT_BINDING) writeonly buffer O { float o[]; };
 #endif
-layout(push_constant) uniform Push { uint planes, plane0, channels, inner, x_off, dy_off, mean_off; } pc;
-shared float part[256];
+layout(push_constant) uniform Push { uint planes, plane0, channels, inner, x_off, dy_off, mean_off, segments; } pc;
 void main() {
-  uint g = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;  // groups fold into y
-  if (g >= pc.planes) return;  // uniform per workgroup, so no barrier is skipped by some lanes
+  uint i = hn_global_index();
+  if (i >= pc.planes * pc.segments) return;
+  uint g = i / pc.segments, strand = i % pc.segments;
   uint c = (pc.plane0 + g) % pc.channels;
-  uint t = gl_LocalInvocationID.x;
 #if defined(SQDEV) || defined(DOTDEV)
   float m = mean[pc.mean_off + c];
 #endif
   float s = 0.0;
   uint base = g * pc.inner;
-  for (uint j = t; j < pc.inner; j += 256u) {
+  for (uint j = strand; j < pc.inner; j += pc.segments) {
     float v = x[pc.x_off + base + j];
 #if defined(SQDEV)
     float d = v - m;
@@ -44,11 +48,5 @@ void main() {
     s += v;
 #endif
   }
-  part[t] = s;
-  barrier();
-  for (uint stride = 128u; stride > 0u; stride >>= 1) {
-    if (t < stride) part[t] += part[t + stride];
-    barrier();
-  }
-  if (t == 0u) o[pc.plane0 + g] = part[0];
+  o[(pc.plane0 + g) * pc.segments + strand] = s;
 }

@@ -1,5 +1,6 @@
 #include "heatnet/autograd/nn_functions.hpp"
 
+#include "heatnet/autograd/flop_counter.hpp"
 #include "heatnet/ops/activation.hpp"
 #include "heatnet/ops/batchnorm.hpp"
 #include "heatnet/ops/channels.hpp"
@@ -19,8 +20,11 @@ Var conv2d(const Var& x, const Var& weight, const Var& bias, const ops::Conv2dPa
   if (bias.defined()) inputs.push_back(bias);
   bool need_x = x.requires_grad(), need_w = weight.requires_grad(), has_b = bias.defined();
   bool need_b = has_b && bias.requires_grad();
+  const double flops = ops::conv2d_flops(v.shape(), w.shape(), params);
+  ConvFlopCounter::add(flops);
   return record(ops::conv2d(v, w, has_b ? &b : nullptr, params), inputs,
-                [v, w, params, need_x, need_w, need_b, has_b](const Tensor& g) {
+                [v, w, params, need_x, need_w, need_b, has_b, flops](const Tensor& g) {
+                  ConvFlopCounter::add(flops * (int(need_x) + int(need_w)));
                   auto r = ops::conv2d_backward(g, v, w, need_x, need_w, need_b, params);
                   Grads out{r.grad_input, r.grad_weight};
                   if (has_b) out.push_back(r.grad_bias);

@@ -1,5 +1,7 @@
 #include "ops/channel_reduce.hpp"
 
+#include <algorithm>
+
 #include "heatnet/gpu/kernel.hpp"
 #include "heatnet/gpu/stream.hpp"
 #include "ops/chunked_dispatch.hpp"
@@ -8,13 +10,25 @@
 namespace heatnet::ops::detail {
 
 namespace {
+constexpr uint64_t kMaxLoopTrips = 32768;  // per invocation: llvmpipe ends longer loops silently
+
 struct ReducePush {
-  uint32_t planes, plane0, channels, inner, x_off, dy_off, mean_off;
+  uint32_t planes, plane0, channels, inner, x_off, dy_off, mean_off, segments;
 };
 struct CombinePush {
-  uint32_t channels, samples, o_off;
+  uint32_t channels, samples, segments, o_off;
   float scale;
 };
+
+// Strands per plane: about 256 positions each (enough invocations for lavapipe's threads and
+// a GPU's lanes), within the per-invocation loop limit in both passes.
+uint32_t segments_for(uint64_t n, uint64_t inner, const char* op) {
+  uint64_t s = std::clamp<uint64_t>((inner + 255) / 256, 1, std::max<uint64_t>(1, kMaxLoopTrips / n));
+  if ((inner + s - 1) / s > kMaxLoopTrips || n * s > kMaxLoopTrips)
+    throw Error(std::string(op) + ": " + std::to_string(n) + " samples of " + std::to_string(inner) +
+                " positions are more than one reduction can sum within the loop limit");
+  return uint32_t(s);
+}
 
 const char* kernel_name(ChannelSum kind) {
   switch (kind) {
@@ -41,14 +55,15 @@ Tensor channel_reduce(ChannelSum kind, const Tensor& x, const Tensor& dy, const 
     s.fill(out.span(), 0);
     return out;
   }
-  Tensor partial(dev, {static_cast<int64_t>(d.n * d.c)});
+  const uint32_t segments = segments_for(d.n, d.inner, op);
+  Tensor partial(dev, {static_cast<int64_t>(d.n * d.c * segments)});
   gpu::Kernel& k = dev.kernels().get(kernel_name(kind));
   Window wm = uses_mean ? window(mean) : Window{};
   for_each_plane_chunk(dev, d.n * d.c, d.inner, op, [&](uint64_t p0, uint64_t np) {
     Window wx = window(x, p0 * d.inner, np * d.inner);
     Window wd = uses_dy ? window(dy, p0 * d.inner, np * d.inner) : Window{};
-    ReducePush p{uint32_t(np), uint32_t(p0), uint32_t(d.c), uint32_t(d.inner), wx.offset, wd.offset, wm.offset};
-    gpu::Groups g = s.groups_for(k, np * 256);
+    ReducePush p{uint32_t(np), uint32_t(p0), uint32_t(d.c), uint32_t(d.inner), wx.offset, wd.offset, wm.offset, segments};
+    gpu::Groups g = s.groups_for(k, np * segments);
     switch (kind) {
       case ChannelSum::Sum: s.dispatch(k, {wx.span, partial.span()}, p, g); break;
       case ChannelSum::SqDev: s.dispatch(k, {wx.span, wm.span, partial.span()}, p, g); break;
@@ -57,7 +72,7 @@ Tensor channel_reduce(ChannelSum kind, const Tensor& x, const Tensor& dy, const 
     }
   });
   gpu::Kernel& join = dev.kernels().get("elementwise/channel_combine");
-  s.dispatch(join, {partial.span(), out.span()}, CombinePush{uint32_t(d.c), uint32_t(d.n), 0, scale},
+  s.dispatch(join, {partial.span(), out.span()}, CombinePush{uint32_t(d.c), uint32_t(d.n), segments, 0, scale},
              s.groups_for(join, d.c));
   return out;
 }

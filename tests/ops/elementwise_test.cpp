@@ -95,7 +95,8 @@ TEST_CASE("sum and mean of a whole tensor over one, two and three reduction pass
 }
 
 TEST_CASE("sum and mean per channel") {
-  for (Shape shape : {Shape{2, 3, 5, 7}, Shape{1, 1, 1, 1}, Shape{5, 4, 33, 31}, Shape{3, 2}}) {
+  // {3, 5, 257, 301}: 77,357 positions a plane, summed in 303 strands.
+  for (Shape shape : {Shape{2, 3, 5, 7}, Shape{1, 1, 1, 1}, Shape{5, 4, 33, 31}, Shape{3, 2}, Shape{3, 5, 257, 301}}) {
     int64_t n = shape[0], c = shape[1], inner = shape_numel(shape) / (n * c);
     auto x = random_floats(size_t(shape_numel(shape)), uint32_t(c * 7 + n));
     auto want = channel_sums(x, n, c, inner);
