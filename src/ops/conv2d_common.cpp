@@ -5,6 +5,7 @@
 #include <string>
 
 #include "heatnet/error.hpp"
+#include "ops/chunked_dispatch.hpp"
 #include "ops/conv2d_internal.hpp"
 
 namespace heatnet::ops::conv {
@@ -50,10 +51,18 @@ Bound bind(const Tensor& t, int64_t first, int64_t count) {
   return b;
 }
 
+namespace {
+// Floats one binding may hold, less room for the alignment slack a binding may start with;
+// tests lower it (ops::detail::set_chunk_elements_for_testing) to reach the chunked paths.
+int64_t binding_elements(const gpu::DeviceProfile& prof) {
+  uint64_t e = std::min<uint64_t>(prof.max_storage_range / 4, prof.max_texel_elements);
+  if (detail::chunk_override()) e = std::min<uint64_t>(e, detail::chunk_override());
+  return int64_t(e) - 1024;
+}
+}  // namespace
+
 int64_t batch_chunk(const gpu::DeviceProfile& prof, int64_t N, int64_t per_image_elems, int64_t per_image_groups) {
-  // Leave room for the alignment slack a binding may start with.
-  uint64_t max_elems = std::min<uint64_t>(prof.max_storage_range / 4, prof.max_texel_elements) - 1024;
-  int64_t by_size = int64_t(max_elems) / std::max<int64_t>(per_image_elems, 1);
+  int64_t by_size = binding_elements(prof) / std::max<int64_t>(per_image_elems, 1);
   int64_t by_groups = int64_t(prof.max_workgroup_count[0]) / std::max<int64_t>(per_image_groups, 1);
   int64_t nb = std::min({N, by_size, by_groups});
   if (nb < 1)
@@ -72,27 +81,32 @@ void split_k(const Tensor& out, int64_t N, int64_t chunk, int64_t splits, int64_
   gpu::Device& dev = out.storage()->device();
   const auto& prof = dev.profile();
   int64_t chunks = (N + chunk - 1) / chunk, slice = out.numel();
-  int64_t room = int64_t(std::min<uint64_t>(prof.max_storage_range / 4, prof.max_texel_elements) - 1024);
-  int64_t most = std::max<int64_t>(1, room / (slice * chunks));
-  if (min_splits > most) throw InputError("conv2d: reduction partials would exceed one device binding");
-  splits = std::clamp<int64_t>(std::max(splits, min_splits), 1, most);
+  const int64_t room = binding_elements(prof);
+  if (min_splits * slice > room) throw InputError("conv2d: reduction partials would exceed one device binding");
+  splits = std::clamp<int64_t>(std::max(splits, min_splits), 1, std::max(min_splits, room / (slice * chunks)));
   if (chunks * splits == 1) {
     Bound b = bind(out);
     fn(0, N, b, b.off, 1);
     return;
   }
-  Tensor part(dev, {chunks * splits, slice});
-  Bound pb = bind(part);
-  for (int64_t c = 0; c < chunks; ++c) {
-    int64_t n0 = c * chunk, nb = std::min(chunk, N - n0);
-    fn(n0, nb, pb, pb.off + u32(c * splits * slice), u32(splits));
+  // The partials of `held` chunks fit one binding; more chunks (a large batch of large
+  // images with large weights, e.g. heatnet-r50's PSP bottleneck at batch 8) go in groups,
+  // each group's sum added to the previous ones in order.
+  const int64_t held = std::min(chunks, std::max<int64_t>(1, room / (slice * splits)));
+  Tensor part(dev, {held * splits, slice});
+  Bound pb = bind(part), ob = bind(out);
+  for (int64_t g0 = 0; g0 < chunks; g0 += held) {
+    const int64_t gc = std::min(held, chunks - g0);
+    for (int64_t c = g0; c < g0 + gc; ++c) {
+      int64_t n0 = c * chunk, nb = std::min(chunk, N - n0);
+      fn(n0, nb, pb, pb.off + u32((c - g0) * splits * slice), u32(splits));
+    }
+    gpu::Kernel& k = dev.kernels().get(g0 == 0 ? "conv2d/reduce_splits" : "conv2d/reduce_splits_add");
+    check_loop_trips(dev, gc * splits, "the split reduction");
+    ConvPush push{};
+    push.off0 = pb.off, push.off1 = ob.off, push.splits = u32(gc * splits), push.count = u32(slice);
+    dev.stream().dispatch(k, {pb.span, ob.span}, push, dev.stream().groups_for(k, uint64_t(slice)));
   }
-  gpu::Kernel& k = dev.kernels().get("conv2d/reduce_splits");
-  check_loop_trips(dev, chunks * splits, "the split reduction");
-  ConvPush push{};
-  Bound ob = bind(out);
-  push.off0 = pb.off, push.off1 = ob.off, push.splits = u32(chunks * splits), push.count = u32(slice);
-  dev.stream().dispatch(k, {pb.span, ob.span}, push, dev.stream().groups_for(k, uint64_t(slice)));
 }
 
 Tensor bias_grad(const Tensor& dy) {

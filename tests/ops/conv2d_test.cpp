@@ -10,6 +10,7 @@
 #include "heatnet/error.hpp"
 #include "heatnet/gpu/device.hpp"
 #include "heatnet/ops/conv2d.hpp"
+#include "small_chunks.hpp"
 #include "support/op_check.hpp"
 #include "support/reference_conv.hpp"
 #include "support/test_helpers.hpp"
@@ -164,6 +165,24 @@ TEST_CASE("conv2d reads tensors that start inside their buffer") {
     auto g = ops::conv2d_backward(dys, xs, w, true, true, true, params_of(s), path);
     CHECK(test::rel_l2(y.to_vector<float>(), test::ref_conv_forward(s, xd, wd, nullptr)) <= 1e-5);
     CHECK(test::rel_l2(g.grad_input.to_vector<float>(), test::ref_conv_grad_input(s, dyd, wd)) <= 1e-5);
+    CHECK(test::rel_l2(g.grad_weight.to_vector<float>(), test::ref_conv_grad_weight(s, dyd, xd)) <= 1e-5);
+    CHECK(test::rel_l2(g.grad_bias.to_vector<float>(), test::ref_conv_grad_bias(s, dyd)) <= 1e-5);
+  }
+}
+
+// When the split-K partials of every batch chunk would not fit one binding together (heatnet-r50's
+// PSP bottleneck at batch 8: 10240 -> 1024 weights, one image a chunk), they are summed in
+// groups of chunks, each group added to the last. Bindings lowered to 8192 floats here: one
+// image a chunk, two chunks a group.
+TEST_CASE("conv2d grad-weight sums the partials of many batch chunks in groups") {
+  test::SmallChunks small(8192);
+  ConvShape s{6, 8, 12, 12, 32, 3, 3, 1, 1, 1, 1, 1, 1};
+  Data d = conv_data(s, 77);
+  auto xd = test::to_double(d.x), dyd = test::to_double(d.dy);
+  Tensor x = Tensor::from(x_shape(s), d.x), w = Tensor::from(w_shape(s), d.w), dy = Tensor::from(y_shape(s), d.dy);
+  for (ConvPath path : {ConvPath::CpuDevice, ConvPath::Gpu}) {
+    INFO(ops::conv_path_name(path));
+    auto g = ops::conv2d_backward(dy, x, w, false, true, true, params_of(s), path);
     CHECK(test::rel_l2(g.grad_weight.to_vector<float>(), test::ref_conv_grad_weight(s, dyd, xd)) <= 1e-5);
     CHECK(test::rel_l2(g.grad_bias.to_vector<float>(), test::ref_conv_grad_bias(s, dyd)) <= 1e-5);
   }
