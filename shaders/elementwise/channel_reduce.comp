@@ -9,11 +9,14 @@
 // one-workgroup-a-plane tree the slowest kernel of a small network's step. Neighbouring
 // strands read neighbouring floats, so a GPU's loads coalesce. Variants pick the summand:
 //   SUM x;  SQDEV (x - mean)^2;  DOTDEV dy * (x - mean);  PRELU_GRAD x <= 0 ? x * dy : 0.
+// With VEC4 a strand position is four floats (inner and offsets in vec4s), summed per
+// component and folded (x + y) + (z + w) at the end.
 #include "hn_index.glsl"
+#include "hn_lanes.glsl"
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer X { float x[]; };
+layout(std430, binding = 0) readonly buffer X { ELEM x[]; };
 #if defined(DOTDEV) || defined(PRELU_GRAD)
-layout(std430, binding = 1) readonly buffer DY { float dy[]; };
+layout(std430, binding = 1) readonly buffer DY { ELEM dy[]; };
 #define NEXT_BINDING 2
 #else
 #define NEXT_BINDING 1
@@ -33,20 +36,24 @@ void main() {
 #if defined(SQDEV) || defined(DOTDEV)
   float m = mean[pc.mean_off + c];
 #endif
-  float s = 0.0;
+  ELEM s = ELEM(0.0);
   uint base = g * pc.inner;
   for (uint j = strand; j < pc.inner; j += pc.segments) {
-    float v = x[pc.x_off + base + j];
+    ELEM v = x[pc.x_off + base + j];
 #if defined(SQDEV)
-    float d = v - m;
+    ELEM d = v - m;
     s += d * d;
 #elif defined(DOTDEV)
     s += dy[pc.dy_off + base + j] * (v - m);
 #elif defined(PRELU_GRAD)
-    s += v > 0.0 ? 0.0 : v * dy[pc.dy_off + base + j];
+    s += mix(v * dy[pc.dy_off + base + j], ELEM(0.0), POSITIVE(v));
 #else
     s += v;
 #endif
   }
+#ifdef VEC4
+  o[(pc.plane0 + g) * pc.segments + strand] = (s.x + s.y) + (s.z + s.w);
+#else
   o[(pc.plane0 + g) * pc.segments + strand] = s;
+#endif
 }

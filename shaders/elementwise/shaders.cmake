@@ -16,4 +16,8 @@ heatnet_shader(NAME elementwise/channel_sum SOURCE channel_reduce.comp DEFINES S
 heatnet_shader(NAME elementwise/channel_sqdev SOURCE channel_reduce.comp DEFINES SQDEV)
 heatnet_shader(NAME elementwise/channel_dotdev SOURCE channel_reduce.comp DEFINES DOTDEV)
 heatnet_shader(NAME elementwise/channel_prelu_grad SOURCE channel_reduce.comp DEFINES PRELU_GRAD)
+heatnet_shader(NAME elementwise/channel_sum_vec4 SOURCE channel_reduce.comp DEFINES SUM VEC4)
+heatnet_shader(NAME elementwise/channel_sqdev_vec4 SOURCE channel_reduce.comp DEFINES SQDEV VEC4)
+heatnet_shader(NAME elementwise/channel_dotdev_vec4 SOURCE channel_reduce.comp DEFINES DOTDEV VEC4)
+heatnet_shader(NAME elementwise/channel_prelu_grad_vec4 SOURCE channel_reduce.comp DEFINES PRELU_GRAD VEC4)
 heatnet_shader(NAME elementwise/channel_combine SOURCE channel_combine.comp)

@@ -55,14 +55,18 @@ Tensor channel_reduce(ChannelSum kind, const Tensor& x, const Tensor& dy, const 
     s.fill(out.span(), 0);
     return out;
   }
-  const uint32_t segments = segments_for(d.n, d.inner, op);
+  // Four floats a strand position where x (and dy) hold whole, aligned vec4s per plane.
+  const uint32_t lanes = vec4_ready({&x, uses_dy ? &dy : &x}, d.inner) ? 4 : 1;
+  const uint64_t inner = d.inner / lanes;
+  const uint32_t segments = segments_for(d.n, inner, op);
   Tensor partial(dev, {static_cast<int64_t>(d.n * d.c * segments)});
-  gpu::Kernel& k = dev.kernels().get(kernel_name(kind));
+  gpu::Kernel& k = dev.kernels().get(std::string(kernel_name(kind)) + (lanes == 4 ? "_vec4" : ""));
   Window wm = uses_mean ? window(mean) : Window{};
   for_each_plane_chunk(dev, d.n * d.c, d.inner, op, [&](uint64_t p0, uint64_t np) {
     Window wx = window(x, p0 * d.inner, np * d.inner);
     Window wd = uses_dy ? window(dy, p0 * d.inner, np * d.inner) : Window{};
-    ReducePush p{uint32_t(np), uint32_t(p0), uint32_t(d.c), uint32_t(d.inner), wx.offset, wd.offset, wm.offset, segments};
+    ReducePush p{uint32_t(np), uint32_t(p0), uint32_t(d.c), uint32_t(inner), wx.offset / lanes, wd.offset / lanes,
+                 wm.offset, segments};
     gpu::Groups g = s.groups_for(k, np * segments);
     switch (kind) {
       case ChannelSum::Sum: s.dispatch(k, {wx.span, partial.span()}, p, g); break;
