@@ -48,13 +48,19 @@ Tensor forward(const Tensor& x, int64_t oh, int64_t ow, bool align, double sh, d
   ResizePush g{0, 0, 0, uint32_t(x.dim(2)), uint32_t(x.dim(3)), uint32_t(oh), uint32_t(ow), align ? 1u : 0u,
                source_scale(x.dim(2), oh, align, sh), source_scale(x.dim(3), ow, align, sw)};
   const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
+  const auto& limits = dev.profile().max_workgroup_count;
+  if (g.OH > limits[1]) fail(op, "output height " + std::to_string(g.OH) + " exceeds the device's workgroup count");
   for_each_plane_chunk(dev, uint64_t(x.dim(0) * x.dim(1)), std::max(in_plane, out_plane), op,
                        [&](uint64_t p0, uint64_t np) {
-                         Window wx = window(x, p0 * in_plane, np * in_plane), wy = window(y, p0 * out_plane, np * out_plane);
-                         ResizePush push = g;
-                         push.count = uint32_t(np * out_plane);
-                         push.in_off = wx.offset, push.out_off = wy.offset;
-                         s.dispatch(k, {wx.span, wy.span}, push, s.groups_for(k, push.count));
+                         // Groups: output columns by 64, rows, planes (z, at most the device's limit).
+                         for_each_chunk(np, limits[2], [&](uint64_t q0, uint64_t nq) {
+                           Window wx = window(x, (p0 + q0) * in_plane, nq * in_plane),
+                                  wy = window(y, (p0 + q0) * out_plane, nq * out_plane);
+                           ResizePush push = g;
+                           push.count = uint32_t(nq * out_plane);
+                           push.in_off = wx.offset, push.out_off = wy.offset;
+                           s.dispatch(k, {wx.span, wy.span}, push, {uint32_t((g.OW + 63) / 64), g.OH, uint32_t(nq)});
+                         });
                        });
   return y;
 }
