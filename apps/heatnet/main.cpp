@@ -1,6 +1,7 @@
 // heatnet: day and night semantic segmentation from RGB and thermal images, on Vulkan.
 // Exit status: 0 success, 1 failure (device, numerics, I/O), 2 bad usage or bad input.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -61,6 +62,13 @@ int main(int argc, char** argv) {
     }
   }
   int status = run(app, argc, argv);
+  if (status != 0) {
+    // A failed command may leave minutes of recorded work on the device (a large network's
+    // training step); draining it only to destroy the device delayed the error exit that long.
+    // Outputs are written atomically, and every object of the command is gone by now.
+    std::fflush(nullptr);
+    std::_Exit(status);
+  }
   heatnet::gpu::Device::release_global();
   return status;
 }
