@@ -38,9 +38,14 @@ void main() {
   int r = pc.radius;
   float acc = 0.0;
 #ifndef ADJOINT
-  for (int t = -r; t <= r; ++t) {
-    int j = border_map(pos + t, L);
-    if (j >= 0) acc += k[t + r] * src[line + uint(j * stride)];
+  if (pos >= r && pos + r < L) {  // every tap inside: no border map (most pixels; no divergence)
+    uint at = line + uint((pos - r) * stride);
+    for (int t = 0; t <= 2 * r; ++t, at += uint(stride)) acc += k[t] * src[at];
+  } else {
+    for (int t = -r; t <= r; ++t) {
+      int j = border_map(pos + t, L);
+      if (j >= 0) acc += k[t + r] * src[line + uint(j * stride)];
+    }
   }
 #else
   for (int t = -r; t <= r; ++t) {
