@@ -17,8 +17,11 @@
 #define TN 1
 #endif
 layout(local_size_x = 64) in;
-layout(binding = 0) uniform samplerBuffer xs;   // RGBA32F shifted pack
-layout(binding = 1) uniform samplerBuffer wpk;  // RGBA32F pack_taps output
+// Storage texel buffers read with imageLoad: llvmpipe inlines those loads, while every
+// texelFetch on an RGBA32F uniform texel buffer is a call into a separate sampling function
+// that clobbers all vector registers (seen in the generated code).
+layout(rgba32f, binding = 0) readonly uniform imageBuffer xs;   // shifted pack
+layout(rgba32f, binding = 1) readonly uniform imageBuffer wpk;  // pack_taps output
 layout(std430, binding = 2) writeonly buffer Out { float o[]; };
 
 #define TM4 (TM / 4)
@@ -36,7 +39,7 @@ void main() {
   [[unroll]] for (int u = 0; u < TN; u++) qofs[u] = int(min(g * TN + uint(u), pc.Q4v - 1u));
   vec4 acc[TN][TM];
   [[unroll]] for (int t = 0; t < TM4; t++) {
-    vec4 bias = texelFetch(wpk, wbase + rows * TM4 + t);
+    vec4 bias = imageLoad(wpk, wbase + rows * TM4 + t);
     [[unroll]] for (int u = 0; u < TN; u++) {
       acc[u][4 * t + 0] = vec4(bias.x);
       acc[u][4 * t + 1] = vec4(bias.y);
@@ -62,10 +65,10 @@ void main() {
         const int xi = img + 4 * c4 * chan + int(s) * plane + int(r * uint(pc.dh) * pc.Q4v);
         vec4 b[TN][4];
         [[unroll]] for (int u = 0; u < TN; u++)
-          [[unroll]] for (int j = 0; j < 4; j++) b[u][j] = texelFetch(xs, xi + j * chan + qofs[u]);
+          [[unroll]] for (int j = 0; j < 4; j++) b[u][j] = imageLoad(xs, xi + j * chan + qofs[u]);
         [[unroll]] for (int t = 0; t < TM4; t++) {
           [[unroll]] for (int j = 0; j < 4; j++) {
-            vec4 wv = texelFetch(wpk, wi + j * wstep + t);
+            vec4 wv = imageLoad(wpk, wi + j * wstep + t);
             [[unroll]] for (int u = 0; u < TN; u++) {
               acc[u][4 * t + 0] += b[u][j] * wv.x;
               acc[u][4 * t + 1] += b[u][j] * wv.y;

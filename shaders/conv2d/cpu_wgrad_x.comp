@@ -17,8 +17,9 @@
 #define TC 4
 #endif
 layout(local_size_x = 64) in;
-layout(binding = 0) uniform samplerBuffer dy;  // RGBA32F, rows of Q4v vec4s
-layout(binding = 1) uniform samplerBuffer xs;  // RGBA32F shifted pack of x
+// imageLoad, not texelFetch: llvmpipe inlines it (see cpu_direct.comp).
+layout(rgba32f, binding = 0) readonly uniform imageBuffer dy;  // rows of Q4v vec4s
+layout(rgba32f, binding = 1) readonly uniform imageBuffer xs;  // shifted pack of x
 layout(std430, binding = 2) writeonly buffer Part { float part[]; };
 void main() {
   const uint rs = pc.R * pc.S, crs = pc.C * rs;
@@ -46,9 +47,9 @@ void main() {
     const int dyrow = int(pc.off0 / 4u) + int(n * pc.K) * kplane + int(p * pc.Q4v);
     for (int q4 = 0; q4 < int(pc.Q4v); ++q4) {
       vec4 v[TC];
-      [[unroll]] for (int j = 0; j < TC; j++) v[j] = texelFetch(xs, cb[j] + xrow + q4);
+      [[unroll]] for (int j = 0; j < TC; j++) v[j] = imageLoad(xs, cb[j] + xrow + q4);
       [[unroll]] for (int t = 0; t < TK; t++) {
-        vec4 g = texelFetch(dy, dyrow + kofs[t] + q4);
+        vec4 g = imageLoad(dy, dyrow + kofs[t] + q4);
         [[unroll]] for (int j = 0; j < TC; j++) acc[t][j] += g * v[j];
       }
     }
