@@ -4,7 +4,7 @@
 // CPU-device (lavapipe) implicit GEMM for the forward pass and, with DGRAD, grad-input as a
 // transposed gather. No shared memory (llvmpipe scalarises per-lane shared loads): each
 // invocation owns 4 output columns (one vec4) of TK output channels and keeps TK vec4
-// accumulators in registers. Operands come through uniform texel buffers: the gathered
+// accumulators in registers. Operands come through texel buffers: the gathered
 // tensor as R32F (4 fetches per tap and channel), the packed weights (pack_weights.comp) as
 // RGBA32F, one vec4 per 4 channels; all lanes of a workgroup share the channel block, so
 // weight fetches repeat across lanes and stay in cache. Taps are the outer loops, so the
@@ -19,8 +19,14 @@
 #define TK 8
 #endif
 layout(local_size_x = 64) in;
-layout(binding = 0) uniform samplerBuffer src;  // x (forward) or dy (grad-input); RGBA32F with VEC
-layout(binding = 1) uniform samplerBuffer wpk;  // packed weights, last row = bias
+// Storage texel buffers read with imageLoad, which llvmpipe inlines (its texelFetch on float
+// formats is an out-of-line call that clobbers every vector register).
+#ifdef VEC
+layout(rgba32f, binding = 0) readonly uniform imageBuffer src;  // x (forward) or dy (grad-input)
+#else
+layout(r32f, binding = 0) readonly uniform imageBuffer src;
+#endif
+layout(rgba32f, binding = 1) readonly uniform imageBuffer wpk;  // packed weights, last row = bias
 layout(std430, binding = 2) writeonly buffer Out { float o[]; };
 
 int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
@@ -48,14 +54,14 @@ void main() {
   // acc[c] += v * (weight of output channel oc0 + c), TK/4 weight vec4s per tap and channel.
 #define ACCUMULATE(v)                                 \
   [[unroll]] for (int j = 0; j < TK / 4; j++) {       \
-    vec4 wv = texelFetch(wpk, int(wi + j));           \
+    vec4 wv = imageLoad(wpk, int(wi + j));           \
     acc[4 * j + 0] += (v) * wv.x;                     \
     acc[4 * j + 1] += (v) * wv.y;                     \
     acc[4 * j + 2] += (v) * wv.z;                     \
     acc[4 * j + 3] += (v) * wv.w;                     \
   }
   [[unroll]] for (int j = 0; j < TK / 4; j++) {
-    vec4 b = texelFetch(wpk, int(gch * rs * colv + wrow + j));
+    vec4 b = imageLoad(wpk, int(gch * rs * colv + wrow + j));
     acc[4 * j + 0] = vec4(b.x);
     acc[4 * j + 1] = vec4(b.y);
     acc[4 * j + 2] = vec4(b.z);
@@ -84,15 +90,15 @@ void main() {
       // they are one vec4 when aligned and two otherwise; the misalignment m is the same for
       // every lane, so one of four loops runs. Indices are clamped into the binding (masked
       // lanes read anything valid).
-      const int m = gx0 & 3, last = textureSize(src) - 1;
+      const int m = gx0 & 3, last = imageSize(src) - 1;
       bvec4 ok;
       [[unroll]] for (int j = 0; j < 4; j++) ok[j] = row_ok && gx0 + j >= 0 && gx0 + j < int(gw);
       int ia = (int(src_img) + clamp(gy, 0, int(gh) - 1) * int(gw) + gx0 - m) / 4;  // may be -1
       const int plane4 = int(plane / 4u);
 #define CHANNEL_LOOP(COMBINE)                                            \
       for (uint ci = 0; ci < gch; ++ci, ia += plane4, wi += rs * colv) { \
-        vec4 a = texelFetch(src, clamp(ia, 0, last));                    \
-        vec4 b = texelFetch(src, clamp(ia + 1, 0, last));                \
+        vec4 a = imageLoad(src, clamp(ia, 0, last));                    \
+        vec4 b = imageLoad(src, clamp(ia + 1, 0, last));                \
         vec4 v = mix(vec4(0.0), COMBINE, ok);                            \
         ACCUMULATE(v)                                                    \
       }
@@ -111,8 +117,8 @@ void main() {
         a[j] = ok[j] ? src_img + uint(gy) * gw + uint(gx) : src_img;
       }
       for (uint ci = 0; ci < gch; ++ci, wi += rs * colv) {
-        vec4 v = vec4(texelFetch(src, int(a[0])).x, texelFetch(src, int(a[1])).x, texelFetch(src, int(a[2])).x,
-                      texelFetch(src, int(a[3])).x);
+        vec4 v = vec4(imageLoad(src, int(a[0])).x, imageLoad(src, int(a[1])).x, imageLoad(src, int(a[2])).x,
+                      imageLoad(src, int(a[3])).x);
         v = mix(vec4(0.0), v, ok);
         ACCUMULATE(v)
         [[unroll]] for (int j = 0; j < 4; j++) a[j] += plane;

@@ -14,8 +14,14 @@
 #define TK 8
 #endif
 layout(local_size_x = 64) in;
-layout(binding = 0) uniform samplerBuffer dy;  // R32F, or RGBA32F with VEC
-layout(binding = 1) uniform samplerBuffer x;
+// imageLoad on storage texel buffers: inlined by llvmpipe, unlike texelFetch (cpu_tile.comp).
+#ifdef VEC
+layout(rgba32f, binding = 0) readonly uniform imageBuffer dy;
+layout(rgba32f, binding = 1) readonly uniform imageBuffer x;
+#else
+layout(r32f, binding = 0) readonly uniform imageBuffer dy;
+layout(r32f, binding = 1) readonly uniform imageBuffer x;
+#endif
 layout(std430, binding = 2) writeonly buffer Part { float part[]; };
 void main() {
   uint crs = pc.C * pc.R * pc.S, rs = pc.R * pc.S, hw = pc.H * pc.W;
@@ -37,7 +43,7 @@ void main() {
   vec4 acc[TK][4];
   [[unroll]] for (int t = 0; t < TK; t++)
     [[unroll]] for (int j = 0; j < 4; j++) acc[t][j] = vec4(0.0);
-  const int last = textureSize(x) - 1;
+  const int last = imageSize(x) - 1;
   int m[4];  // misalignment of each column's x reads: fixed, as q steps by 4
   [[unroll]] for (int j = 0; j < 4; j++) m[j] = sx[j] & 3;
   uint kmax = pc.K - 1u, pq = pc.P * pc.Q, q4n = pc.Q / 4u;
@@ -56,7 +62,7 @@ void main() {
       vec4 v[4];
       [[unroll]] for (int j = 0; j < 4; j++) {
         int ia = (xrow[j] + int(q4) * 4) / 4;  // exact: xrow + 4 q4 is a multiple of 4
-        vec4 a = texelFetch(x, clamp(ia, 0, last)), b = texelFetch(x, clamp(ia + 1, 0, last));
+        vec4 a = imageLoad(x, clamp(ia, 0, last)), b = imageLoad(x, clamp(ia + 1, 0, last));
         vec4 c = m[j] == 0 ? a : m[j] == 1 ? vec4(a.yzw, b.x) : m[j] == 2 ? vec4(a.zw, b.xy) : vec4(a.w, b.xyz);
         ivec4 gx = ivec4(int(q4) * 4 + sx[j]) + ivec4(0, 1, 2, 3);
         bvec4 ok = bvec4(uvec4(greaterThanEqual(gx, ivec4(0))) & uvec4(lessThan(gx, ivec4(int(pc.W)))) &
@@ -64,7 +70,7 @@ void main() {
         v[j] = mix(vec4(0.0), c, ok);
       }
       [[unroll]] for (int t = 0; t < TK; t++) {
-        vec4 g = texelFetch(dy, int(dy_row4 + min(k0 + t, kmax) * (pq / 4u) + q4));
+        vec4 g = imageLoad(dy, int(dy_row4 + min(k0 + t, kmax) * (pq / 4u) + q4));
         [[unroll]] for (int j = 0; j < 4; j++) acc[t][j] += g * v[j];
       }
     }
@@ -90,12 +96,12 @@ void main() {
       [[unroll]] for (int j = 0; j < 4; j++) {
         int gx = int(q) * pc.sw + sx[j];
         bool ok = row_ok[j] && gx >= 0 && gx < int(pc.W);
-        float t = texelFetch(x, int(ok ? x_img + xoff[j] + uint(gy[j]) * pc.W + uint(gx) : pc.off1)).x;
+        float t = imageLoad(x, int(ok ? x_img + xoff[j] + uint(gy[j]) * pc.W + uint(gx) : pc.off1)).x;
         v[j] = ok ? t : 0.0;
       }
       [[unroll]] for (int t = 0; t < TK; t++) {
         // Channels past K read channel K-1 and are never stored.
-        float g = texelFetch(dy, int(dy_row + min(k0 + t, kmax) * pq + q)).x;
+        float g = imageLoad(dy, int(dy_row + min(k0 + t, kmax) * pq + q)).x;
         acc[t] += g * v;
       }
     }

@@ -7,7 +7,8 @@
 #include "hn_index.glsl"
 #include "tap_push.glsl"
 layout(local_size_x = 64) in;
-layout(binding = 0) uniform samplerBuffer src;  // R32F
+// imageLoad: inlined by llvmpipe (texelFetch on R32F is an out-of-line call there).
+layout(r32f, binding = 0) readonly uniform imageBuffer src;
 layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
 void main() {
   uint i = hn_global_index();
@@ -25,7 +26,7 @@ void main() {
     [[unroll]] for (int j = 0; j < 4; j++) {
       uint q = q4 * 4u + uint(j);
       int w = int(q) * pc.sw + int(s) * pc.dw - pc.pw;
-      if (q < pc.Q && w >= 0 && w < int(pc.W)) v[j] = texelFetch(src, base + w).x;
+      if (q < pc.Q && w >= 0 && w < int(pc.W)) v[j] = imageLoad(src, base + w).x;
     }
   }
   dst[i] = v;
