@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
   heatnet::cli::add_calibrate_command(app);
   heatnet::cli::add_align_command(app);
   heatnet::cli::add_calib_experiment_command(app);
+  heatnet::cli::add_synth_board_command(app);
+  heatnet::cli::add_calibrate_target_command(app);
+  heatnet::cli::add_calib_compare_command(app);
   heatnet::cli::add_train_command(app);
   heatnet::cli::add_pseudo_label_command(app);
   heatnet::cli::add_demo_command(app);
