@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "heatnet/error.hpp"
 #include "heatnet/io/image.hpp"
@@ -41,33 +42,51 @@ std::vector<uint8_t> grey8(const io::Image& im) {
   return g;
 }
 
-// The grey-level centroid of the dark circle around `c`: weights (background - I) clamped to
-// [0, 1] of the local contrast, over a disc of radius `r` that holds the circle and no
-// neighbour; re-centred twice. Anti-aliased edges make this the centroid of the circle's
-// image, free of the contour quantisation of the blob detector.
+// The grey-level centroid of the dark circle around `c`. The board around it is fitted as a
+// plane (light level and its gradient: thermal vignetting would otherwise pull every centre
+// towards the image centre, a focal-length bias) over the ring between the circle and radius
+// `r` (which holds no neighbour); weights (plane - I) / (plane - dark) clamped to [0, 1] over
+// a disc of the circle's radius (from its weight sum) plus 1.5 px of blur; re-centred each
+// time. Anti-aliased edges make this the centroid of the circle's image, free of the contour
+// quantisation of the blob detector.
 glm::dvec2 grey_centroid(const cv::Mat& g, glm::dvec2 c, double r) {
-  for (int it = 0; it < 3; ++it) {
+  double rad = 0.6 * r;
+  for (int it = 0; it < 4; ++it) {
     const int x0 = std::max(0, int(std::floor(c.x - r))), x1 = std::min(g.cols - 1, int(std::ceil(c.x + r)));
     const int y0 = std::max(0, int(std::floor(c.y - r))), y1 = std::min(g.rows - 1, int(std::ceil(c.y + r)));
-    std::vector<uint8_t> v;
+    auto d2 = [&](int x, int y) { return (x - c.x) * (x - c.x) + (y - c.y) * (y - c.y); };
+    // Plane I = p0 + p1 dx + p2 dy over the ring rad + 1 .. r (normal equations).
+    cv::Matx33d A = cv::Matx33d::zeros();
+    cv::Vec3d rhs(0, 0, 0);
+    std::vector<uint8_t> inner;
     for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x)
-        if ((x - c.x) * (x - c.x) + (y - c.y) * (y - c.y) <= r * r) v.push_back(g.at<uint8_t>(y, x));
-    if (v.size() < 5) return c;
-    std::sort(v.begin(), v.end());
-    const double dark = v[v.size() / 50], light = v[v.size() * 9 / 10];
-    if (light - dark < 8) return c;
+      for (int x = x0; x <= x1; ++x) {
+        const double q = d2(x, y);
+        if (q <= rad * rad) inner.push_back(g.at<uint8_t>(y, x));
+        if (q > r * r || q < (rad + 1) * (rad + 1)) continue;
+        const cv::Vec3d v(1, x - c.x, y - c.y);
+        A += v * v.t();
+        rhs += v * double(g.at<uint8_t>(y, x));
+      }
+    if (inner.size() < 5 || A(0, 0) < 8) return c;
+    cv::Vec3d pl;
+    if (!cv::solve(A, rhs, pl, cv::DECOMP_CHOLESKY)) return c;
+    std::sort(inner.begin(), inner.end());
+    const double dark = inner[inner.size() / 20], span = pl[0] - dark;
+    if (span < 8) return c;
     double sw = 0, sx = 0, sy = 0;
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
-        if ((x - c.x) * (x - c.x) + (y - c.y) * (y - c.y) > r * r) continue;
-        const double w = std::clamp((light - g.at<uint8_t>(y, x)) / (light - dark), 0.0, 1.0);
+        if (d2(x, y) > rad * rad) continue;
+        const double light = pl[0] + pl[1] * (x - c.x) + pl[2] * (y - c.y);
+        const double w = std::clamp((light - g.at<uint8_t>(y, x)) / span, 0.0, 1.0);
         sw += w;
         sx += w * x;
         sy += w * y;
       }
     if (!(sw > 0)) return c;
     c = {sx / sw, sy / sw};
+    rad = std::min(0.75 * r, std::sqrt(sw / 3.14159265358979323846) + 1.5);
   }
   return c;
 }
@@ -96,16 +115,27 @@ bool find_circle_grid(const std::vector<uint8_t>& grey, int width, int height, c
   p.maxThreshold = 235;
   p.thresholdStep = 8;
   p.minArea = 4;
-  p.maxArea = float(width) * height / 8;
   p.minDistBetweenBlobs = 2;
   p.minCircularity = 0.5f;
   p.minInertiaRatio = 0.2f;
   p.minConvexity = 0.8f;
-  const cv::Ptr<cv::FeatureDetector> det = cv::SimpleBlobDetector::create(p);
-  std::vector<cv::Point2f> pts;
   const cv::Size size(grid.cols, grid.rows);
-  bool found = cv::findCirclesGrid(g, size, pts, cv::CALIB_CB_ASYMMETRIC_GRID, det);
-  if (!found) found = cv::findCirclesGrid(g, size, pts, cv::CALIB_CB_ASYMMETRIC_GRID | cv::CALIB_CB_CLUSTERING, det);
+  std::vector<cv::Point2f> pts;
+  // Circles only a few pixels across (the small rig's 160x128 thermal camera) are found more
+  // reliably on a linearly upsampled copy; centres map back by x = (x' + 0.5) / f - 0.5.
+  bool found = false;
+  for (int f = 1; f <= 3 && !found; ++f) {
+    cv::Mat u = g;
+    if (f > 1) cv::resize(g, u, cv::Size(width * f, height * f), 0, 0, cv::INTER_LINEAR);
+    // A circle is a small part of an image that holds the whole grid; the board itself, darker
+    // than the wall in the inverted thermal image, must not pass for a blob.
+    p.maxArea = float(width) * height * float(f * f) / 50;
+    const cv::Ptr<cv::FeatureDetector> det = cv::SimpleBlobDetector::create(p);
+    found = cv::findCirclesGrid(u, size, pts, cv::CALIB_CB_ASYMMETRIC_GRID, det);
+    if (!found) found = cv::findCirclesGrid(u, size, pts, cv::CALIB_CB_ASYMMETRIC_GRID | cv::CALIB_CB_CLUSTERING, det);
+    if (found)
+      for (auto& q : pts) q = {(q.x + 0.5f) / float(f) - 0.5f, (q.y + 0.5f) / float(f) - 0.5f};
+  }
   if (!found || pts.size() != size_t(grid.cols) * grid.rows) return false;
   centres.assign(pts.size(), {});
   for (size_t i = 0; i < pts.size(); ++i) centres[i] = {pts[i].x, pts[i].y};
@@ -121,6 +151,40 @@ bool find_circle_grid(const std::vector<uint8_t>& grey, int width, int height, c
   }
   centres = refined;
   return true;
+}
+
+glm::dvec2 circle_centroid_bias(glm::dvec3 centre, double radius, const std::array<double, 3>& rvec,
+                                const std::array<double, 3>& tvec, const std::array<std::array<double, 3>, 3>& K,
+                                const std::array<double, 4>& dist) {
+  // The disc as rings x sectors of small cells; each cell's image is two triangles whose
+  // areas and centroids give the image region's centroid.
+  constexpr int kRings = 12, kSectors = 48;
+  std::vector<cv::Point3d> pts{{centre.x, centre.y, centre.z}};
+  for (int a = 1; a <= kRings; ++a)
+    for (int b = 0; b < kSectors; ++b) {
+      const double rr = radius * a / kRings, th = 2 * 3.14159265358979323846 * b / kSectors;
+      pts.emplace_back(centre.x + rr * std::cos(th), centre.y + rr * std::sin(th), centre.z);
+    }
+  const cv::Mat rv = (cv::Mat_<double>(3, 1) << rvec[0], rvec[1], rvec[2]), tv = (cv::Mat_<double>(3, 1) << tvec[0], tvec[1], tvec[2]);
+  const cv::Mat Km = (cv::Mat_<double>(3, 3) << K[0][0], K[0][1], K[0][2], K[1][0], K[1][1], K[1][2], K[2][0], K[2][1], K[2][2]);
+  const cv::Mat D = (cv::Mat_<double>(4, 1) << dist[0], dist[1], dist[2], dist[3]);
+  std::vector<cv::Point2d> q;
+  cv::projectPoints(pts, rv, tv, Km, D, q);
+  auto at = [&](int a, int b) { return a == 0 ? q[0] : q[size_t(1 + (a - 1) * kSectors + (b % kSectors))]; };
+  double area = 0, sx = 0, sy = 0;
+  auto tri = [&](cv::Point2d p0, cv::Point2d p1, cv::Point2d p2) {
+    const double A = 0.5 * std::abs((p1.x - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (p1.y - p0.y));
+    area += A;
+    sx += A * (p0.x + p1.x + p2.x) / 3;
+    sy += A * (p0.y + p1.y + p2.y) / 3;
+  };
+  for (int a = 0; a < kRings; ++a)
+    for (int b = 0; b < kSectors; ++b) {
+      tri(at(a, b), at(a + 1, b), at(a + 1, b + 1));
+      if (a > 0) tri(at(a, b), at(a + 1, b + 1), at(a, b + 1));
+    }
+  if (!(area > 0)) return {0, 0};
+  return {sx / area - q[0].x, sy / area - q[0].y};
 }
 
 TargetRun calibrate_target(const fs::path& dir, const RigFile& rig, const CircleGrid& grid) {
@@ -141,7 +205,8 @@ TargetRun calibrate_target(const fs::path& dir, const RigFile& rig, const Circle
   };
   TargetRun run;
   std::vector<std::vector<cv::Point3f>> obj_t, obj_s;
-  std::vector<std::vector<cv::Point2f>> img_t, img_s_rgb, img_s_t;
+  std::vector<std::vector<cv::Point2f>> img_t, img_s_rgb;
+  std::vector<size_t> stereo_view;  // index into img_t of each stereo frame
   for (const auto& [k, rgb_path] : rgb) {
     const io::Image l = io::read_image(rgb_path);
     if (run.images == 0) run.width = l.width, run.height = l.height;
@@ -169,7 +234,7 @@ TargetRun calibrate_target(const fs::path& dir, const RigFile& rig, const Circle
       ++run.found_both;
       obj_s.push_back(board);
       img_s_rgb.push_back(to_cv(cr));
-      img_s_t.push_back(to_cv(ct));
+      stereo_view.push_back(img_t.size() - 1);
     }
   }
   const std::string pattern = std::to_string(grid.cols) + "x" + std::to_string(grid.rows);
@@ -184,15 +249,47 @@ TargetRun calibrate_target(const fs::path& dir, const RigFile& rig, const Circle
   const cv::Size tsize(rig.thermal_width, rig.thermal_height);
   cv::Mat Kt = (cv::Mat_<double>(3, 3) << rig.initial.fx, 0, rig.initial.cx, 0, rig.initial.fy, rig.initial.cy, 0, 0, 1);
   cv::Mat Dt = cv::Mat::zeros(4, 1, CV_64F);
-  std::vector<cv::Mat> rvecs, tvecs;
-  const cv::TermCriteria term(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12);
-  run.rms_thermal_px = cv::calibrateCamera(obj_t, img_t, tsize, Kt, Dt, rvecs, tvecs,
-                                           cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3, term);
-  // The pose: both intrinsics fixed, the RGB rectified (no distortion).
   cv::Mat Kr = (cv::Mat_<double>(3, 3) << rig.K_rgb.fx, 0, rig.K_rgb.cx, 0, rig.K_rgb.fy, rig.K_rgb.cy, 0, 0, 1);
-  cv::Mat Dr = cv::Mat::zeros(4, 1, CV_64F), R, T, E, F;
-  run.rms_stereo_px = cv::stereoCalibrate(obj_s, img_s_rgb, img_s_t, Kr, Dr, Kt, Dt, cv::Size(run.width, run.height), R, T, E, F,
-                                          cv::CALIB_FIX_INTRINSIC, term);
+  cv::Mat Dr = cv::Mat::zeros(4, 1, CV_64F);
+  const cv::TermCriteria term(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12);
+  auto arr3 = [](const cv::Mat& m) { return std::array<double, 3>{m.at<double>(0), m.at<double>(1), m.at<double>(2)}; };
+  auto K33 = [](const cv::Mat& K) {
+    std::array<std::array<double, 3>, 3> out;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) out[r][c] = K.at<double>(r, c);
+    return out;
+  };
+  // Detected centres less the perspective / distortion bias of circle centroids under the
+  // current estimate of a view.
+  auto corrected = [&](const std::vector<cv::Point2f>& pts, const cv::Mat& rvec, const cv::Mat& tvec, const cv::Mat& K,
+                       const cv::Mat& D) {
+    std::array<double, 4> d{};
+    for (int i = 0; i < 4; ++i) d[size_t(i)] = D.at<double>(i);
+    std::vector<cv::Point2f> out(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const glm::dvec2 b = circle_centroid_bias({board[i].x, board[i].y, 0.0}, 0.5 * grid.diam(), arr3(rvec), arr3(tvec), K33(K), d);
+      out[i] = {float(pts[i].x - b.x), float(pts[i].y - b.y)};
+    }
+    return out;
+  };
+  std::vector<std::vector<cv::Point2f>> cur_t = img_t, cur_rgb = img_s_rgb;
+  cv::Mat R, T, E, F;
+  for (int pass = 0; pass < 3; ++pass) {
+    std::vector<cv::Mat> rvecs, tvecs;
+    run.rms_thermal_px = cv::calibrateCamera(obj_t, cur_t, tsize, Kt, Dt, rvecs, tvecs, cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3, term);
+    // The pose: both intrinsics fixed, the RGB rectified (no distortion).
+    std::vector<std::vector<cv::Point2f>> st;
+    for (size_t v : stereo_view) st.push_back(cur_t[v]);
+    run.rms_stereo_px = cv::stereoCalibrate(obj_s, cur_rgb, st, Kr, Dr, Kt, Dt, cv::Size(run.width, run.height), R, T, E, F,
+                                            cv::CALIB_FIX_INTRINSIC, term);
+    if (pass == 2) break;
+    for (size_t v = 0; v < img_t.size(); ++v) cur_t[v] = corrected(img_t[v], rvecs[v], tvecs[v], Kt, Dt);
+    for (size_t v = 0; v < img_s_rgb.size(); ++v) {
+      cv::Mat rv, tv;
+      cv::solvePnP(obj_s[v], cur_rgb[v], Kr, Dr, rv, tv);
+      cur_rgb[v] = corrected(img_s_rgb[v], rv, tv, Kr, Dr);
+    }
+  }
   Pose pose;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) pose.R[c][r] = R.at<double>(r, c);

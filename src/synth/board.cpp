@@ -45,8 +45,10 @@ bool inside(const Camera& cam, const Pose& cam_from_left, const Pose& left_from_
   return true;
 }
 
-// Per fine sample (supersample^2 a pixel): the undistorted normalised ray.
+// Per fine sample (supersample^2 a pixel): the undistorted normalised ray; empty for a camera
+// without distortion (its rays are computed on the fly: a full-size RGB table is 320 MB).
 std::vector<glm::dvec2> fine_rays(const Camera& cam, int k) {
+  if (cam.dist == std::array<double, 4>{0, 0, 0, 0}) return {};
   const Camera fine = cam.scaled(k);
   std::vector<glm::dvec2> rays(size_t(fine.width) * fine.height);
   for (int y = 0; y < fine.height; ++y)
@@ -80,13 +82,17 @@ int hit(const Pose& cam_from_board, const BoardSpec& s, glm::dvec2 xn) {
 std::vector<float> render_camera(const Camera& cam, const std::vector<glm::dvec2>& rays, int k, const Pose& cam_from_board,
                                  const BoardSpec& s, const float value[3], float bg_slope) {
   const int W = cam.width, H = cam.height, FW = W * k;
+  const Camera fine = cam.scaled(k);
   std::vector<float> out(size_t(W) * H);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       double sum = 0;
       for (int j = 0; j < k; ++j)
         for (int i = 0; i < k; ++i) {
-          const int c = hit(cam_from_board, s, rays[size_t(y * k + j) * FW + size_t(x * k + i)]);
+          const int fx = x * k + i, fy = y * k + j;
+          const glm::dvec2 xn = rays.empty() ? glm::dvec2((fx - fine.cx) / fine.fx, (fy - fine.cy) / fine.fy)
+                                             : rays[size_t(fy) * FW + size_t(fx)];
+          const int c = hit(cam_from_board, s, xn);
           sum += c == 0 ? value[0] + bg_slope * (double(y) / H - 0.5) : value[c];
         }
       out[size_t(y) * W + x] = float(sum / (k * k));

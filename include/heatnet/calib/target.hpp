@@ -19,6 +19,8 @@ namespace heatnet::calib {
 struct CircleGrid {
   int cols = 4, rows = 11;
   double spacing = 0.1;
+  double diameter = 0;  // of the circles; 0 = 0.8 spacing (synth's board)
+  double diam() const { return diameter > 0 ? diameter : 0.8 * spacing; }
 };
 
 // Raw thermal counts to 8 bit over a robust range (the 1st to 99.5th percentile), inverted
@@ -40,9 +42,18 @@ struct TargetRun {
   double rms_stereo_px = 0;   // cv::stereoCalibrate's (both cameras)
 };
 
+// The image of a circle is not centred on the image of its centre (perspective and
+// distortion): where the centroid of the circle of `radius` about board point `centre` lands
+// minus where the centre lands, for a board at (rvec, tvec) seen by (K, dist) (3x3 row-major,
+// k1 k2 p1 p2).
+glm::dvec2 circle_centroid_bias(glm::dvec3 centre, double radius, const std::array<double, 3>& rvec,
+                                const std::array<double, 3>& tvec, const std::array<std::array<double, 3>, 3>& K,
+                                const std::array<double, 4>& dist);
+
 // DIR holds fl_rgb/ (RGB or grey PNGs, rectified) and fl_ir/ (16-bit raw) matched by file stem
 // as in calib/drive.hpp. Every image is searched; thermal intrinsics come from every thermal
-// detection, the pose from the frames found in both. InputError (naming the file or folder)
+// detection, the pose from the frames found in both. The detected centres are corrected for
+// circle_centroid_bias under the current estimate and both calibrations rerun (twice). InputError (naming the file or folder)
 // for a missing folder, an unmatched stem, a thermal image of another size than the rig's, no
 // board found in a camera, or fewer than 3 boards found in both.
 TargetRun calibrate_target(const std::filesystem::path& dir, const RigFile& rig, const CircleGrid& grid);
