@@ -12,6 +12,7 @@
 #include <random>
 
 #include "commands.hpp"
+#include "heatnet/calib/accuracy.hpp"
 #include "heatnet/calib/calibrator.hpp"
 #include "heatnet/calib/drive.hpp"
 #include "heatnet/error.hpp"
@@ -25,36 +26,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Metrics {
-  double reproj_px = 0, rot_deg = 0, trans_cm = 0, focal_pct = 0, pp_px = 0;
-};
-
+// The five numbers live in calib/accuracy.hpp (calib-compare reports the same for any CALIB.json).
+using Metrics = calib::AccuracyMetrics;
 Metrics evaluate(const calib::ThermalParams& est, const calib::ThermalParams& truth, const calib::Pinhole& K,
                  const std::vector<calib::FrameData>& frames) {
-  Metrics m;
-  double sum = 0;
-  long long n = 0;
-  for (const auto& f : frames)
-    for (int y = 0; y < f.height; y += 2)
-      for (int x = 0; x < f.width; x += 2) {
-        const float d = f.depth[size_t(y) * f.width + x];
-        if (!(d > 0)) continue;
-        glm::dvec2 qt, qe;
-        const glm::dvec3 X = calib::back_project(K, x, y, d);
-        if (!calib::project(truth, X, qt) || !(qt.x >= 0 && qt.x <= f.thermal_width - 1 && qt.y >= 0 && qt.y <= f.thermal_height - 1))
-          continue;
-        if (!calib::project(est, X, qe)) continue;
-        sum += glm::length(qe - qt);
-        ++n;
-      }
-  m.reproj_px = n ? sum / double(n) : NAN;
-  const calib::Pose Te = est.pose(), Tt = truth.pose();
-  const glm::dmat3 dR = Te.R * glm::transpose(Tt.R);
-  m.rot_deg = glm::length(calib::log_so3(dR)) * 180 / 3.14159265358979323846;
-  m.trans_cm = glm::length(Te.t - Tt.t) * 100;
-  m.focal_pct = 100 * std::max(std::abs(est.fx / truth.fx - 1), std::abs(est.fy / truth.fy - 1));
-  m.pp_px = std::hypot(est.cx - truth.cx, est.cy - truth.cy);
-  return m;
+  return calib::calibration_accuracy(est, truth, K, frames);
 }
 
 }  // namespace

@@ -124,7 +124,9 @@ bool find_circle_grid(const std::vector<uint8_t>& grey, int width, int height, c
   // Circles only a few pixels across (the small rig's 160x128 thermal camera) are found more
   // reliably on a linearly upsampled copy; centres map back by x = (x' + 0.5) / f - 0.5.
   bool found = false;
-  for (int f = 1; f <= 3 && !found; ++f) {
+  // (Only small images: a full-size RGB frame without a board is not worth 3x its pixels.)
+  const int max_f = std::clamp(1000 / std::max(width, height), 1, 3);
+  for (int f = 1; f <= max_f && !found; ++f) {
     cv::Mat u = g;
     if (f > 1) cv::resize(g, u, cv::Size(width * f, height * f), 0, 0, cv::INTER_LINEAR);
     // A circle is a small part of an image that holds the whole grid; the board itself, darker
