@@ -6,7 +6,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "heatnet/calib/accuracy.hpp"
 #include "heatnet/calib/target.hpp"
+#include "heatnet/synth/synth.hpp"
 #include "heatnet/io/image.hpp"
 #include "heatnet/synth/board.hpp"
 #include "io/temp_dir.hpp"
@@ -169,4 +171,40 @@ TEST_CASE("calibrate-target: bad input stops with one line naming the file or ke
     io::write_image(d / "fl_ir" / "fl_ir_board_005.png", io::Image::make(20, 10, 1, 16));
     expect(d, rig, "fl_ir_board_005.png");
   }
+}
+
+TEST_CASE("calib-compare: the truth scores zero, a principal point 2 px off scores 2 px, a missing file is one line") {
+  test::TempDir tmp{"compare"};
+  synth::SynthOptions o;
+  o.out = tmp.path / "world";
+  o.preset = "tiny";
+  o.seed = 4;
+  o.threads = 2;
+  synth::run_synth(o);
+  const synth::Rig rig = synth::read_rig_json(o.out / "calibration.json");
+  calib::CalibResult c;
+  c.params = calib::true_params(rig);
+  calib::write_calib_json(tmp.path / "truth.json", c);
+  c.params.cx += 2;
+  calib::write_calib_json(tmp.path / "shifted.json", c);
+  auto score = [&](const std::string& name) {
+    auto r = test::run_command(std::string(HEATNET_CLI) + " calib-compare --calib " + (tmp.path / name).string() + " --truth " +
+                               (o.out / "calibration.json").string() + " --data " + (o.out / "freiburg" / "train" / "seq_00_day").string());
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    return nlohmann::json::parse(r.output);
+  };
+  const auto t = score("truth.json");
+  CHECK(t.at("frames").get<int>() == 3);
+  CHECK(t.at("reproj_px").get<double>() < 1e-6);
+  CHECK(t.at("rot_deg").get<double>() < 1e-6);
+  CHECK(t.at("pp_px").get<double>() < 1e-9);
+  const auto s = score("shifted.json");
+  CHECK(std::abs(s.at("reproj_px").get<double>() - 2) < 1e-3);
+  CHECK(std::abs(s.at("pp_px").get<double>() - 2) < 1e-3);
+  auto r = test::run_command(std::string(HEATNET_CLI) + " calib-compare --calib " + (tmp.path / "nothing.json").string() +
+                             " --truth " + (o.out / "calibration.json").string() + " --data " + o.out.string());
+  CHECK(r.status == 2);
+  CHECK(lines(r.output) == 1);
+  CHECK(r.output.find("nothing.json") != std::string::npos);
 }
