@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 
 #include "commands.hpp"
@@ -57,6 +58,38 @@ Metrics evaluate(const calib::ThermalParams& est, const calib::ThermalParams& tr
   return m;
 }
 
+// The mean loss over all `pairs` (batches of up to 10) at pyramid level `level`, for each of
+// `params` (full-resolution parameters): whether the objective prefers the truth to what the
+// optimiser found, over the same images.
+std::vector<double> full_loss(const std::vector<calib::LossPair>& pairs, const calib::Pinhole& K, int level,
+                              const std::vector<calib::ThermalParams>& params) {
+  std::vector<calib::LossPair> lp = pairs;
+  const double fr = K.fx / params[0].fx;
+  for (int l = 0; l < level; ++l)
+    for (auto& p : lp) p = calib::downsample(p, fr);
+  const double sc = std::ldexp(1.0, -level);
+  calib::LossConfig cfg;
+  cfg.K_rgb = calib::scale_pinhole(K, sc);
+  const int nb = std::min<int>(10, int(lp.size()));
+  calib::GpuLoss gl(gpu::Device::global(), lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, nb, cfg);
+  std::vector<double> out(params.size(), 0.0);
+  for (size_t i = 0; i < lp.size(); i += size_t(nb)) {
+    std::vector<const calib::LossPair*> b;
+    for (size_t j = i; j < std::min(lp.size(), i + size_t(nb)); ++j) b.push_back(&lp[j]);
+    gl.set_batch(b);
+    for (size_t k = 0; k < params.size(); ++k)
+      out[k] += gl.evaluate(calib::scale_params(params[k], sc)) * double(b.size()) / double(lp.size());
+  }
+  return out;
+}
+
+// With HEATNET_PROFILE=1: GPU time per kernel (timestamps) on stderr.
+void print_profile() {
+  if (!std::getenv("HEATNET_PROFILE")) return;
+  for (const auto& [name, t] : gpu::Device::global().stream().timings())
+    std::fprintf(stderr, "  %-28s %8llu dispatches %10.1f ms\n", name.c_str(), (unsigned long long)t.count, t.total_ms);
+}
+
 }  // namespace
 
 void add_calib_experiment_command(CLI::App& app) {
@@ -75,6 +108,8 @@ void add_calib_experiment_command(CLI::App& app) {
   auto iterations = std::make_shared<int>(0), pairs = std::make_shared<int>(600), batch = std::make_shared<int>(10);
   auto seed = std::make_shared<uint64_t>(1);
   auto probe = std::make_shared<bool>(false);
+  auto check = std::make_shared<bool>(false);
+  cmd->add_flag("--check-truth", *check, "After calibrating, print the loss over all pairs at the truth, the start and the result, per level");
   cmd->add_flag("--probe", *probe, "Only print the loss between the truth and the initial guess, per pyramid level");
   cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
   cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
@@ -93,8 +128,10 @@ void add_calib_experiment_command(CLI::App& app) {
       const int W = (*bench)[0], H = (*bench)[1];
       calib::LossConfig cfg;
       cfg.K_rgb = {0.8 * W, 0.8 * W, W / 2.0, H / 2.0};
+      // Two batches of distinct pairs, alternated, so every iteration uploads its images as a
+      // calibration with random batches does.
       std::vector<calib::LossPair> bench_pairs;
-      for (int k = 0; k < *batch; ++k) {
+      for (int k = 0; k < 2 * *batch; ++k) {
         std::vector<float> g(size_t(W) * H), d(size_t(W) * H, 8.0f), t(size_t(W) * H);
         for (int y = 0; y < H; ++y)
           for (int x = 0; x < W; ++x) {
@@ -104,21 +141,27 @@ void add_calib_experiment_command(CLI::App& app) {
         bench_pairs.push_back(calib::make_loss_pair(g, d, W, H, t, W, H, 1.0));
       }
       calib::GpuLoss gl(gpu::Device::global(), W, H, W, H, *batch, cfg);
-      std::vector<const calib::LossPair*> b;
-      for (const auto& p : bench_pairs) b.push_back(&p);
+      std::vector<const calib::LossPair*> b[2];
+      for (size_t k = 0; k < bench_pairs.size(); ++k) b[k % 2].push_back(&bench_pairs[k]);
       calib::ThermalParams prm = calib::initial_guess(cfg.K_rgb.fx * 0.01, 0.01, W, H);
       calib::ParamVec grad;
-      gl.set_batch(b);
+      gl.set_batch(b[1]);
       gl.evaluate(prm, &grad);  // warm-up: pipelines, allocations
-      const int reps = 3;
+      const int reps = 4;
       const auto t0 = std::chrono::steady_clock::now();
+      std::clock_t c0 = std::clock();
       for (int i = 0; i < reps; ++i) {
-        gl.set_batch(b);
+        gl.set_batch(b[i % 2]);
         gl.evaluate(prm, &grad);
       }
       const double ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
-      std::printf("{\"size\": [%d, %d], \"batch\": %d, \"ms_per_iteration\": %.1f, \"paper_schedule_s\": %.0f}\n", W, H,
-                  *batch, ms, ms * 8000 / 1e3);
+      // CPU time of the process (lavapipe's threads included): on this shared 2-core machine
+      // the wall time depends on what else runs, the CPU time much less.
+      const double cpu_ms = 1e3 * double(std::clock() - c0) / CLOCKS_PER_SEC / reps;
+      std::printf("{\"size\": [%d, %d], \"batch\": %d, \"ms_per_iteration\": %.1f, \"cpu_ms_per_iteration\": %.1f, "
+                  "\"paper_schedule_s\": %.0f}\n",
+                  W, H, *batch, ms, cpu_ms, ms * 8000 / 1e3);
+      print_profile();
       return;
     }
     const synth::Rig rig = synth::read_rig_json(*truth_path);
@@ -201,9 +244,12 @@ void add_calib_experiment_command(CLI::App& app) {
     const Metrics before = evaluate(init, truth, rf.K_rgb, eval);
     const calib::CalibRun r = calib::calibrate(gpu::Device::global(), lp, init, o);
     const Metrics after = evaluate(r.params, truth, rf.K_rgb, eval);
-    if (std::getenv("HEATNET_PROFILE"))
-      for (const auto& [name, t] : gpu::Device::global().stream().timings())
-        std::fprintf(stderr, "  %-28s %8llu dispatches %10.1f ms\n", name.c_str(), (unsigned long long)t.count, t.total_ms);
+    print_profile();
+    if (*check)
+      for (int l = 0; l < 3; ++l) {
+        const auto L = full_loss(lp, rf.K_rgb, l, {init, truth, r.params});
+        std::fprintf(stderr, "level %d: loss over all pairs: start %.6f truth %.6f found %.6f\n", l, L[0], L[1], L[2]);
+      }
     char line[1024];
     std::snprintf(line, sizeof line,
                   "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"pairs\": %zu, \"rgb\": [%d, %d], \"thermal\": [%d, %d], "

@@ -1,27 +1,47 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // The loss's Gaussian along x (or -DAXIS_Y along y) of every image plane, zero border:
-// out(p) = sum_{t=-r..r} norm exp(-t^2 / (2 sigma^2)) in(p + t). The taps are symmetric and the
-// border is zero, so this is its own adjoint (the backward pass runs the same kernel). Taps
-// come from the formula, not a buffer: ops::filter1d records one fill per tap per call, which
-// dominated a calibration iteration on lavapipe.
+// out(p) = sum_{t=-r..r} w[t + r] in(p + t). The taps are symmetric and the border is zero, so
+// this is its own adjoint (the backward pass runs the same kernel).
+// Each invocation computes OUT consecutive outputs along the axis from one sliding pass over
+// OUT + 2r inputs: on lavapipe a per-lane storage load costs about as much as all the taps it
+// feeds, so this reads ~7 values per output instead of 51 (with the taps from exp() per load,
+// the blur was most of a calibration iteration). The taps come zero-padded by OUT - 1 on each
+// side (wpad[j] = w[j - OUT + 1]), so every (input, output) pair multiplies without a branch.
 #include "hn_index.glsl"
+#define OUT 8
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Src { float src[]; };
 layout(std430, binding = 1) writeonly buffer Dst { float dst[]; };
-layout(push_constant) uniform Push { uint W; uint H; uint count; int radius; float inv_two_sigma2; float norm; } pc;
+layout(std140, binding = 2) uniform Taps { vec4 w4[64]; };
+#define WPAD(j) w4[(j) >> 2][(j) & 3]
+// planes: images in the buffer; segments: ceil(L / OUT) along the axis.
+layout(push_constant) uniform Push { uint W; uint H; uint planes; int radius; uint segments; } pc;
 
 void main() {
-  uint i = hn_global_index();
-  if (i >= pc.count) return;
-  int x = int(i % pc.W), y = int((i / pc.W) % pc.H);
+  uint j = hn_global_index();
 #ifdef AXIS_Y
-  int pos = y, L = int(pc.H), stride = int(pc.W);
+  // Lanes run along x (contiguous loads); each covers OUT rows of one column.
+  uint x = j % pc.W, rest = j / pc.W;
+  uint seg = rest % pc.segments, plane = rest / pc.segments;
+  int L = int(pc.H), stride = int(pc.W);
+  uint base = plane * pc.W * pc.H + x;
 #else
-  int pos = x, L = int(pc.W), stride = 1;
+  uint rest = j / pc.segments, seg = j % pc.segments;  // rest = plane * H + row
+  uint plane = rest / pc.H;
+  int L = int(pc.W), stride = 1;
+  uint base = rest * pc.W;
 #endif
-  int lo = max(-pc.radius, -pos), hi = min(pc.radius, L - 1 - pos);
-  float acc = 0.0;
-  for (int t = lo; t <= hi; ++t) acc += exp(-float(t * t) * pc.inv_two_sigma2) * src[int(i) + t * stride];
-  dst[i] = acc * pc.norm;
+  if (plane >= pc.planes) return;
+  int p0 = int(seg) * OUT, r = pc.radius;
+  float acc[OUT];
+  for (int k = 0; k < OUT; ++k) acc[k] = 0.0;
+  for (int t = 0; t < OUT + 2 * r; ++t) {
+    int pos = p0 - r + t;
+    float v = pos >= 0 && pos < L ? src[base + uint(pos * stride)] : 0.0;
+    // Output p0 + k takes input p0 - r + t with tap w[t - k] = wpad[t - k + OUT - 1].
+    for (int k = 0; k < OUT; ++k) acc[k] += WPAD(t - k + OUT - 1) * v;
+  }
+  for (int k = 0; k < OUT; ++k)
+    if (p0 + k < L) dst[base + uint((p0 + k) * stride)] = acc[k];
 }

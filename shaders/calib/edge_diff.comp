@@ -6,7 +6,7 @@
 // the thermal image costs their edges instead of removing them from the loss; 0 without
 // depth and on the border. Backward coefficients c = dE / d(gx, gy) = -(gx, gy) / |grad S|.
 #include "hn_index.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x = 512) in;
 layout(std430, binding = 0) readonly buffer Sampled { float s[]; };  // S, Su, Sv, M0 planes
 layout(std430, binding = 1) readonly buffer RgbEdge { float redge[]; };
 layout(std430, binding = 2) writeonly buffer E { float e[]; };

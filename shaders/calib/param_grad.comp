@@ -8,7 +8,7 @@
 #include "hn_index.glsl"
 #define WG 128
 #define NP 14
-#define ITEMS 8
+#define ITEMS 32
 layout(local_size_x = WG) in;
 layout(std430, binding = 0) readonly buffer Depth { float depth[]; };
 layout(std430, binding = 1) readonly buffer Sampled { float s[]; };  // S, Su, Sv, M0

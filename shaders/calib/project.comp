@@ -5,7 +5,7 @@
 // with the sampler's coordinate gradient. Mask plane: 1 sampled, 0.5 depth but outside or
 // behind the thermal camera, 0 no depth; S = 0 where not sampled.
 #include "hn_index.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer Depth { float depth[]; };
 layout(std430, binding = 1) readonly buffer Thermal { float th[]; };
 layout(std140, binding = 2) uniform Params { vec4 P4[24]; };

@@ -31,12 +31,14 @@ struct GradPush {
   float scale;
 };
 struct BlurPush {
-  uint32_t W, H, count;
+  uint32_t W, H, planes;
   int32_t radius;
-  float inv_two_sigma2, norm;
+  uint32_t segments;
 };
+constexpr int kBlurOut = 8;       // outputs per invocation of calib/blur_x, blur_y (OUT)
+constexpr int kBlurTapFloats = 256;  // the Taps block (vec4 w4[64])
 constexpr int kParamFloats = 96;
-constexpr uint32_t kGradItems = 8;  // pixels per invocation of calib/param_grad (ITEMS)
+constexpr uint32_t kGradItems = 32;  // pixels per invocation of calib/param_grad (ITEMS)
 
 // The block calib_model.glsl reads.
 std::vector<float> param_block(const ThermalParams& p, const Pinhole& K) {
@@ -77,20 +79,24 @@ struct GpuLoss::Impl {
     int images = 0;
     Tensor depth, redge, thermal, sampled, e, c, tmp, blurred, grad_e, partial;
     uint32_t groups = 0;
+    std::vector<const LossPair*> held;  // the pair in each slot (nullptr: none)
+    bool cleared = false;               // whether the unused slots' depth has been zeroed
   };
   std::vector<Chunk> chunks;
   int batch = 0;
-  Tensor params;
-  BlurPush blur{};
+  Tensor params, taps;
+  int radius = 0;
 
   void run_blur(Chunk& ch, const Tensor& in, const Tensor& out) {
     gpu::Stream& st = dev.stream();
     gpu::Kernel& kx = dev.kernels().get("calib/blur_x");
     gpu::Kernel& ky = dev.kernels().get("calib/blur_y");
-    BlurPush p = blur;
-    p.count = uint32_t(ch.images) * uint32_t(W) * uint32_t(H);
-    st.dispatch(kx, {in.span(), ch.tmp.span()}, p, st.groups_for(kx, p.count));
-    st.dispatch(ky, {ch.tmp.span(), out.span()}, p, st.groups_for(ky, p.count));
+    const uint32_t sx = uint32_t((W + kBlurOut - 1) / kBlurOut), sy = uint32_t((H + kBlurOut - 1) / kBlurOut);
+    const uint32_t planes = uint32_t(ch.images);
+    st.dispatch(kx, {in.span(), ch.tmp.span(), taps.span()}, BlurPush{uint32_t(W), uint32_t(H), planes, radius, sx},
+                st.groups_for(kx, uint64_t(planes) * uint32_t(H) * sx));
+    st.dispatch(ky, {ch.tmp.span(), out.span(), taps.span()}, BlurPush{uint32_t(W), uint32_t(H), planes, radius, sy},
+                st.groups_for(ky, uint64_t(planes) * sy * uint32_t(W)));
   }
 };
 
@@ -103,10 +109,13 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
   const uint64_t limit = dev.profile().max_storage_range;
   impl_->per_chunk = int(std::clamp<uint64_t>(limit / (uint64_t(n) * 16), 1, uint64_t(max_batch)));
   if (uint64_t(n) * 16 > limit) throw Error("GpuLoss: one image's sample planes exceed one storage binding");
+  if (cfg.blur_taps + 2 * (kBlurOut - 1) > kBlurTapFloats) throw Error("GpuLoss: at most 242 blur taps");
   const std::vector<double> k = ops::gaussian_kernel(cfg.blur_taps, cfg.blur_sigma);
-  const int r = cfg.blur_taps / 2;
-  impl_->blur = {uint32_t(W), uint32_t(H), 0, r, float(0.5 / (cfg.blur_sigma * cfg.blur_sigma)),
-                 float(k[size_t(r)])};  // the centre tap is the normalisation (exp(0) = 1)
+  impl_->radius = cfg.blur_taps / 2;
+  std::vector<float> wpad(kBlurTapFloats, 0.0f);  // zero-padded by OUT - 1 each side (blur.comp)
+  for (size_t t = 0; t < k.size(); ++t) wpad[t + kBlurOut - 1] = float(k[t]);
+  impl_->taps = Tensor(dev, {kBlurTapFloats});
+  impl_->taps.upload(wpad.data());
   gpu::Kernel& kg = dev.kernels().get("calib/param_grad");
   for (int done = 0; done < max_batch; done += impl_->per_chunk) {
     Impl::Chunk ch;
@@ -135,25 +144,29 @@ void GpuLoss::set_batch(const std::vector<const LossPair*>& pairs) {
   Impl& m = *impl_;
   if (pairs.empty() || int(pairs.size()) > m.max_batch)
     throw Error("GpuLoss: batch of " + std::to_string(pairs.size()) + " (1 to " + std::to_string(m.max_batch) + ")");
-  const size_t n = size_t(m.W) * m.H, nt = size_t(m.Wt) * m.Ht;
-  std::vector<float> depth, redge, thermal;
+  const uint64_t n = uint64_t(m.W) * m.H * 4, nt = uint64_t(m.Wt) * m.Ht * 4;  // bytes per plane
+  gpu::Stream& st = m.dev.stream();
+  // Each image goes straight from its LossPair into its slot (no staging vectors); a slot that
+  // still holds the same pair is not copied again.
   size_t next = 0;
   for (Impl::Chunk& ch : m.chunks) {
-    depth.assign(n * ch.images, 0.0f);
-    redge.assign(n * ch.images, 0.0f);
-    thermal.assign(nt * ch.images, 0.0f);
-    for (int b = 0; b < ch.images && next < pairs.size(); ++b, ++next) {
-      const LossPair& p = *pairs[next];
-      if (p.width != m.W || p.height != m.H || p.thermal_width != m.Wt || p.thermal_height != m.Ht)
+    ch.held.resize(size_t(ch.images), nullptr);
+    for (int b = 0; b < ch.images; ++b) {
+      const LossPair* p = next < pairs.size() ? pairs[next++] : nullptr;
+      if (p && (p->width != m.W || p->height != m.H || p->thermal_width != m.Wt || p->thermal_height != m.Ht))
         throw Error("GpuLoss: pair of another size");
-      std::copy(p.depth.begin(), p.depth.end(), depth.begin() + ptrdiff_t(n * b));
-      std::copy(p.rgb_edge.begin(), p.rgb_edge.end(), redge.begin() + ptrdiff_t(n * b));
-      std::copy(p.thermal.begin(), p.thermal.end(), thermal.begin() + ptrdiff_t(nt * b));
+      if (p && p == ch.held[size_t(b)]) continue;
+      const uint64_t o = uint64_t(b) * n;
+      if (p) {
+        st.upload(ch.depth.span().sub(o, n), p->depth.data());
+        st.upload(ch.redge.span().sub(o, n), p->rgb_edge.data());
+        st.upload(ch.thermal.span().sub(uint64_t(b) * nt, nt), p->thermal.data());
+      } else if (ch.held[size_t(b)] || !ch.cleared) {
+        st.fill(ch.depth.span().sub(o, n), 0u);  // an unused slot: depth 0, no pixel contributes
+      }
+      ch.held[size_t(b)] = p;
     }
-    // Unused image slots keep depth 0: no pixel of theirs contributes.
-    ch.depth.upload(depth.data());
-    ch.redge.upload(redge.data());
-    ch.thermal.upload(thermal.data());
+    ch.cleared = true;
   }
   m.batch = int(pairs.size());
 }
