@@ -61,17 +61,15 @@ Metrics evaluate(const calib::ThermalParams& est, const calib::ThermalParams& tr
 // The mean loss over all `pairs` (batches of up to 10) at pyramid level `level`, for each of
 // `params` (full-resolution parameters): whether the objective prefers the truth to what the
 // optimiser found, over the same images.
-// The pixels are those of restrict_to_view at the truth (params[1]) with `margin`.
 std::vector<double> full_loss(const std::vector<calib::LossPair>& pairs, const calib::Pinhole& K, int level,
-                              const std::vector<calib::ThermalParams>& params, double margin) {
+                              const std::vector<calib::ThermalParams>& params) {
   std::vector<calib::LossPair> lp = pairs;
+  const double fr = K.fx / params[0].fx;
   for (int l = 0; l < level; ++l)
-    for (auto& p : lp) p = calib::downsample(p);
+    for (auto& p : lp) p = calib::downsample(p, fr);
   const double sc = std::ldexp(1.0, -level);
   calib::LossConfig cfg;
   cfg.K_rgb = calib::scale_pinhole(K, sc);
-  if (margin >= 0)
-    for (auto& p : lp) p = calib::restrict_to_view(p, calib::scale_params(params[1], sc), cfg.K_rgb, margin);
   const int nb = std::min<int>(10, int(lp.size()));
   calib::GpuLoss gl(gpu::Device::global(), lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, nb, cfg);
   std::vector<double> out(params.size(), 0.0);
@@ -110,8 +108,6 @@ void add_calib_experiment_command(CLI::App& app) {
   auto iterations = std::make_shared<int>(0), pairs = std::make_shared<int>(600), batch = std::make_shared<int>(10);
   auto seed = std::make_shared<uint64_t>(1);
   auto probe = std::make_shared<bool>(false);
-  auto depth_stats = std::make_shared<bool>(false);
-  cmd->add_flag("--depth-stats", *depth_stats, "Only compare the stereo matcher's depth with the true depth on the chosen frames");
   auto check = std::make_shared<bool>(false);
   cmd->add_flag("--check-truth", *check, "After calibrating, print the loss over all pairs at the truth, the start and the result, per level");
   cmd->add_flag("--probe", *probe, "Only print the loss between the truth and the initial guess, per pyramid level");
@@ -122,8 +118,6 @@ void add_calib_experiment_command(CLI::App& app) {
   cmd->add_option("--iterations", *iterations, "Total iterations (default: the schedule's)");
   cmd->add_option("--pairs", *pairs, "Pairs (default 600, or all the drive has)");
   cmd->add_option("--batch", *batch, "Batch (default 10)");
-  auto margin = std::make_shared<double>(0.1);
-  cmd->add_option("--view-margin", *margin, "Fraction of the thermal image kept clear at each stage's start (default 0.1; < 0: off)");
   cmd->add_option("--seed", *seed, "Seed of the initial error, pairs and batches (default 1)");
   cmd->add_option("--json", *json_out, "Also write the result as JSON here");
   auto bench = std::make_shared<std::vector<int>>();
@@ -144,7 +138,7 @@ void add_calib_experiment_command(CLI::App& app) {
             g[size_t(y) * W + x] = float(0.5 + 0.3 * std::sin(0.1 * x + k) * std::cos(0.13 * y));
             t[size_t(y) * W + x] = float(22300 + 300 * std::sin(0.1 * x + k + 0.02) * std::cos(0.13 * y));
           }
-        bench_pairs.push_back(calib::make_loss_pair(g, d, W, H, t, W, H));
+        bench_pairs.push_back(calib::make_loss_pair(g, d, W, H, t, W, H, 1.0));
       }
       calib::GpuLoss gl(gpu::Device::global(), W, H, W, H, *batch, cfg);
       std::vector<const calib::LossPair*> b[2];
@@ -217,7 +211,6 @@ void add_calib_experiment_command(CLI::App& app) {
     calib::CalibOptions o;
     o.stages = calib::named_schedule(*schedule, *iterations);
     o.batch = *batch;
-    o.view_margin = *margin;
     o.seed = *seed;
     o.loss.K_rgb = rf.K_rgb;
     o.progress = [](int it, int total, double loss) {
@@ -244,35 +237,8 @@ void add_calib_experiment_command(CLI::App& app) {
           std::fprintf(stderr, " %.2f:%.5f", a, gl.evaluate(calib::scale_params(calib::ThermalParams::from_vector(v), sc)));
         }
         std::fprintf(stderr, "\n");
-        for (auto& p : level) p = calib::downsample(p);
+        for (auto& p : level) p = calib::downsample(p, rf.K_rgb.fx / init.fx);
       }
-      return;
-    }
-    if (*depth_stats) {
-      // Coverage and errors of the depth the loss gets, against the truth; "parallax" is the
-      // thermal-pixel error that depth error makes through the rig's translation.
-      long long has_true = 0, has_est = 0, est_no_true = 0, bad10 = 0;
-      double par_sum = 0, par_max = 0;
-      long long par_n = 0, par_big = 0;
-      const double tn = glm::length(truth.pose().t);
-      for (size_t i = 0; i < lp.size(); ++i)
-        for (size_t k = 0; k < lp[i].depth.size(); ++k) {
-          const float de = lp[i].depth[k], dt = eval[i].depth[k];
-          has_true += dt > 0;
-          has_est += de > 0;
-          if (de > 0 && !(dt > 0)) ++est_no_true;
-          if (de > 0 && dt > 0) {
-            if (std::abs(de / dt - 1) > 0.1) ++bad10;
-            const double par = truth.fx * tn * std::abs(1.0 / de - 1.0 / dt);
-            par_sum += par;
-            par_max = std::max(par_max, par);
-            par_big += par > 0.5;
-            ++par_n;
-          }
-        }
-      std::printf("{\"true_depth_px\": %lld, \"est_depth_px\": %lld, \"est_where_no_true\": %lld, \"rel_err_over_10pct\": %lld, "
-                  "\"parallax_mean_px\": %.4f, \"parallax_max_px\": %.3f, \"parallax_over_half_px\": %lld}\n",
-                  has_true, has_est, est_no_true, bad10, par_n ? par_sum / double(par_n) : 0.0, par_max, par_big);
       return;
     }
     const Metrics before = evaluate(init, truth, rf.K_rgb, eval);
@@ -281,7 +247,7 @@ void add_calib_experiment_command(CLI::App& app) {
     print_profile();
     if (*check)
       for (int l = 0; l < 3; ++l) {
-        const auto L = full_loss(lp, rf.K_rgb, l, {init, truth, r.params}, o.view_margin);
+        const auto L = full_loss(lp, rf.K_rgb, l, {init, truth, r.params});
         std::fprintf(stderr, "level %d: loss over all pairs: start %.6f truth %.6f found %.6f\n", l, L[0], L[1], L[2]);
       }
     char line[1024];

@@ -1,8 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Calibration loss, backward: from dL/dE (the blur's adjoint, done before), dL/dS = -dL/dE at
-// each sampled inner pixel, then through the sampler's coordinate gradient and the 2x14
-// projection Jacobian to the 14 parameters. Each workgroup folds its
+// Calibration loss, backward: from dL/dE (the blur's adjoint, done before), dL/dS at each
+// sampled pixel through the central differences, then through the sampler's coordinate
+// gradient and the 2x14 projection Jacobian to the 14 parameters. Each workgroup folds its
 // WG * ITEMS pixels' 14 values in a fixed shared-memory tree into one row of `partial` (no
 // atomics). One invocation per ITEMS pixels: the host dispatches ceil(count / ITEMS).
 #include "hn_index.glsl"
@@ -13,9 +13,10 @@ layout(local_size_x = WG) in;
 layout(std430, binding = 0) readonly buffer Depth { float depth[]; };
 layout(std430, binding = 1) readonly buffer Sampled { float s[]; };  // S, Su, Sv, M0
 layout(std430, binding = 2) readonly buffer GradE { float ge[]; };
-layout(std140, binding = 3) uniform Params { vec4 P4[24]; };
+layout(std430, binding = 3) readonly buffer C { float c[]; };        // cx, cy
+layout(std140, binding = 4) uniform Params { vec4 P4[24]; };
 #define P(i) P4[(i) >> 2][(i) & 3]
-layout(std430, binding = 4) writeonly buffer Partial { float partial[]; };
+layout(std430, binding = 5) writeonly buffer Partial { float partial[]; };
 layout(push_constant) uniform Push { uint W; uint H; uint count; float scale; } pc;
 #include "calib_model.glsl"
 shared float part[NP * WG];
@@ -25,8 +26,12 @@ void accumulate(uint i, inout float g[NP]) {
   if (i >= pc.count || s[3u * pc.count + i] != 1.0) return;
   uint x = i % pc.W, y = (i / pc.W) % pc.H;
   uint n = pc.count;
-  if (x == 0u || x + 1u >= pc.W || y == 0u || y + 1u >= pc.H) return;
-  float dS = -ge[i] * pc.scale;
+  float dS = 0.0;
+  if (x > 0u) dS += 0.5 * ge[i - 1u] * c[i - 1u];
+  if (x + 1u < pc.W) dS -= 0.5 * ge[i + 1u] * c[i + 1u];
+  if (y > 0u) dS += 0.5 * ge[i - pc.W] * c[n + i - pc.W];
+  if (y + 1u < pc.H) dS -= 0.5 * ge[i + pc.W] * c[n + i + pc.W];
+  dS *= pc.scale;
   if (dS == 0.0) return;
   vec3 X = calib_back_project(float(x), float(y), depth[i]);
   vec3 Y = calib_transform(X);

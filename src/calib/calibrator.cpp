@@ -45,10 +45,11 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     total += st.iterations;
   }
   // The pyramid: levels[l][i] is pair i halved l times.
+  const double focal_ratio = o.loss.K_rgb.fx / init.fx;
   std::vector<std::vector<LossPair>> levels(size_t(max_level) + 1);
   levels[0] = pairs;
   for (int l = 1; l <= max_level; ++l)
-    for (const LossPair& p : levels[size_t(l) - 1]) levels[size_t(l)].push_back(downsample(p));
+    for (const LossPair& p : levels[size_t(l) - 1]) levels[size_t(l)].push_back(downsample(p, focal_ratio));
 
   const double px = pairs[0].thermal_width / 640.0;
   const double base_lr[kNumParams] = {2e-4, 2e-4, 2e-4, 5e-4, 5e-4, 5e-4, 0.5 * px, 0.5 * px, 0.5 * px, 0.5 * px,
@@ -62,12 +63,9 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
   for (const Stage& st : o.stages) {
     if (st.iterations == 0) continue;
     const double s = std::ldexp(1.0, -st.level);
+    const auto& lp = levels[size_t(st.level)];
     LossConfig cfg = o.loss;
     cfg.K_rgb = scale_pinhole(o.loss.K_rgb, s);
-    std::vector<LossPair> lp;
-    const ThermalParams start = scale_params(ThermalParams::from_vector(theta, init.form), s);
-    for (const LossPair& p : levels[size_t(st.level)])
-      lp.push_back(o.view_margin >= 0 ? restrict_to_view(p, start, cfg.K_rgb, o.view_margin) : p);
     GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, batch, cfg);
     std::vector<size_t> order(lp.size());
     for (int it = 0; it < st.iterations; ++it) {

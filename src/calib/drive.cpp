@@ -215,12 +215,13 @@ std::vector<LossPair> load_pairs(const std::vector<fs::path>& dirs, const RigFil
     frames.resize(size_t(max_pairs));
     std::sort(frames.begin(), frames.end(), [](const DriveFrame& a, const DriveFrame& b) { return a.key < b.key; });
   }
+  const double ratio = rig.K_rgb.fx / rig.initial.fx;
   std::vector<LossPair> out;
   for (const DriveFrame& f : frames) {
     FrameData d = load_frame(f, rig, depth);
     if (!out.empty() && (d.width != out[0].width || d.height != out[0].height))
       throw InputError(f.rgb_left.string() + ": RGB image size differs from the drive's first frame");
-    out.push_back(make_loss_pair(d.grey, d.depth, d.width, d.height, d.thermal, d.thermal_width, d.thermal_height, kEdgeSmooth));
+    out.push_back(make_loss_pair(d.grey, d.depth, d.width, d.height, d.thermal, d.thermal_width, d.thermal_height, ratio));
     if (keys) keys->push_back(f.key);
   }
   return out;

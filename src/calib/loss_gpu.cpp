@@ -1,5 +1,5 @@
-// The calibration loss on the GPU (formulas in calib/loss.hpp): project + sample the thermal
-// edge map, edge difference, the 51-tap Gaussian (calib/blur_x, blur_y; zero border, its own adjoint), then
+// The calibration loss on the GPU (formulas in calib/loss.hpp): project + sample, edge
+// difference, the 51-tap Gaussian (calib/blur_x, blur_y; zero border, its own adjoint), then
 // the per-pixel parameter gradient folded per workgroup and summed by ops::sum_batch.
 // The batch is split into chunks of images whose four sample planes fit one binding (a
 // 1920x650 image's are 20 MB; lavapipe allows 128 MiB); each chunk is one set of dispatches.
@@ -77,7 +77,7 @@ struct GpuLoss::Impl {
   int per_chunk = 1;  // images per chunk
   struct Chunk {
     int images = 0;
-    Tensor depth, redge, thermal, sampled, e, tmp, blurred, grad_e, partial;
+    Tensor depth, redge, thermal, sampled, e, c, tmp, blurred, grad_e, partial;
     uint32_t groups = 0;
     std::vector<const LossPair*> held;  // the pair in each slot (nullptr: none)
     bool cleared = false;               // whether the unused slots' depth has been zeroed
@@ -126,6 +126,7 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
     ch.thermal = Tensor(dev, {int64_t(Wt) * Ht * ch.images});
     ch.sampled = Tensor(dev, {4 * m});
     ch.e = Tensor(dev, {m});
+    ch.c = Tensor(dev, {2 * m});
     ch.tmp = Tensor(dev, {m});
     ch.blurred = Tensor(dev, {m});
     ch.grad_e = Tensor(dev, {m});
@@ -188,14 +189,14 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
     const uint32_t n = uint32_t(ch.images) * uint32_t(m.W) * uint32_t(m.H);
     st.dispatch(kp, {ch.depth.span(), ch.thermal.span(), m.params.span(), ch.sampled.span()},
                 ProjectPush{uint32_t(m.W), uint32_t(m.H), uint32_t(m.Wt), uint32_t(m.Ht), n}, st.groups_for(kp, n));
-    st.dispatch(ke, {ch.sampled.span(), ch.redge.span(), ch.e.span()},
+    st.dispatch(ke, {ch.sampled.span(), ch.redge.span(), ch.e.span(), ch.c.span()},
                 EdgePush{uint32_t(m.W), uint32_t(m.H), n}, st.groups_for(ke, n));
     m.run_blur(ch, ch.e, ch.blurred);
     losses.push_back(ops::sum_squares(ch.blurred));
     if (!grad) continue;
     // dL/dblurred = 2 blurred / N: the factor rides on the gradient kernel's scale.
     m.run_blur(ch, ch.blurred, ch.grad_e);
-    st.dispatch(kg, {ch.depth.span(), ch.sampled.span(), ch.grad_e.span(), m.params.span(), ch.partial.span()},
+    st.dispatch(kg, {ch.depth.span(), ch.sampled.span(), ch.grad_e.span(), ch.c.span(), m.params.span(), ch.partial.span()},
                 GradPush{uint32_t(m.W), uint32_t(m.H), n, float(2.0 / N)}, st.groups_for(kg, (n + kGradItems - 1) / kGradItems));
     grads.push_back(ops::sum_batch(ch.partial));
   }

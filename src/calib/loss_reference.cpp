@@ -70,12 +70,19 @@ double loss_reference(const std::vector<const LossPair*>& pairs, const ThermalPa
         Sv[i] = (1 - ax) * (t01 - t00) + ax * (t11 - t10);
         M0[i] = 2;
       }
-    std::vector<double> E(n, 0.0);
+    std::vector<double> E(n, 0.0), cx(n, 0.0), cy(n, 0.0);
     for (int y = 1; y + 1 < H; ++y)
       for (int x = 1; x + 1 < W; ++x) {
         const size_t i = size_t(y) * W + x;
-        if (M0[i] == 2) E[i] = p.rgb_edge[i] - S[i];
-        else if (M0[i] == 1) E[i] = p.rgb_edge[i];  // depth but no thermal edge here
+        if (!(M0[i] == 2 && M0[i - 1] == 2 && M0[i + 1] == 2 && M0[i - W] == 2 && M0[i + W] == 2)) {
+          if (M0[i]) E[i] = p.rgb_edge[i];  // depth but no thermal edge here
+          continue;
+        }
+        const double gx = 0.5 * (S[i + 1] - S[i - 1]), gy = 0.5 * (S[i + W] - S[i - W]);
+        const double mag = std::sqrt(gx * gx + gy * gy + 1e-6);
+        E[i] = p.rgb_edge[i] - mag;
+        cx[i] = -gx / mag;
+        cy[i] = -gy / mag;
       }
     std::vector<double> B = blur(E, W, H, k);
     for (double b : B) L += b * b / N;
@@ -85,8 +92,14 @@ double loss_reference(const std::vector<const LossPair*>& pairs, const ThermalPa
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x) {
         const size_t i = size_t(y) * W + x;
-        if (M0[i] != 2 || x == 0 || y == 0 || x + 1 == W || y + 1 == H) continue;
-        const double dS = -dE[i];
+        if (M0[i] != 2) continue;
+        auto ax = [&](size_t j) { return dE[j] * cx[j]; };
+        auto ay = [&](size_t j) { return dE[j] * cy[j]; };
+        double dS = 0;
+        if (x > 0) dS += 0.5 * ax(i - 1);
+        if (x + 1 < W) dS -= 0.5 * ax(i + 1);
+        if (y > 0) dS += 0.5 * ay(i - W);
+        if (y + 1 < H) dS -= 0.5 * ay(i + W);
         if (dS == 0) continue;
         glm::dvec2 q;
         Mat2x14 J;

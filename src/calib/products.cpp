@@ -62,7 +62,7 @@ void write_edge_overlay(const std::filesystem::path& path, const LossPair& pair,
       if (!(q.x >= 0 && q.x <= Wt - 1 && q.y >= 0 && q.y <= Ht - 1)) continue;
       S[size_t(y) * W + x] = pair.thermal[size_t(std::lround(q.y)) * Wt + size_t(std::lround(q.x))];
     }
-  const std::vector<float>& e = S;  // pair.thermal is the thermal edge map already
+  const std::vector<float> e = edge_magnitude(S, W, H);
   io::Image im = io::Image::make(W, H, 3, 8);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {

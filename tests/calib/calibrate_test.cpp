@@ -56,7 +56,7 @@ TEST_CASE("calibrator: Adam on the GPU loss recovers a perturbed calibration of 
         project(truth, back_project(K, x, y, depth[i]), q);
         grey[i] = float(0.5 + 0.2 * field(q.x, q.y, k));
       }
-    pairs.push_back(make_loss_pair(grey, depth, W, H, th, Wt, Ht));
+    pairs.push_back(make_loss_pair(grey, depth, W, H, th, Wt, Ht, K.fx / truth.fx));
   }
   ThermalParams init = truth;
   Pose T = truth.pose();

@@ -49,7 +49,7 @@ Scene make_scene(int W, int H, int Wt, int Ht, int n_pairs, uint64_t seed) {
         project(s.truth, back_project(s.cfg.K_rgb, x, y, depth[i] > 0 ? depth[i] : 6.0), q);
         grey[i] = float(0.5 + 0.2 * field(q.x, q.y, k));
       }
-    s.pairs.push_back(make_loss_pair(grey, depth, W, H, th, Wt, Ht));
+    s.pairs.push_back(make_loss_pair(grey, depth, W, H, th, Wt, Ht, s.cfg.K_rgb.fx / s.truth.fx));
   }
   s.cfg.blur_taps = 11;  // small images: a 51-tap blur would span them several times over
   s.cfg.blur_sigma = 2;

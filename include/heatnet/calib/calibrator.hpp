@@ -33,10 +33,6 @@ struct CalibOptions {
   int batch = 10;
   uint64_t seed = 1;
   LossConfig loss;                     // K_rgb of the finest level; blur 51 taps, sigma 3
-  // Each stage uses only the RGB pixels that land this far (a fraction of each thermal
-  // dimension) inside the thermal image under the stage's starting parameters
-  // (restrict_to_view); < 0: all pixels with depth.
-  double view_margin = 0.1;
   // Called after every iteration: (iteration done, total, loss of the batch).
   std::function<void(int, int, double)> progress;
 };

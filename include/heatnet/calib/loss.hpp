@@ -7,25 +7,18 @@
 // q(p) = project(params, X); S(p) = bilinear sample of the normalised thermal image at q(p)
 // (integer coordinates are pixel centres); M0(p) = 1 where d > 0, the point is in front and q
 // lies inside [0, Wt-1] x [0, Ht-1].
-// Edges: |g| = sqrt(gx^2 + gy^2 + 1e-6) of central differences (f(x+1) - f(x-1)) / 2, of the
-// RGB grey on the RGB grid and of the thermal image on the thermal grid (both first smoothed,
-// see make_loss_pair). The sign of an edge differs between visible and thermal (a warm wall can
-// be dark), so the loss compares magnitudes: E(p) = |grad R|(p) - S(p), S(p) the bilinear
-// sample of the thermal edge map at q(p), where M0(p) = 1; E(p) = |grad R|(p) where p has
-// depth but is not sampled (else pushing RGB pixels out of the thermal image would lower the
-// loss: with a constant-N mean it did, and focal lengths grew 10-30% on the synthetic rig);
-// E = 0 without depth and on the one-pixel border.
-// Why the thermal edges are taken on the thermal grid and then sampled, not (as the paper
-// writes it) taken of the sampled image on the RGB grid: the latter scales every thermal edge
-// by the local thermal-per-RGB-pixel scale J (focal length and distortion), so the blurred
-// thermal edge map grows with J and the loss, A - 2BJ + CJ^2, is least where J = B / C, not at
-// the truth, wherever thermal edges have no RGB counterpart (on the synthetic rig the result
-// had a lower loss than the truth, with focal length and k1 off). A sampled edge map is
-// invariant to J to first order: edges per RGB pixel grow with J, each one's width in RGB
-// pixels shrinks with it. The gradient is also simpler: S(p) depends on q(p) alone.
-// Normalisation (constants, independent of the parameters): the RGB edges are divided by their
-// mean over the pixels with depth, the thermal edge map by its mean over the thermal grid, so
-// both blurred maps average about 1 per RGB pixel.
+// Edges: |g| = sqrt(gx^2 + gy^2 + 1e-6) of central differences (f(x+1) - f(x-1)) / 2 on the
+// RGB grid. The sign of an edge differs between visible and thermal (a warm wall can be dark),
+// so the loss compares gradient magnitudes: E(p) = |grad R|(p) - |grad S|(p) where p and its
+// four neighbours have M0 = 1; E(p) = |grad R|(p) where p has depth but not all five are
+// sampled (else pushing RGB pixels out of the thermal image would lower the loss: with a
+// constant-N mean it did, and focal lengths grew 10-30% on the synthetic rig); E = 0 without
+// depth and on the image border.
+// Normalisation (constants, independent of the parameters): R is grey in [0, 1] divided by
+// the mean |grad R| over the pixels with depth; the thermal image (raw counts less their mean)
+// is multiplied by (f_rgb / f_thermal_initial) / mean |grad T| (on the thermal grid): one RGB
+// pixel spans about f_thermal / f_rgb thermal pixels, so both edge maps have mean about 1 per
+// RGB pixel.
 // Loss: L = (1 / (B H W)) sum over the batch and pixels of (G * E)^2, G the 51-tap sigma-3
 // Gaussian (cv::getGaussianKernel) applied separably with a zero border.
 #include <memory>
@@ -42,17 +35,12 @@ namespace heatnet::calib {
 // One RGB/thermal pair prepared for the loss: normalised as above.
 struct LossPair {
   int width = 0, height = 0;            // RGB grid
-  std::vector<float> grey;              // RGB as grey in [0, 1], smoothed (kept for the pyramid)
+  std::vector<float> grey;              // RGB as grey in [0, 1] (kept for the pyramid)
   std::vector<float> depth;             // metres, 0 = none
   std::vector<float> rgb_edge;          // |grad R| normalised, 0 on the border
   int thermal_width = 0, thermal_height = 0;
-  std::vector<float> thermal;           // normalised thermal edge magnitude (what the loss samples)
-  std::vector<float> thermal_grey;      // the smoothed thermal, mean 0 (kept for the pyramid)
-  double smooth = 0;                    // the smoothing sigma it was made with (each level's)
+  std::vector<float> thermal;           // normalised thermal values
 };
-
-// The smoothing load_pairs uses (make_loss_pair's `smooth`).
-constexpr double kEdgeSmooth = 1.0;
 
 struct LossConfig {
   Pinhole K_rgb;
@@ -63,22 +51,13 @@ struct LossConfig {
 // |grad| of an image by central differences (0 on the one-pixel border), sqrt(gx^2+gy^2+1e-6).
 std::vector<float> edge_magnitude(const std::vector<float>& img, int width, int height);
 // Builds a LossPair from grey RGB in [0, 1], depth in metres and raw thermal counts.
-// `smooth` > 0: both images are first smoothed by a Gaussian of that sigma (pixels of each
-// image's own grid), so that sensor noise adds less of a floor to the edge magnitudes.
+// `focal_ratio` is f_rgb / f_thermal of the initial guess (the scale of the thermal edges).
 LossPair make_loss_pair(const std::vector<float>& grey, const std::vector<float>& depth, int width, int height,
                         const std::vector<float>& thermal_raw, int thermal_width, int thermal_height,
-                        double smooth = 0);
+                        double focal_ratio);
 // The pair at half resolution (2x2 means of grey and thermal; depth: the mean where all four
-// have depth, else 0; smoothed again by p.smooth, edges recomputed and renormalised);
-// intrinsics follow scale_*(0.5).
-LossPair downsample(const LossPair& p);
-// The pair with depth removed (so the loss ignores them) from RGB pixels that do not land at
-// least `margin` (a fraction of each thermal dimension) inside the thermal image under
-// `params` (of this pair's level). The calibrator fixes this set at the start of each stage:
-// where pixels may enter and leave the thermal image, the loss depends on how much RGB is
-// covered, not only on alignment (on the synthetic rig the optimum then widened the thermal
-// view with distortion and had a lower loss than the truth).
-LossPair restrict_to_view(const LossPair& p, const ThermalParams& params, const Pinhole& K_rgb, double margin);
+// have depth, else 0; edges recomputed and renormalised); intrinsics follow scale_*(0.5).
+LossPair downsample(const LossPair& p, double focal_ratio);
 // Intrinsics of an image scaled by s (pixel centres stay pixel centres: c' = (c + 0.5) s - 0.5).
 ThermalParams scale_params(const ThermalParams& p, double s);
 Pinhole scale_pinhole(const Pinhole& K, double s);
