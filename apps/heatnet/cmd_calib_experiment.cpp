@@ -108,13 +108,15 @@ void add_calib_experiment_command(CLI::App& app) {
   auto iterations = std::make_shared<int>(0), pairs = std::make_shared<int>(600), batch = std::make_shared<int>(10);
   auto seed = std::make_shared<uint64_t>(1);
   auto probe = std::make_shared<bool>(false);
+  auto depth_stats = std::make_shared<bool>(false);
+  cmd->add_flag("--depth-stats", *depth_stats, "Only compare the depth the loss gets with the true depth on the chosen frames");
   auto check = std::make_shared<bool>(false);
   cmd->add_flag("--check-truth", *check, "After calibrating, print the loss over all pairs at the truth, the start and the result, per level");
   cmd->add_flag("--probe", *probe, "Only print the loss between the truth and the initial guess, per pyramid level");
   cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
   cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
   cmd->add_option("--depth", *depth, "stereo (default) or files")->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", *schedule, "paper (default) or pyramid")->check(CLI::IsMember({"paper", "pyramid"}));
+  cmd->add_option("--schedule", *schedule, "paper (default), pyramid or pyramid2")->check(CLI::IsMember({"paper", "pyramid", "pyramid2"}));
   cmd->add_option("--iterations", *iterations, "Total iterations (default: the schedule's)");
   cmd->add_option("--pairs", *pairs, "Pairs (default 600, or all the drive has)");
   cmd->add_option("--batch", *batch, "Batch (default 10)");
@@ -239,6 +241,33 @@ void add_calib_experiment_command(CLI::App& app) {
         std::fprintf(stderr, "\n");
         for (auto& p : level) p = calib::downsample(p, rf.K_rgb.fx / init.fx);
       }
+      return;
+    }
+    if (*depth_stats) {
+      // Coverage and errors of the depth the loss gets, against the truth; "parallax" is the
+      // thermal-pixel error that a depth error makes through the rig's translation.
+      if (eval.size() != lp.size()) throw UsageError("--depth-stats needs --pairs at least the drive's frame count");
+      long long has_true = 0, has_est = 0, est_no_true = 0, bad10 = 0, par_n = 0, par_big = 0;
+      double par_sum = 0, par_max = 0;
+      const double tn = glm::length(truth.pose().t);
+      for (size_t i = 0; i < lp.size(); ++i)
+        for (size_t k = 0; k < lp[i].depth.size(); ++k) {
+          const float de = lp[i].depth[k], dt = eval[i].depth[k];
+          has_true += dt > 0;
+          has_est += de > 0;
+          if (de > 0 && !(dt > 0)) ++est_no_true;
+          if (de > 0 && dt > 0) {
+            if (std::abs(de / dt - 1) > 0.1) ++bad10;
+            const double par = truth.fx * tn * std::abs(1.0 / de - 1.0 / dt);
+            par_sum += par;
+            par_max = std::max(par_max, par);
+            par_big += par > 0.5;
+            ++par_n;
+          }
+        }
+      std::printf("{\"true_depth_px\": %lld, \"est_depth_px\": %lld, \"est_where_no_true\": %lld, \"rel_err_over_10pct\": %lld, "
+                  "\"parallax_mean_px\": %.4f, \"parallax_max_px\": %.3f, \"parallax_over_half_px\": %lld}\n",
+                  has_true, has_est, est_no_true, bad10, par_n ? par_sum / double(par_n) : 0.0, par_max, par_big);
       return;
     }
     const Metrics before = evaluate(init, truth, rf.K_rgb, eval);

@@ -78,14 +78,15 @@ void add_calibrate_command(CLI::App& app) {
       "Writes CALIB.json (K_thermal, dist_thermal, T_thermal_from_rgb, K_rgb, baseline_m, final_loss, iterations)\n"
       "and beside it <stem>_camchain.yaml, <stem>_loss.png, <stem>_before.png, <stem>_after.png.\n"
       "Schedules: paper (8000 iterations at full resolution, step halved every 500), pyramid (1/4, 1/2, 1/1\n"
-      "resolution, 1250 iterations); --iterations rescales either.");
+      "resolution, 1250 iterations), pyramid2 (1/2, 1/1, 900 iterations); --iterations rescales any.");
   auto a = std::make_shared<CalibrateArgs>();
   cmd->add_option("--data", a->data, "Drive folder (or a folder of drives: all of them)")->required()->type_name("DIR");
   cmd->add_option("--rig", a->rig, "Rig file (JSON)")->required()->type_name("RIG.json");
   cmd->add_option("--out", a->out, "Calibration output (JSON)")->required()->type_name("CALIB.json");
   cmd->add_option("--depth", a->depth, "stereo (OpenCV SGBM on fl_rgb/fr_rgb, default) or files")
       ->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", a->schedule, "paper (default) or pyramid")->check(CLI::IsMember({"paper", "pyramid"}));
+  cmd->add_option("--schedule", a->schedule, "paper (default), pyramid or pyramid2")
+      ->check(CLI::IsMember({"paper", "pyramid", "pyramid2"}));
   cmd->add_option("--iterations", a->iterations, "Total iterations (default: the schedule's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", a->batch, "Pairs per iteration (default 10)")->check(CLI::PositiveNumber);
   cmd->add_option("--pairs", a->pairs, "Random pairs drawn from the drive (default 600)")->check(CLI::PositiveNumber);

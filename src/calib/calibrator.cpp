@@ -18,8 +18,10 @@ std::vector<Stage> named_schedule(const std::string& name, int iterations) {
     s = {Stage{0, 8000, 500, 1.0}};
   } else if (name == "pyramid") {
     s = {Stage{2, 600, 200, 1.0}, Stage{1, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}};
+  } else if (name == "pyramid2") {
+    s = {Stage{1, 600, 200, 1.0}, Stage{0, 300, 100, 0.5}};
   } else {
-    throw UsageError("unknown schedule '" + name + "' (paper or pyramid)");
+    throw UsageError("unknown schedule '" + name + "' (paper, pyramid or pyramid2)");
   }
   if (iterations > 0) {
     int total = 0;

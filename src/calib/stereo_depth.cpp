@@ -1,10 +1,12 @@
 // Depth from the rectified RGB stereo pair with OpenCV's semi-global matcher. The disparity
 // range covers depths from 1.5 m (rounded up to OpenCV's multiple of 16, at most 256); a
-// left-right check and the speckle filter drop unreliable matches, which become "no depth".
+// left-right check and the speckle filter drop unreliable matches, which become "no depth";
+// so do far matches and a 2-pixel rim of every valid region (below).
 #include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "heatnet/calib/drive.hpp"
 #include "heatnet/error.hpp"
@@ -21,12 +23,18 @@ std::vector<float> stereo_depth(const std::vector<uint8_t>& left, const std::vec
   cv::Mat l(H, W, CV_8UC1, const_cast<uint8_t*>(left.data())), r(H, W, CV_8UC1, const_cast<uint8_t*>(right.data()));
   cv::Mat disp;
   sgbm->compute(l, r, disp);  // CV_16S, disparity * 16; invalid < 0
+  // Only matches at least 2 px of disparity (nearer than f b / 2) and 2 px inside a valid
+  // region survive: the matcher fattens foreground into the sky and textureless background at
+  // depth edges, exactly where the loss's edges are (on the synthetic rig 8% of its depth
+  // pixels had no true depth at all).
+  cv::Mat valid(H, W, CV_8U);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) valid.at<uint8_t>(y, x) = disp.at<int16_t>(y, x) >= 2 * 16 ? 255 : 0;
+  cv::erode(valid, valid, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5)));
   std::vector<float> depth(size_t(W) * H, 0.0f);
   for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const double d = disp.at<int16_t>(y, x) / 16.0;
-      if (d > 0.5) depth[size_t(y) * W + x] = float(f * baseline / d);
-    }
+    for (int x = 0; x < W; ++x)
+      if (valid.at<uint8_t>(y, x)) depth[size_t(y) * W + x] = float(f * baseline / (disp.at<int16_t>(y, x) / 16.0));
   return depth;
 }
 

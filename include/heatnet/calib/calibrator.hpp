@@ -39,7 +39,9 @@ struct CalibOptions {
 
 // Named schedules: "paper" (8000 iterations at full resolution, halved every 500) and
 // "pyramid" (1/4 resolution 600 iterations halved every 200, 1/2 resolution 500 halved every
-// 170 from half the step, full resolution 150 halved every 50 from a quarter). `iterations`
+// 170 from half the step, full resolution 150 halved every 50 from a quarter), "pyramid2"
+// (1/2 resolution 600 halved every 200, full resolution 300 halved every 100 from half the
+// step: the 1/4 level of a small rig is smaller than the blur's aperture). `iterations`
 // > 0 rescales the iteration counts (and halving periods) to that total.
 std::vector<Stage> named_schedule(const std::string& name, int iterations = 0);
 
