@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 
 #include "commands.hpp"
@@ -33,6 +34,38 @@ Metrics evaluate(const calib::ThermalParams& est, const calib::ThermalParams& tr
   return calib::calibration_accuracy(est, truth, K, frames);
 }
 
+// The mean loss over all `pairs` (batches of up to 10) at pyramid level `level`, for each of
+// `params` (full-resolution parameters): whether the objective prefers the truth to what the
+// optimiser found, over the same images.
+std::vector<double> full_loss(const std::vector<calib::LossPair>& pairs, const calib::Pinhole& K, int level,
+                              const std::vector<calib::ThermalParams>& params) {
+  std::vector<calib::LossPair> lp = pairs;
+  const double fr = K.fx / params[0].fx;
+  for (int l = 0; l < level; ++l)
+    for (auto& p : lp) p = calib::downsample(p, fr);
+  const double sc = std::ldexp(1.0, -level);
+  calib::LossConfig cfg;
+  cfg.K_rgb = calib::scale_pinhole(K, sc);
+  const int nb = std::min<int>(10, int(lp.size()));
+  calib::GpuLoss gl(gpu::Device::global(), lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, nb, cfg);
+  std::vector<double> out(params.size(), 0.0);
+  for (size_t i = 0; i < lp.size(); i += size_t(nb)) {
+    std::vector<const calib::LossPair*> b;
+    for (size_t j = i; j < std::min(lp.size(), i + size_t(nb)); ++j) b.push_back(&lp[j]);
+    gl.set_batch(b);
+    for (size_t k = 0; k < params.size(); ++k)
+      out[k] += gl.evaluate(calib::scale_params(params[k], sc)) * double(b.size()) / double(lp.size());
+  }
+  return out;
+}
+
+// With HEATNET_PROFILE=1: GPU time per kernel (timestamps) on stderr.
+void print_profile() {
+  if (!std::getenv("HEATNET_PROFILE")) return;
+  for (const auto& [name, t] : gpu::Device::global().stream().timings())
+    std::fprintf(stderr, "  %-28s %8llu dispatches %10.1f ms\n", name.c_str(), (unsigned long long)t.count, t.total_ms);
+}
+
 }  // namespace
 
 void add_calib_experiment_command(CLI::App& app) {
@@ -51,11 +84,15 @@ void add_calib_experiment_command(CLI::App& app) {
   auto iterations = std::make_shared<int>(0), pairs = std::make_shared<int>(600), batch = std::make_shared<int>(10);
   auto seed = std::make_shared<uint64_t>(1);
   auto probe = std::make_shared<bool>(false);
+  auto depth_stats = std::make_shared<bool>(false);
+  cmd->add_flag("--depth-stats", *depth_stats, "Only compare the depth the loss gets with the true depth on the chosen frames");
+  auto check = std::make_shared<bool>(false);
+  cmd->add_flag("--check-truth", *check, "After calibrating, print the loss over all pairs at the truth, the start and the result, per level");
   cmd->add_flag("--probe", *probe, "Only print the loss between the truth and the initial guess, per pyramid level");
   cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
   cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
   cmd->add_option("--depth", *depth, "stereo (default) or files")->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", *schedule, "paper (default) or pyramid")->check(CLI::IsMember({"paper", "pyramid"}));
+  cmd->add_option("--schedule", *schedule, "paper (default), pyramid or pyramid2")->check(CLI::IsMember({"paper", "pyramid", "pyramid2"}));
   cmd->add_option("--iterations", *iterations, "Total iterations (default: the schedule's)");
   cmd->add_option("--pairs", *pairs, "Pairs (default 600, or all the drive has)");
   cmd->add_option("--batch", *batch, "Batch (default 10)");
@@ -69,8 +106,10 @@ void add_calib_experiment_command(CLI::App& app) {
       const int W = (*bench)[0], H = (*bench)[1];
       calib::LossConfig cfg;
       cfg.K_rgb = {0.8 * W, 0.8 * W, W / 2.0, H / 2.0};
+      // Two batches of distinct pairs, alternated, so every iteration uploads its images as a
+      // calibration with random batches does.
       std::vector<calib::LossPair> bench_pairs;
-      for (int k = 0; k < *batch; ++k) {
+      for (int k = 0; k < 2 * *batch; ++k) {
         std::vector<float> g(size_t(W) * H), d(size_t(W) * H, 8.0f), t(size_t(W) * H);
         for (int y = 0; y < H; ++y)
           for (int x = 0; x < W; ++x) {
@@ -80,21 +119,27 @@ void add_calib_experiment_command(CLI::App& app) {
         bench_pairs.push_back(calib::make_loss_pair(g, d, W, H, t, W, H, 1.0));
       }
       calib::GpuLoss gl(gpu::Device::global(), W, H, W, H, *batch, cfg);
-      std::vector<const calib::LossPair*> b;
-      for (const auto& p : bench_pairs) b.push_back(&p);
+      std::vector<const calib::LossPair*> b[2];
+      for (size_t k = 0; k < bench_pairs.size(); ++k) b[k % 2].push_back(&bench_pairs[k]);
       calib::ThermalParams prm = calib::initial_guess(cfg.K_rgb.fx * 0.01, 0.01, W, H);
       calib::ParamVec grad;
-      gl.set_batch(b);
+      gl.set_batch(b[1]);
       gl.evaluate(prm, &grad);  // warm-up: pipelines, allocations
-      const int reps = 3;
+      const int reps = 4;
       const auto t0 = std::chrono::steady_clock::now();
+      std::clock_t c0 = std::clock();
       for (int i = 0; i < reps; ++i) {
-        gl.set_batch(b);
+        gl.set_batch(b[i % 2]);
         gl.evaluate(prm, &grad);
       }
       const double ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
-      std::printf("{\"size\": [%d, %d], \"batch\": %d, \"ms_per_iteration\": %.1f, \"paper_schedule_s\": %.0f}\n", W, H,
-                  *batch, ms, ms * 8000 / 1e3);
+      // CPU time of the process (lavapipe's threads included): on this shared 2-core machine
+      // the wall time depends on what else runs, the CPU time much less.
+      const double cpu_ms = 1e3 * double(std::clock() - c0) / CLOCKS_PER_SEC / reps;
+      std::printf("{\"size\": [%d, %d], \"batch\": %d, \"ms_per_iteration\": %.1f, \"cpu_ms_per_iteration\": %.1f, "
+                  "\"paper_schedule_s\": %.0f}\n",
+                  W, H, *batch, ms, cpu_ms, ms * 8000 / 1e3);
+      print_profile();
       return;
     }
     const synth::Rig rig = synth::read_rig_json(*truth_path);
@@ -174,12 +219,42 @@ void add_calib_experiment_command(CLI::App& app) {
       }
       return;
     }
+    if (*depth_stats) {
+      // Coverage and errors of the depth the loss gets, against the truth; "parallax" is the
+      // thermal-pixel error that a depth error makes through the rig's translation.
+      if (eval.size() != lp.size()) throw UsageError("--depth-stats needs --pairs at least the drive's frame count");
+      long long has_true = 0, has_est = 0, est_no_true = 0, bad10 = 0, par_n = 0, par_big = 0;
+      double par_sum = 0, par_max = 0;
+      const double tn = glm::length(truth.pose().t);
+      for (size_t i = 0; i < lp.size(); ++i)
+        for (size_t k = 0; k < lp[i].depth.size(); ++k) {
+          const float de = lp[i].depth[k], dt = eval[i].depth[k];
+          has_true += dt > 0;
+          has_est += de > 0;
+          if (de > 0 && !(dt > 0)) ++est_no_true;
+          if (de > 0 && dt > 0) {
+            if (std::abs(de / dt - 1) > 0.1) ++bad10;
+            const double par = truth.fx * tn * std::abs(1.0 / de - 1.0 / dt);
+            par_sum += par;
+            par_max = std::max(par_max, par);
+            par_big += par > 0.5;
+            ++par_n;
+          }
+        }
+      std::printf("{\"true_depth_px\": %lld, \"est_depth_px\": %lld, \"est_where_no_true\": %lld, \"rel_err_over_10pct\": %lld, "
+                  "\"parallax_mean_px\": %.4f, \"parallax_max_px\": %.3f, \"parallax_over_half_px\": %lld}\n",
+                  has_true, has_est, est_no_true, bad10, par_n ? par_sum / double(par_n) : 0.0, par_max, par_big);
+      return;
+    }
     const Metrics before = evaluate(init, truth, rf.K_rgb, eval);
     const calib::CalibRun r = calib::calibrate(gpu::Device::global(), lp, init, o);
     const Metrics after = evaluate(r.params, truth, rf.K_rgb, eval);
-    if (std::getenv("HEATNET_PROFILE"))
-      for (const auto& [name, t] : gpu::Device::global().stream().timings())
-        std::fprintf(stderr, "  %-28s %8llu dispatches %10.1f ms\n", name.c_str(), (unsigned long long)t.count, t.total_ms);
+    print_profile();
+    if (*check)
+      for (int l = 0; l < 3; ++l) {
+        const auto L = full_loss(lp, rf.K_rgb, l, {init, truth, r.params});
+        std::fprintf(stderr, "level %d: loss over all pairs: start %.6f truth %.6f found %.6f\n", l, L[0], L[1], L[2]);
+      }
     char line[1024];
     std::snprintf(line, sizeof line,
                   "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"pairs\": %zu, \"rgb\": [%d, %d], \"thermal\": [%d, %d], "
