@@ -10,6 +10,7 @@
 
 #include "heatnet/nn/checkpoint.hpp"
 #include "heatnet/nn/presets.hpp"
+#include "io/temp_dir.hpp"
 #include "support/run_command.hpp"
 
 using namespace heatnet;
@@ -27,9 +28,8 @@ TEST_CASE("the authors' PyTorch state dict loads into heatnet-r50 and heatnet's 
     WARN("SKIP: /usr/bin/python3 cannot import torch (install python3-torch); interop not checked");
     return;
   }
-  fs::path dir = fs::temp_directory_path() / "heatnet_interop_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  test::TempDir tmp("interop");  // per run: parallel runs of the suite must not share it
+  const fs::path& dir = tmp.path;
   std::string d = dir.string();
   // PyTorch's own initialisation, running statistics and batch counters made non-default so
   // buffers are checked too.
