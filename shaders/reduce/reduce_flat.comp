@@ -1,25 +1,34 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// One level of the deterministic sum tree: invocation i folds the FAN consecutive elements
-// [i * FAN, (i + 1) * FAN) in order into dst[i]. The host repeats levels until one value is
-// left; `square` is set on the first level, `scale` on the last. No shared memory or
-// barriers: llvmpipe runs a workgroup's barriers as coroutine switches, which made the
-// earlier 256-lane shared-memory tree run at a tenth of the copy bandwidth.
+// One level of the deterministic sum tree: each workgroup folds WG * ITEMS consecutive
+// elements (strided per lane, then a shared-memory tree) into dst[group]. The host repeats
+// levels until one value is left; `square` is set on the first level, `scale` on the last.
 #include "hn_index.glsl"
-#define FAN 16u
-layout(local_size_x = 64) in;
+#define WG 256
+#define ITEMS 8
+layout(local_size_x = WG) in;
 layout(std430, binding = 0) readonly buffer Src { float src[]; };
 layout(std430, binding = 1) writeonly buffer Dst { float dst[]; };
 layout(push_constant) uniform Push { uint count; uint square; float scale; } pc;
+shared float part[WG];
 void main() {
-  uint i = hn_global_index();
-  uint base = i * FAN;
-  if (base >= pc.count) return;
-  uint end = min(base + FAN, pc.count);
+  uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+  uint base = group * (WG * ITEMS);
+  if (base >= pc.count) return;  // uniform per group: groups past the end from x/y folding
+  uint lid = gl_LocalInvocationID.x;
   float acc = 0.0;
-  for (uint j = base; j < end; ++j) {
-    float v = src[j];
-    acc += pc.square != 0u ? v * v : v;
+  for (uint k = 0; k < ITEMS; ++k) {
+    uint i = base + k * WG + lid;
+    if (i < pc.count) {
+      float v = src[i];
+      acc += pc.square != 0 ? v * v : v;
+    }
   }
-  dst[i] = acc * pc.scale;
+  part[lid] = acc;
+  barrier();
+  for (uint s = WG / 2; s > 0; s >>= 1) {
+    if (lid < s) part[lid] += part[lid + s];
+    barrier();
+  }
+  if (lid == 0) dst[group] = part[0] * pc.scale;
 }

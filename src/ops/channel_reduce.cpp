@@ -1,7 +1,5 @@
 #include "ops/channel_reduce.hpp"
 
-#include <algorithm>
-
 #include "heatnet/gpu/kernel.hpp"
 #include "heatnet/gpu/stream.hpp"
 #include "ops/chunked_dispatch.hpp"
@@ -10,25 +8,13 @@
 namespace heatnet::ops::detail {
 
 namespace {
-constexpr uint64_t kMaxLoopTrips = 32768;  // per invocation: llvmpipe ends longer loops silently
-
 struct ReducePush {
-  uint32_t planes, plane0, channels, inner, x_off, dy_off, mean_off, segments;
+  uint32_t planes, plane0, channels, inner, x_off, dy_off, mean_off;
 };
 struct CombinePush {
-  uint32_t channels, samples, segments, o_off;
+  uint32_t channels, samples, o_off;
   float scale;
 };
-
-// Strands per plane: about 256 positions each (enough invocations for lavapipe's threads and
-// a GPU's lanes), within the per-invocation loop limit in both passes.
-uint32_t segments_for(uint64_t n, uint64_t inner, const char* op) {
-  uint64_t s = std::clamp<uint64_t>((inner + 255) / 256, 1, std::max<uint64_t>(1, kMaxLoopTrips / n));
-  if ((inner + s - 1) / s > kMaxLoopTrips || n * s > kMaxLoopTrips)
-    throw Error(std::string(op) + ": " + std::to_string(n) + " samples of " + std::to_string(inner) +
-                " positions are more than one reduction can sum within the loop limit");
-  return uint32_t(s);
-}
 
 const char* kernel_name(ChannelSum kind) {
   switch (kind) {
@@ -55,28 +41,27 @@ Tensor channel_reduce(ChannelSum kind, const Tensor& x, const Tensor& dy, const 
     s.fill(out.span(), 0);
     return out;
   }
-  // Four floats a strand position where x (and dy) hold whole, aligned vec4s per plane.
-  const uint32_t lanes = vec4_ready({&x, uses_dy ? &dy : &x}, d.inner) ? 4 : 1;
-  const uint64_t inner = d.inner / lanes;
-  const uint32_t segments = segments_for(d.n, inner, op);
-  Tensor partial(dev, {static_cast<int64_t>(d.n * d.c * segments)});
-  gpu::Kernel& k = dev.kernels().get(std::string(kernel_name(kind)) + (lanes == 4 ? "_vec4" : ""));
+  // 256 strand sums a plane, folded per plane by channel_tree, then over n by channel_combine.
+  Tensor strands(dev, {static_cast<int64_t>(d.n * d.c * 256)});
+  Tensor partial(dev, {static_cast<int64_t>(d.n * d.c)});
+  gpu::Kernel& k = dev.kernels().get(kernel_name(kind));
   Window wm = uses_mean ? window(mean) : Window{};
   for_each_plane_chunk(dev, d.n * d.c, d.inner, op, [&](uint64_t p0, uint64_t np) {
     Window wx = window(x, p0 * d.inner, np * d.inner);
     Window wd = uses_dy ? window(dy, p0 * d.inner, np * d.inner) : Window{};
-    ReducePush p{uint32_t(np), uint32_t(p0), uint32_t(d.c), uint32_t(inner), wx.offset / lanes, wd.offset / lanes,
-                 wm.offset, segments};
-    gpu::Groups g = s.groups_for(k, np * segments);
+    ReducePush p{uint32_t(np), uint32_t(p0), uint32_t(d.c), uint32_t(d.inner), wx.offset, wd.offset, wm.offset};
+    gpu::Groups g = s.groups_for(k, np * 256);
     switch (kind) {
-      case ChannelSum::Sum: s.dispatch(k, {wx.span, partial.span()}, p, g); break;
-      case ChannelSum::SqDev: s.dispatch(k, {wx.span, wm.span, partial.span()}, p, g); break;
-      case ChannelSum::DotDev: s.dispatch(k, {wx.span, wd.span, wm.span, partial.span()}, p, g); break;
-      case ChannelSum::PreluGrad: s.dispatch(k, {wx.span, wd.span, partial.span()}, p, g); break;
+      case ChannelSum::Sum: s.dispatch(k, {wx.span, strands.span()}, p, g); break;
+      case ChannelSum::SqDev: s.dispatch(k, {wx.span, wm.span, strands.span()}, p, g); break;
+      case ChannelSum::DotDev: s.dispatch(k, {wx.span, wd.span, wm.span, strands.span()}, p, g); break;
+      case ChannelSum::PreluGrad: s.dispatch(k, {wx.span, wd.span, strands.span()}, p, g); break;
     }
   });
+  gpu::Kernel& tree = dev.kernels().get("elementwise/channel_tree");
+  s.dispatch(tree, {strands.span(), partial.span()}, uint32_t(d.n * d.c), s.groups_for(tree, d.n * d.c));
   gpu::Kernel& join = dev.kernels().get("elementwise/channel_combine");
-  s.dispatch(join, {partial.span(), out.span()}, CombinePush{uint32_t(d.c), uint32_t(d.n), segments, 0, scale},
+  s.dispatch(join, {partial.span(), out.span()}, CombinePush{uint32_t(d.c), uint32_t(d.n), 0, scale},
              s.groups_for(join, d.c));
   return out;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Per-channel reductions over [N, C, ...] tensors, shared by the elementwise sums, batch norm
-// and PReLU: partial sums over interleaved strands of each (n, c) plane, over chunks of planes
-// so no binding exceeds the storage range, then joined over n and strands in order.
+// and PReLU: 256 interleaved strand sums per (n, c) plane, over chunks of planes so no binding
+// exceeds the storage range, folded per plane in a fixed tree, then joined over n in order.
 #include "heatnet/tensor/tensor.hpp"
 
 namespace heatnet::ops::detail {

@@ -9,7 +9,7 @@
 namespace heatnet::ops {
 namespace {
 
-constexpr uint64_t kFlatPerGroup = 16;  // FAN in reduce_flat.comp: elements folded per invocation
+constexpr uint64_t kFlatPerGroup = 256 * 8;  // WG * ITEMS in reduce_flat.comp
 
 struct FlatPush {
   uint32_t count, square;
@@ -57,13 +57,13 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
     uint64_t groups = (n + kFlatPerGroup - 1) / kFlatPerGroup;
     bool last = groups == 1;
     Tensor out(dev, {int64_t(groups)});
-    // Pieces are whole folds (chunk_elements is a multiple of kFlatPerGroup), so the tree and
+    // Pieces are whole groups (chunk_elements is a multiple of kFlatPerGroup), so the tree and
     // its bits are the same however the first level is split.
     for_pieces(int64_t(n), chunk_elements(x), [&](int64_t b, int64_t e) {
       int64_t g0 = b / int64_t(kFlatPerGroup), g1 = (e + int64_t(kFlatPerGroup) - 1) / int64_t(kFlatPerGroup);
       FlatPush push{u32(e - b), first && square, last ? float(scale) : 1.0f};
       launch(x, "reduce/flat", {flat_range(cur, b, e).span(), out.slice_rows(g0, g1).span()}, push,
-             uint64_t(g1 - g0));
+             uint64_t(g1 - g0) * 256);
     });
     cur = out;
     n = groups;
