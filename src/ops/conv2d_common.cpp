@@ -51,15 +51,11 @@ Bound bind(const Tensor& t, int64_t first, int64_t count) {
   return b;
 }
 
-namespace {
-// Floats one binding may hold, less room for the alignment slack a binding may start with;
-// tests lower it (ops::detail::set_chunk_elements_for_testing) to reach the chunked paths.
 int64_t binding_elements(const gpu::DeviceProfile& prof) {
   uint64_t e = std::min<uint64_t>(prof.max_storage_range / 4, prof.max_texel_elements);
   if (detail::chunk_override()) e = std::min<uint64_t>(e, detail::chunk_override());
   return int64_t(e) - 1024;
 }
-}  // namespace
 
 int64_t batch_chunk(const gpu::DeviceProfile& prof, int64_t N, int64_t per_image_elems, int64_t per_image_groups) {
   int64_t by_size = binding_elements(prof) / std::max<int64_t>(per_image_elems, 1);

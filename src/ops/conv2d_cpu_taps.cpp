@@ -65,15 +65,11 @@ Problem forward_problem(const Geometry& g) {
           g.p.stride_h, g.p.stride_w, g.p.dilation_h, g.p.dilation_w, g.p.pad_h, g.p.pad_w};
 }
 
-int64_t max_binding_elems(const gpu::DeviceProfile& prof) {
-  return int64_t(std::min<uint64_t>(prof.max_storage_range / 4, prof.max_texel_elements)) - 1024;
-}
-
 // Whether one image's pack fits a binding and one invocation's loops stay in the limit.
 bool usable(const gpu::Device& dev, const Problem& pr, int64_t loop_trips) {
   if (loop_trips > kMaxLoopTrips) return false;
   int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, pr.K * pr.P * pr.Q});
-  return biggest <= max_binding_elems(dev.profile());
+  return biggest <= binding_elements(dev.profile());
 }
 
 // The pack of images [n0, n0 + nb) of src, or src itself where it already is one.

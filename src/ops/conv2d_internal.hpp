@@ -66,8 +66,13 @@ void check_loop_trips(const gpu::Device& dev, int64_t trips, const char* what);
 // from element `out_off` of `part` (slice z at out_off + z * out.numel()). With one slice in
 // all, `part` is `out` itself; otherwise reduce_splits adds the slices in a fixed order.
 // `splits` is at least `min_splits` (the loop-trip limit) and lowered towards it to keep
-// the partials inside one binding.
+// the partials inside one binding; chunks whose partials still do not fit together are
+// reduced in groups, each group's sum added to the previous ones in order.
 using SplitFn = std::function<void(int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t splits)>;
+// Floats one binding may hold, less room for the alignment slack a binding may start with;
+// tests lower it (ops::detail::set_chunk_elements_for_testing) to reach the chunked paths.
+int64_t binding_elements(const gpu::DeviceProfile& prof);
+
 void split_k(const Tensor& out, int64_t N, int64_t chunk, int64_t splits, int64_t min_splits, const SplitFn& fn);
 
 // grad-bias for every path: a fixed-order reduction over n, p, q.
