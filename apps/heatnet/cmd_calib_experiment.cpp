@@ -59,6 +59,62 @@ std::vector<double> full_loss(const std::vector<calib::LossPair>& pairs, const c
   return out;
 }
 
+// The double-precision loss along each of ten axes through the truth (pose about the thermal
+// camera's own axes, focal lengths, principal point), in one edge scaling: where along each
+// axis the objective is lowest. The parabola through the lowest sample and its neighbours
+// places the minimum between samples.
+void scan_axes(const std::vector<calib::LossPair>& pairs, const calib::Pinhole& K, const calib::ThermalParams& truth,
+               calib::EdgeScale form, double sigma, int taps) {
+  std::vector<const calib::LossPair*> ptrs;
+  for (const auto& p : pairs) ptrs.push_back(&p);
+  const double deg = 3.14159265358979323846 / 180;
+  struct Axis {
+    const char* name;
+    double step;  // per sample
+    const char* unit;
+  };
+  const Axis axes[] = {{"rot_x", 0.2, "deg"}, {"rot_y", 0.2, "deg"}, {"rot_z", 0.2, "deg"}, {"t_x", 1.0, "cm"},
+                       {"t_y", 1.0, "cm"},    {"t_z", 2.0, "cm"},    {"fx", 0.5, "%"},     {"fy", 0.5, "%"},
+                       {"cx", 1.0, "px"},     {"cy", 1.0, "px"}};
+  const int R = 4;
+  for (int a = 0; a < 10; ++a) {
+    std::printf("%-6s", axes[a].name);
+    {
+      calib::LossConfig cfg;
+      cfg.K_rgb = K;
+      cfg.edge_scale = form;
+      cfg.blur_sigma = sigma;
+      cfg.blur_taps = taps;
+      std::vector<double> L;
+      for (int i = -R; i <= R; ++i) {
+        const double d = i * axes[a].step;
+        calib::ThermalParams q = truth;
+        calib::Pose T = truth.pose();
+        glm::dvec3 e(0.0);
+        e[a % 3] = 1.0;
+        if (a < 3) T.R = calib::exp_so3(e * (d * deg)) * T.R, T.t = calib::exp_so3(e * (d * deg)) * T.t;
+        if (a >= 3 && a < 6) T.t += e * (d / 100);
+        if (a < 6) q.xi = calib::log_se3(T);
+        if (a == 6) q.fx *= 1 + d / 100;
+        if (a == 7) q.fy *= 1 + d / 100;
+        if (a == 8) q.cx += d;
+        if (a == 9) q.cy += d;
+        L.push_back(calib::loss_reference(ptrs, q, cfg));
+      }
+      const int m = int(std::min_element(L.begin(), L.end()) - L.begin());
+      double off = m - R;
+      if (m > 0 && m < 2 * R) {
+        const double den = L[size_t(m) - 1] - 2 * L[size_t(m)] + L[size_t(m) + 1];
+        if (den > 0) off += 0.5 * (L[size_t(m) - 1] - L[size_t(m) + 1]) / den;
+      }
+      std::printf("  %s min at %+7.3f %-3s (L truth %.5f, range %.5f)", form == calib::EdgeScale::Fixed ? "fixed" : form == calib::EdgeScale::Matched ? "matched" : "centred",
+                  off * axes[a].step, axes[a].unit, L[size_t(R)], *std::max_element(L.begin(), L.end()) - L[size_t(m)]);
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+}
+
 // With HEATNET_PROFILE=1: GPU time per kernel (timestamps) on stderr.
 void print_profile() {
   if (!std::getenv("HEATNET_PROFILE")) return;
@@ -88,11 +144,23 @@ void add_calib_experiment_command(CLI::App& app) {
   cmd->add_flag("--depth-stats", *depth_stats, "Only compare the depth the loss gets with the true depth on the chosen frames");
   auto check = std::make_shared<bool>(false);
   cmd->add_flag("--check-truth", *check, "After calibrating, print the loss over all pairs at the truth, the start and the result, per level");
+  auto init_error = std::make_shared<double>(1.0);
+  cmd->add_option("--init-error", *init_error,
+                  "Scale of the initial error (default 1; 0 starts at the truth: whether the objective holds it there)");
+  auto sigma = std::make_shared<double>(3.0);
+  auto taps = std::make_shared<int>(51);
+  cmd->add_option("--blur-sigma", *sigma, "Sigma of the loss's Gaussian in RGB pixels (default 3, the paper's)");
+  cmd->add_option("--blur-taps", *taps, "Taps of the loss's Gaussian (odd; default 51, the paper's)");
+  auto scan = std::make_shared<bool>(false);
+  cmd->add_flag("--scan", *scan, "Only print where the double-precision loss is lowest along ten axes through the truth");
+  auto edge_scale = std::make_shared<std::string>("fixed");
+  cmd->add_option("--edge-scale", *edge_scale, "fixed (default, the paper's), matched or centred: how the thermal edges are scaled (calib/loss.hpp)")
+      ->check(CLI::IsMember({"matched", "fixed", "centred"}));
   cmd->add_flag("--probe", *probe, "Only print the loss between the truth and the initial guess, per pyramid level");
   cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
   cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
   cmd->add_option("--depth", *depth, "stereo (default) or files")->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", *schedule, "paper (default), pyramid or pyramid2")->check(CLI::IsMember({"paper", "pyramid", "pyramid2"}));
+  cmd->add_option("--schedule", *schedule, "paper (default), pyramid, pyramid-fine or pyramid2")->check(CLI::IsMember({"paper", "pyramid", "pyramid-fine", "pyramid2"}));
   cmd->add_option("--iterations", *iterations, "Total iterations (default: the schedule's)");
   cmd->add_option("--pairs", *pairs, "Pairs (default 600, or all the drive has)");
   cmd->add_option("--batch", *batch, "Batch (default 10)");
@@ -159,15 +227,16 @@ void add_calib_experiment_command(CLI::App& app) {
     auto sign = [&] { return (g() & 1) ? 1.0 : -1.0; };
     const double deg = 3.14159265358979323846 / 180;
     calib::Pose T = truth.pose();
-    T.R = calib::exp_so3(unit() * (3 * deg)) * T.R;
-    T.t += unit() * 0.05;
+    const double ie = *init_error;
+    T.R = calib::exp_so3(unit() * (3 * deg * ie)) * T.R;
+    T.t += unit() * (0.05 * ie);
     calib::ThermalParams init;
     init.xi = calib::log_se3(T);
-    init.fx = truth.fx * (1 + 0.05 * sign());
+    init.fx = truth.fx * (1 + 0.05 * ie * sign());
     init.fy = init.fx * truth.fy / truth.fx;
-    init.cx = truth.cx + 10 * sign();
-    init.cy = truth.cy + 10 * sign();
-    init.dist = {0, 0, 0, 0};
+    init.cx = truth.cx + 10 * ie * sign();
+    init.cy = truth.cy + 10 * ie * sign();
+    init.dist = ie == 0 ? truth.dist : std::array<double, 4>{0, 0, 0, 0};
     calib::RigFile rf;
     rf.K_rgb = {rig.left.fx, rig.left.fy, rig.left.cx, rig.left.cy};
     rf.baseline_m = rig.baseline();
@@ -191,9 +260,16 @@ void add_calib_experiment_command(CLI::App& app) {
     o.batch = *batch;
     o.seed = *seed;
     o.loss.K_rgb = rf.K_rgb;
+    o.loss.edge_scale = *edge_scale == "fixed" ? calib::EdgeScale::Fixed : *edge_scale == "centred" ? calib::EdgeScale::Centred : calib::EdgeScale::Matched;
+    o.loss.blur_sigma = *sigma;
+    o.loss.blur_taps = *taps;
     o.progress = [](int it, int total, double loss) {
       if (it % std::max(1, total / 20) == 0 || it == total) std::fprintf(stderr, "  %d/%d loss %.6g\n", it, total, loss);
     };
+    if (*scan) {
+      scan_axes(lp, rf.K_rgb, truth, *edge_scale == "fixed" ? calib::EdgeScale::Fixed : *edge_scale == "centred" ? calib::EdgeScale::Centred : calib::EdgeScale::Matched, *sigma, *taps);
+      return;
+    }
     if (*probe) {
       // The loss landscape along the line from the truth to the initial guess, per level.
       std::vector<calib::LossPair> level = lp;

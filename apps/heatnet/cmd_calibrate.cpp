@@ -85,8 +85,8 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--out", a->out, "Calibration output (JSON)")->required()->type_name("CALIB.json");
   cmd->add_option("--depth", a->depth, "stereo (OpenCV SGBM on fl_rgb/fr_rgb, default) or files")
       ->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", a->schedule, "paper (default), pyramid or pyramid2")
-      ->check(CLI::IsMember({"paper", "pyramid", "pyramid2"}));
+  cmd->add_option("--schedule", a->schedule, "paper (default), pyramid, pyramid-fine or pyramid2")
+      ->check(CLI::IsMember({"paper", "pyramid", "pyramid-fine", "pyramid2"}));
   cmd->add_option("--iterations", a->iterations, "Total iterations (default: the schedule's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", a->batch, "Pairs per iteration (default 10)")->check(CLI::PositiveNumber);
   cmd->add_option("--pairs", a->pairs, "Random pairs drawn from the drive (default 600)")->check(CLI::PositiveNumber);

@@ -18,10 +18,12 @@ std::vector<Stage> named_schedule(const std::string& name, int iterations) {
     s = {Stage{0, 8000, 500, 1.0}};
   } else if (name == "pyramid") {
     s = {Stage{2, 600, 200, 1.0}, Stage{1, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}};
+  } else if (name == "pyramid-fine") {
+    s = {Stage{2, 600, 200, 1.0}, Stage{1, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}, Stage{0, 400, 100, 0.25, 1.0, 7}};
   } else if (name == "pyramid2") {
     s = {Stage{1, 600, 200, 1.0}, Stage{0, 300, 100, 0.5}};
   } else {
-    throw UsageError("unknown schedule '" + name + "' (paper, pyramid or pyramid2)");
+    throw UsageError("unknown schedule '" + name + "' (paper, pyramid, pyramid-fine or pyramid2)");
   }
   if (iterations > 0) {
     int total = 0;
@@ -68,6 +70,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     const auto& lp = levels[size_t(st.level)];
     LossConfig cfg = o.loss;
     cfg.K_rgb = scale_pinhole(o.loss.K_rgb, s);
+    if (st.blur_sigma > 0) cfg.blur_sigma = st.blur_sigma, cfg.blur_taps = st.blur_taps;
     GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, batch, cfg);
     std::vector<size_t> order(lp.size());
     for (int it = 0; it < st.iterations; ++it) {

@@ -13,6 +13,7 @@
 #include "heatnet/gpu/stream.hpp"
 #include <cmath>
 
+#include "heatnet/ops/elementwise.hpp"
 #include "heatnet/ops/image_filters.hpp"
 #include "heatnet/ops/reduce.hpp"
 #include "heatnet/tensor/tensor.hpp"
@@ -25,6 +26,9 @@ struct ProjectPush {
 };
 struct EdgePush {
   uint32_t W, H, count;
+};
+struct CombinePush {
+  uint32_t plane, count;
 };
 struct GradPush {
   uint32_t W, H, count;
@@ -78,6 +82,9 @@ struct GpuLoss::Impl {
   struct Chunk {
     int images = 0;
     Tensor depth, redge, thermal, sampled, e, c, tmp, blurred, grad_e, partial;
+    Tensor u, mixed, coef;                // matched scale: G*A, the mix fed to the backward blur
+    bool u_stale = true;                  // whether u is behind the uploaded images
+    std::vector<double> uu, su;           // per image: |G*A|^2 and sum of G*A
     uint32_t groups = 0;
     std::vector<const LossPair*> held;  // the pair in each slot (nullptr: none)
     bool cleared = false;               // whether the unused slots' depth has been zeroed
@@ -130,6 +137,11 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
     ch.tmp = Tensor(dev, {m});
     ch.blurred = Tensor(dev, {m});
     ch.grad_e = Tensor(dev, {m});
+    if (cfg.edge_scale != EdgeScale::Fixed) {
+      ch.u = Tensor(dev, {m});
+      ch.mixed = Tensor(dev, {m});
+      ch.coef = Tensor(dev, {3 * int64_t(ch.images)});
+    }
     const gpu::Groups g = dev.stream().groups_for(kg, (uint64_t(m) + kGradItems - 1) / kGradItems);
     ch.groups = g.x * g.y * g.z;
     ch.partial = Tensor(dev, {int64_t(ch.groups), kNumParams});
@@ -165,11 +177,22 @@ void GpuLoss::set_batch(const std::vector<const LossPair*>& pairs) {
         st.fill(ch.depth.span().sub(o, n), 0u);  // an unused slot: depth 0, no pixel contributes
       }
       ch.held[size_t(b)] = p;
+      ch.u_stale = true;
     }
     ch.cleared = true;
   }
   m.batch = int(pairs.size());
 }
+
+namespace {
+
+// Per-image sums over the planes of a chunk tensor {images * W * H}: shape {images}.
+std::vector<double> plane_sums(const Tensor& t, int images, int W, int H) {
+  const std::vector<float> v = ops::sum_per_channel(t.reshape({1, images, H, W})).to_vector<float>();
+  return std::vector<double>(v.begin(), v.end());
+}
+
+}  // namespace
 
 double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
   Impl& m = *impl_;
@@ -181,33 +204,91 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
   gpu::Kernel& ke = m.dev.kernels().get("calib/edge_diff");
   gpu::Kernel& kg = m.dev.kernels().get("calib/param_grad");
   const double N = double(m.batch) * m.W * m.H;
-  std::vector<Tensor> losses, grads;
-  int done = 0;
+  const bool fixed = m.cfg.edge_scale == EdgeScale::Fixed;
+  const int n_plane = m.W * m.H;
+  // Forward: blurred = G*E per chunk; for the matched scales also the per-image sums.
+  std::vector<Tensor> losses;
+  struct Sums {
+    std::vector<double> ub, bb, sb;
+  };
+  std::vector<Sums> sums;
+  int done = 0, active = 0;
   for (Impl::Chunk& ch : m.chunks) {
     if (done >= m.batch) break;
     done += ch.images;
-    const uint32_t n = uint32_t(ch.images) * uint32_t(m.W) * uint32_t(m.H);
+    ++active;
+    const uint32_t n = uint32_t(ch.images) * uint32_t(n_plane);
     st.dispatch(kp, {ch.depth.span(), ch.thermal.span(), m.params.span(), ch.sampled.span()},
                 ProjectPush{uint32_t(m.W), uint32_t(m.H), uint32_t(m.Wt), uint32_t(m.Ht), n}, st.groups_for(kp, n));
     st.dispatch(ke, {ch.sampled.span(), ch.redge.span(), ch.e.span(), ch.c.span()},
                 EdgePush{uint32_t(m.W), uint32_t(m.H), n}, st.groups_for(ke, n));
     m.run_blur(ch, ch.e, ch.blurred);
-    losses.push_back(ops::sum_squares(ch.blurred));
-    if (!grad) continue;
-    // dL/dblurred = 2 blurred / N: the factor rides on the gradient kernel's scale.
-    m.run_blur(ch, ch.blurred, ch.grad_e);
+    if (fixed) {
+      losses.push_back(ops::sum_squares(ch.blurred));
+      continue;
+    }
+    if (ch.u_stale) {  // rgb_edge is A (0 without depth): u = G*A, constant while the images stay
+      m.run_blur(ch, ch.redge, ch.u);
+      ch.uu = plane_sums(ops::mul(ch.u, ch.u), ch.images, m.W, m.H);
+      ch.su = plane_sums(ch.u, ch.images, m.W, m.H);
+      ch.u_stale = false;
+    }
+    sums.push_back({plane_sums(ops::mul(ch.u, ch.blurred), ch.images, m.W, m.H),
+                    plane_sums(ops::mul(ch.blurred, ch.blurred), ch.images, m.W, m.H),
+                    plane_sums(ch.blurred, ch.images, m.W, m.H)});
+  }
+  double L = 0;
+  if (fixed) {
+    for (const Tensor& t : losses) L += double(t.to_vector<float>()[0]) / N;
+  } else {
+    // Per image, from sums over u = G*A and B = G*E = u - w (calib/loss.hpp, matched_scale).
+    done = 0;
+    for (int k = 0; k < active; ++k) {
+      Impl::Chunk& ch = m.chunks[size_t(k)];
+      std::vector<float> coef(3 * size_t(ch.images), 0.0f);
+      for (int b = 0; b < ch.images && done + b < m.batch; ++b) {
+        const size_t B = size_t(b);
+        double uu = ch.uu[B], uw = uu - sums[size_t(k)].ub[B], ww = uu - 2 * sums[size_t(k)].ub[B] + sums[size_t(k)].bb[B];
+        double mu = 0, mw = 0;
+        if (m.cfg.edge_scale == EdgeScale::Centred) {
+          mu = ch.su[B] / n_plane;
+          mw = (ch.su[B] - sums[size_t(k)].sb[B]) / n_plane;
+          uu -= mu * mu * n_plane;
+          uw -= mu * mw * n_plane;
+          ww -= mw * mw * n_plane;
+        }
+        const MatchedScale ms = matched_scale(uu, uw, ww);
+        L += ms.loss / N;
+        coef[3 * B] = float(ms.alpha);
+        coef[3 * B + 1] = float(ms.beta);
+        coef[3 * B + 2] = float(-(ms.alpha * mu + ms.beta * (mu - mw)));
+      }
+      done += ch.images;
+      ch.coef.upload(coef.data());
+    }
+  }
+  if (!grad) return L;
+  // Backward: dL/dE = G (2 / N) mix; the factor rides on the gradient kernel's scale.
+  gpu::Kernel& kc = m.dev.kernels().get("calib/combine");
+  std::vector<Tensor> grads;
+  for (int k = 0; k < active; ++k) {
+    Impl::Chunk& ch = m.chunks[size_t(k)];
+    const uint32_t n = uint32_t(ch.images) * uint32_t(n_plane);
+    if (fixed) {
+      m.run_blur(ch, ch.blurred, ch.grad_e);
+    } else {
+      st.dispatch(kc, {ch.u.span(), ch.blurred.span(), ch.coef.span(), ch.mixed.span()}, CombinePush{uint32_t(n_plane), n},
+                  st.groups_for(kc, n));
+      m.run_blur(ch, ch.mixed, ch.grad_e);
+    }
     st.dispatch(kg, {ch.depth.span(), ch.sampled.span(), ch.grad_e.span(), ch.c.span(), m.params.span(), ch.partial.span()},
                 GradPush{uint32_t(m.W), uint32_t(m.H), n, float(2.0 / N)}, st.groups_for(kg, (n + kGradItems - 1) / kGradItems));
     grads.push_back(ops::sum_batch(ch.partial));
   }
-  double L = 0;
-  for (const Tensor& t : losses) L += double(t.to_vector<float>()[0]) / N;
-  if (grad) {
-    grad->fill(0.0);
-    for (const Tensor& t : grads) {
-      const std::vector<float> g = t.to_vector<float>();
-      for (int k = 0; k < kNumParams; ++k) (*grad)[size_t(k)] += g[size_t(k)];
-    }
+  grad->fill(0.0);
+  for (const Tensor& t : grads) {
+    const std::vector<float> g = t.to_vector<float>();
+    for (int k = 0; k < kNumParams; ++k) (*grad)[size_t(k)] += g[size_t(k)];
   }
   return L;
 }

@@ -35,7 +35,8 @@ LossPair make_loss_pair(const std::vector<float>& grey, const std::vector<float>
   for (size_t i = 0; i < p.rgb_edge.size(); ++i)
     if (depth[i] > 0 && p.rgb_edge[i] > 0) sum += p.rgb_edge[i], ++count;
   const double rgb_mean = count && sum > 0 ? sum / double(count) : 1.0;
-  for (float& e : p.rgb_edge) e = float(e / rgb_mean);
+  // A of the loss: 0 where there is no depth (edge_diff and the matched scale's G*A use it as is).
+  for (size_t i = 0; i < p.rgb_edge.size(); ++i) p.rgb_edge[i] = depth[i] > 0 ? float(p.rgb_edge[i] / rgb_mean) : 0.0f;
   double tmean = 0;
   for (float v : thermal_raw) tmean += v;
   tmean /= double(thermal_raw.size());
@@ -68,6 +69,14 @@ LossPair downsample(const LossPair& p, double focal_ratio) {
       th[size_t(y) * Wt + x] = 0.25f * (p.thermal[a] + p.thermal[a + 1] + p.thermal[c] + p.thermal[c + 1]);
     }
   return make_loss_pair(grey, depth, W, H, th, Wt, Ht, focal_ratio);
+}
+
+MatchedScale matched_scale(double uu, double uw, double ww) {
+  // |u - k w|^2 with k = |u| / |w|: 2 uu - 2 k uw; its gradient in w is -2 k (u - c w) with
+  // c = uw / ww, written over u and u - w. No thermal sample at all: the loss is uu, flat.
+  if (!(ww > 1e-30)) return {uu, 0.0, 0.0};
+  const double k = std::sqrt(uu / ww), c = uw / ww;
+  return {2 * uu - 2 * k * uw, k * (1 - c), k * c};
 }
 
 ThermalParams scale_params(const ThermalParams& p, double s) {

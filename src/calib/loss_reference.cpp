@@ -70,22 +70,43 @@ double loss_reference(const std::vector<const LossPair*>& pairs, const ThermalPa
         Sv[i] = (1 - ax) * (t01 - t00) + ax * (t11 - t10);
         M0[i] = 2;
       }
-    std::vector<double> E(n, 0.0), cx(n, 0.0), cy(n, 0.0);
+    // E = A - S: A the RGB edges where there is depth, S the sampled thermal edges.
+    std::vector<double> A(n, 0.0), Sm(n, 0.0), cx(n, 0.0), cy(n, 0.0);
     for (int y = 1; y + 1 < H; ++y)
       for (int x = 1; x + 1 < W; ++x) {
         const size_t i = size_t(y) * W + x;
-        if (!(M0[i] == 2 && M0[i - 1] == 2 && M0[i + 1] == 2 && M0[i - W] == 2 && M0[i + W] == 2)) {
-          if (M0[i]) E[i] = p.rgb_edge[i];  // depth but no thermal edge here
-          continue;
-        }
+        if (M0[i]) A[i] = p.rgb_edge[i];
+        if (!(M0[i] == 2 && M0[i - 1] == 2 && M0[i + 1] == 2 && M0[i - W] == 2 && M0[i + W] == 2)) continue;
         const double gx = 0.5 * (S[i + 1] - S[i - 1]), gy = 0.5 * (S[i + W] - S[i - W]);
         const double mag = std::sqrt(gx * gx + gy * gy + 1e-6);
-        E[i] = p.rgb_edge[i] - mag;
+        Sm[i] = mag;
         cx[i] = -gx / mag;
         cy[i] = -gy / mag;
       }
-    std::vector<double> B = blur(E, W, H, k);
-    for (double b : B) L += b * b / N;
+    const std::vector<double> u = blur(A, W, H, k), w = blur(Sm, W, H, k);
+    // B: what dL/dE is, blurred, up to the factor 2 / N.
+    std::vector<double> B(n, 0.0);
+    if (cfg.edge_scale == EdgeScale::Fixed) {
+      for (size_t i = 0; i < n; ++i) {
+        B[i] = u[i] - w[i];
+        L += B[i] * B[i] / N;
+      }
+    } else if (cfg.edge_scale == EdgeScale::Centred) {
+      double su = 0, sw = 0;
+      for (size_t i = 0; i < n; ++i) su += u[i], sw += w[i];
+      const double mu = su / double(n), mw = sw / double(n);
+      double uu = 0, uw = 0, ww = 0;
+      for (size_t i = 0; i < n; ++i) uu += (u[i] - mu) * (u[i] - mu), uw += (u[i] - mu) * (w[i] - mw), ww += (w[i] - mw) * (w[i] - mw);
+      const MatchedScale m = matched_scale(uu, uw, ww);
+      L += m.loss / N;
+      for (size_t i = 0; i < n; ++i) B[i] = m.alpha * (u[i] - mu) + m.beta * (u[i] - mu - w[i] + mw);
+    } else {
+      double uu = 0, uw = 0, ww = 0;
+      for (size_t i = 0; i < n; ++i) uu += u[i] * u[i], uw += u[i] * w[i], ww += w[i] * w[i];
+      const MatchedScale m = matched_scale(uu, uw, ww);
+      L += m.loss / N;
+      for (size_t i = 0; i < n; ++i) B[i] = m.alpha * u[i] + m.beta * (u[i] - w[i]);
+    }
     if (!grad) continue;
     for (double& b : B) b *= 2 / N;
     const std::vector<double> dE = blur(B, W, H, k);

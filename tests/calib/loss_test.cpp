@@ -72,10 +72,15 @@ std::vector<const LossPair*> ptrs(const Scene& s) {
 
 }  // namespace
 
-TEST_CASE("calib loss: reference gradients match central finite differences, both exp forms") {
+const char* name(EdgeScale e) { return e == EdgeScale::Fixed ? "fixed" : e == EdgeScale::Matched ? "matched" : "centred"; }
+
+TEST_CASE("calib loss: reference gradients match central finite differences, both exp forms, every edge scale") {
+  for (EdgeScale scale : {EdgeScale::Fixed, EdgeScale::Matched, EdgeScale::Centred})
   for (ExpForm form : {ExpForm::Full, ExpForm::SmallAngle}) {
+    INFO("edge scale " << name(scale));
     Scene s = make_scene(40, 30, 34, 28, 2, 5);
     s.truth.form = form;
+    s.cfg.edge_scale = scale;
     const ThermalParams p = perturbed(s.truth);
     ParamVec grad;
     const double L = loss_reference(ptrs(s), p, s.cfg, &grad);
@@ -95,12 +100,15 @@ TEST_CASE("calib loss: reference gradients match central finite differences, bot
       CHECK(err < 2e-3);
       worst = std::max(worst, err);
     }
-    WARN("reference gradient vs central differences, worst relative error " << worst);
+    WARN("reference gradient vs central differences (" << name(scale) << "), worst relative error " << worst);
   }
 }
 
-TEST_CASE("calib loss: the GPU loss and its 14 gradients match the double reference") {
+TEST_CASE("calib loss: the GPU loss and its 14 gradients match the double reference, every edge scale") {
+  for (EdgeScale scale : {EdgeScale::Fixed, EdgeScale::Matched, EdgeScale::Centred}) {
+  INFO("edge scale " << name(scale));
   Scene s = make_scene(48, 36, 40, 32, 3, 9);
+  s.cfg.edge_scale = scale;
   s.cfg.blur_taps = 51;  // the paper's aperture (wider than the image: the zero border)
   s.cfg.blur_sigma = 3;
   const ThermalParams p = perturbed(s.truth);
@@ -117,7 +125,7 @@ TEST_CASE("calib loss: the GPU loss and its 14 gradients match the double refere
     CHECK(err < 2e-3);
     worst = std::max(worst, err);
   }
-  WARN("GPU loss rel error " << std::abs(Lgpu - Lref) / Lref << ", gradients worst relative error " << worst);
+  WARN("GPU loss (" << name(scale) << ") rel error " << std::abs(Lgpu - Lref) / Lref << ", gradients worst relative error " << worst);
   // Deterministic: the same bits again; and a smaller batch after a larger one.
   ParamVec again;
   CHECK(gl.evaluate(p, &again) == Lgpu);
@@ -126,4 +134,5 @@ TEST_CASE("calib loss: the GPU loss and its 14 gradients match the double refere
   ParamVec g1, r1;
   const double L1 = gl.evaluate(p, &g1);
   CHECK(std::abs(L1 - loss_reference({&s.pairs[1]}, p, s.cfg, &r1)) <= 1e-4 * L1);
+}
 }

@@ -26,6 +26,8 @@ struct Stage {
   int iterations = 8000;
   int halve_every = 500;    // step size halved every this many iterations of the stage
   double lr_scale = 1;      // of the step sizes above at the stage's start
+  double blur_sigma = 0;    // > 0: this stage's Gaussian (in its level's pixels), else the loss config's
+  int blur_taps = 0;        // with blur_sigma
 };
 
 struct CalibOptions {
@@ -41,7 +43,10 @@ struct CalibOptions {
 // "pyramid" (1/4 resolution 600 iterations halved every 200, 1/2 resolution 500 halved every
 // 170 from half the step, full resolution 150 halved every 50 from a quarter), "pyramid2"
 // (1/2 resolution 600 halved every 200, full resolution 300 halved every 100 from half the
-// step: the 1/4 level of a small rig is smaller than the blur's aperture). `iterations`
+// step: the 1/4 level of a small rig is smaller than the blur's aperture), "pyramid-fine"
+// (pyramid, then 400 full-resolution iterations with a sigma-1, 7-tap blur from a quarter of
+// the step: the wide blur's minimum is pulled by unrelated edges nearby, see calib/loss.hpp).
+// `iterations`
 // > 0 rescales the iteration counts (and halving periods) to that total.
 std::vector<Stage> named_schedule(const std::string& name, int iterations = 0);
 

@@ -37,13 +37,34 @@ struct LossPair {
   int width = 0, height = 0;            // RGB grid
   std::vector<float> grey;              // RGB as grey in [0, 1] (kept for the pyramid)
   std::vector<float> depth;             // metres, 0 = none
-  std::vector<float> rgb_edge;          // |grad R| normalised, 0 on the border
+  std::vector<float> rgb_edge;          // |grad R| normalised, 0 on the border and without depth
   int thermal_width = 0, thermal_height = 0;
   std::vector<float> thermal;           // normalised thermal values
 };
 
+// How the sampled thermal edge map S is scaled against the RGB one A (E = A - k S):
+// Fixed (default, the paper's): k = 1, only the constant normalisation above. Matched: per
+// image, k = |G*A| / |G*S| at the current parameters, so the blurred maps have equal energy
+// and an image's loss is 2 |G*A|^2 (1 - cos(G*A, G*S)). Centred: the same over G*A and G*S
+// less their image means (2 |G*A - mean|^2 (1 - correlation)). With k fixed the energy
+// |G*S|^2 depends on the parameters (how much thermal texture the RGB view covers, how far
+// an RGB pixel reaches in the thermal image): on the synthetic rig k* = <G*A, G*S> / |G*S|^2
+// is 0.5-0.7 at the truth, and the fixed loss shrinks fy by 1.5-2% (its x is held by the
+// pixels that leave the thermal image, y is not); the scaled forms depend on where edges
+// fall only.
+enum class EdgeScale { Fixed, Matched, Centred };
+
+// The matched loss of one image from uu = |G*A|^2, uw = <G*A, G*S>, ww = |G*S|^2 (sums over
+// its pixels), and dL/dE expressed over G*A and G*E: G dL/dE = 2 (alpha G*A + beta G*E),
+// the factor 1 / N apart (Fixed: alpha = 0, beta = 1).
+struct MatchedScale {
+  double loss = 0, alpha = 0, beta = 0;
+};
+MatchedScale matched_scale(double uu, double uw, double ww);
+
 struct LossConfig {
   Pinhole K_rgb;
+  EdgeScale edge_scale = EdgeScale::Fixed;
   int blur_taps = 51;
   double blur_sigma = 3;
 };
