@@ -1,8 +1,10 @@
-// Pooling: one lane per output element forward, one per input element backward, over chunks
-// of image planes.
+// Pooling over chunks of image planes. Max pooling: one lane per output element forward, one per
+// stride block of inputs backward, on column/row/plane grids; adaptive average pooling: one
+// lane per output forward, per input backward.
 #include "heatnet/ops/pooling.hpp"
 
 #include <algorithm>
+#include <initializer_list>
 #include <string>
 
 #include "heatnet/gpu/kernel.hpp"
@@ -34,6 +36,19 @@ void check_input_shape(const Shape& in, const char* op) {
   if (shape_numel(in) >= (int64_t(1) << 32)) fail(op, "input " + shape_string(in) + " has 2^32 or more elements");
 }
 
+// The vec4 stem kernels (max_*_stem.comp): 3x3, stride 2, padding 1, no dilation, an input
+// width that is a multiple of 8 (so the output width is a multiple of 4), and windows that
+// start on whole vec4s.
+bool stem_shape(const PoolPush& g) {
+  return g.kh == 3 && g.kw == 3 && g.sh == 2 && g.sw == 2 && g.ph == 1 && g.pw == 1 && g.dh == 1 && g.dw == 1 &&
+         g.W % 8 == 0;
+}
+bool stem_windows(std::initializer_list<uint32_t> offsets) {
+  for (uint32_t o : offsets)
+    if (o % 4) return false;
+  return true;
+}
+
 }  // namespace
 
 Shape max_pool2d_output_shape(const Shape& in, const Pool2d& p) {
@@ -62,14 +77,23 @@ MaxPoolResult max_pool2d(const Tensor& x, const Pool2d& p) {
   gpu::Kernel& k = dev.kernels().get("pooling/max_forward");
   gpu::Stream& s = dev.stream();
   PoolPush g = geometry(x.shape(), os, p);
+  gpu::Kernel* stem = stem_shape(g) ? &dev.kernels().get("pooling/max_forward_stem") : nullptr;
   const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
+  const auto& limits = dev.profile().max_workgroup_count;
+  if (g.OH > limits[1]) fail(op, "output height " + std::to_string(g.OH) + " exceeds the device's workgroup count");
   for_each_plane_chunk(dev, uint64_t(os[0] * os[1]), std::max(in_plane, out_plane), op, [&](uint64_t p0, uint64_t np) {
-    Window wx = window(x, p0 * in_plane, np * in_plane), wy = window(y, p0 * out_plane, np * out_plane),
-           wi = window(idx, p0 * out_plane, np * out_plane);
-    PoolPush push = g;
-    push.count = uint32_t(np * out_plane);
-    push.in_off = wx.offset, push.out_off = wy.offset, push.idx_off = wi.offset;
-    s.dispatch(k, {wx.span, wy.span, wi.span}, push, s.groups_for(k, push.count));
+    // Groups: output columns by 64, rows, planes (z, at most the device's limit).
+    for_each_chunk(np, limits[2], [&](uint64_t q0, uint64_t nq) {
+      Window wx = window(x, (p0 + q0) * in_plane, nq * in_plane), wy = window(y, (p0 + q0) * out_plane, nq * out_plane),
+             wi = window(idx, (p0 + q0) * out_plane, nq * out_plane);
+      PoolPush push = g;
+      push.count = uint32_t(nq * out_plane);
+      push.in_off = wx.offset, push.out_off = wy.offset, push.idx_off = wi.offset;
+      if (stem && stem_windows({wx.offset, wy.offset, wi.offset}))
+        s.dispatch(*stem, {wx.span, wy.span, wi.span}, push, {(g.OW / 4 + 63) / 64, g.OH, uint32_t(nq)});
+      else
+        s.dispatch(k, {wx.span, wy.span, wi.span}, push, {(g.OW + 63) / 64, g.OH, uint32_t(nq)});
+    });
   });
   return {y, idx};
 }
@@ -90,14 +114,24 @@ Tensor max_pool2d_backward(const Tensor& grad_out, const Tensor& indices, const 
   gpu::Kernel& k = dev.kernels().get("pooling/max_backward");
   gpu::Stream& s = dev.stream();
   PoolPush g = geometry(input_shape, os, p);
+  gpu::Kernel* stem = stem_shape(g) ? &dev.kernels().get("pooling/max_backward_stem") : nullptr;
   const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
+  // Groups: stride blocks of input columns by 64, block rows, planes (z, at most the device's limit).
+  const uint32_t block_cols = (g.W + g.sw - 1) / g.sw, block_rows = (g.H + g.sh - 1) / g.sh;
+  const auto& limits = dev.profile().max_workgroup_count;
+  if (block_rows > limits[1]) fail(op, "input height " + std::to_string(g.H) + " exceeds the device's workgroup count");
   for_each_plane_chunk(dev, uint64_t(os[0] * os[1]), std::max(in_plane, out_plane), op, [&](uint64_t p0, uint64_t np) {
-    Window wd = window(grad_out, p0 * out_plane, np * out_plane), wi = window(indices, p0 * out_plane, np * out_plane),
-           wx = window(dx, p0 * in_plane, np * in_plane);
-    PoolPush push = g;
-    push.count = uint32_t(np * in_plane);
-    push.in_off = wd.offset, push.idx_off = wi.offset, push.out_off = wx.offset;
-    s.dispatch(k, {wd.span, wi.span, wx.span}, push, s.groups_for(k, push.count));
+    for_each_chunk(np, limits[2], [&](uint64_t q0, uint64_t nq) {
+      Window wd = window(grad_out, (p0 + q0) * out_plane, nq * out_plane),
+             wi = window(indices, (p0 + q0) * out_plane, nq * out_plane), wx = window(dx, (p0 + q0) * in_plane, nq * in_plane);
+      PoolPush push = g;
+      push.count = uint32_t(nq * in_plane);
+      push.in_off = wd.offset, push.idx_off = wi.offset, push.out_off = wx.offset;
+      if (stem && stem_windows({wd.offset, wi.offset, wx.offset}))  // a lane: 2 rows x 8 columns of inputs
+        s.dispatch(*stem, {wd.span, wi.span, wx.span}, push, {(g.W / 8 + 63) / 64, g.OH, uint32_t(nq)});
+      else
+        s.dispatch(k, {wd.span, wi.span, wx.span}, push, {(block_cols + 63) / 64, block_rows, uint32_t(nq)});
+    });
   });
   return dx;
 }

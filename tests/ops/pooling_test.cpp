@@ -58,6 +58,12 @@ TEST_CASE("max_pool2d 3x3 stride 2 pad 1 (the ResNet stem) forward and backward"
   check_max_pool({2, 3, 9, 11}, ops::Pool2d::square(3, 2, 1), 1);
   check_max_pool({1, 2, 8, 8}, ops::Pool2d::square(3, 2, 1), 2);
   check_max_pool({1, 1, 1, 1}, ops::Pool2d::square(3, 2, 1), 3);
+  check_max_pool({1, 2, 5, 150}, ops::Pool2d::square(3, 2, 1), 4);  // more than one group of columns
+  // Widths that are multiples of 8 take the vec4 stem kernels (even and odd heights, 1 row).
+  check_max_pool({2, 3, 10, 16}, ops::Pool2d::square(3, 2, 1), 5);
+  check_max_pool({1, 2, 7, 24}, ops::Pool2d::square(3, 2, 1), 6);
+  check_max_pool({1, 1, 1, 8}, ops::Pool2d::square(3, 2, 1), 7);
+  check_max_pool({1, 2, 4, 1032}, ops::Pool2d::square(3, 2, 1), 8);
 }
 
 TEST_CASE("max_pool2d with general kernel, stride, padding and dilation") {
@@ -69,6 +75,7 @@ TEST_CASE("max_pool2d with general kernel, stride, padding and dilation") {
 
 TEST_CASE("max_pool2d ties keep the first maximum and backward routes to it") {
   check_max_pool({2, 3, 9, 11}, ops::Pool2d::square(3, 2, 1), 21, true);
+  check_max_pool({2, 3, 9, 16}, ops::Pool2d::square(3, 2, 1), 23, true);
   check_max_pool({1, 2, 7, 8}, ops::Pool2d{2, 3, 1, 2, 0, 1, 1, 1}, 22, true);
 }
 
@@ -77,6 +84,10 @@ TEST_CASE("max_pool2d padding is -inf, so all-negative borders keep their own va
   x[5] = -7.0f;
   auto r = ops::max_pool2d(Tensor::from({1, 1, 4, 4}, x), ops::Pool2d::square(3, 2, 1));
   for (float v : r.output.to_vector<float>()) CHECK(v == -5.0f);
+  std::vector<float> wide(32, -5.0f);  // the stem kernel's path
+  wide[9] = -7.0f;
+  auto rw = ops::max_pool2d(Tensor::from({1, 1, 4, 8}, wide), ops::Pool2d::square(3, 2, 1));
+  for (float v : rw.output.to_vector<float>()) CHECK(v == -5.0f);
 }
 
 TEST_CASE("max_pool2d propagates NaN and routes its gradient to the NaN") {
@@ -105,6 +116,7 @@ TEST_CASE("adaptive_avg_pool2d with PyTorch's bins, forward and backward") {
 TEST_CASE("pooling runs in plane chunks") {
   SmallChunks small(256);
   check_max_pool({3, 4, 9, 11}, ops::Pool2d::square(3, 2, 1), 41);
+  check_max_pool({3, 4, 9, 16}, ops::Pool2d::square(3, 2, 1), 43);
   check_adaptive({3, 4, 9, 11}, 3, 2, 42);
 }
 
