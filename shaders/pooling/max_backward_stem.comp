@@ -6,7 +6,9 @@
 // a row. Each input sums dy over those outputs that chose it in output row-major order, the
 // order of max_backward.comp, so the sums are its bits.
 #include "pool_push.glsl"
-layout(local_size_x = 64) in;
+// 8 columns (one SIMD row of llvmpipe) by 8 planes a group: rows are often only a few vec4s
+// wide, and 64 lanes along them left most of a group idle.
+layout(local_size_x = 8, local_size_y = 1, local_size_z = 8) in;
 layout(std430, binding = 0) readonly buffer DY { vec4 dy[]; };
 layout(std430, binding = 1) readonly buffer I { ivec4 idx[]; };
 layout(std430, binding = 2) writeonly buffer DX { vec4 dx[]; };
@@ -57,7 +59,7 @@ void gather(inout vec4 lo, inout vec4 hi, Row r, int me) {
 void main() {
   uint q = gl_GlobalInvocationID.x, r = gl_GlobalInvocationID.y, plane = gl_GlobalInvocationID.z;
   const uint W4 = pc.W / 4u;
-  if (q >= pc.OW / 4u) return;
+  if (q >= pc.OW / 4u || plane >= pc.count) return;  // count: planes in this dispatch
   Row r0 = load_row(plane, int(r), q), r1 = load_row(plane, int(r) + 1, q);
   uint ib = pc.out_off / 4u + plane * pc.H * W4 + 2u * q;
   int c = 8 * int(q);

@@ -6,7 +6,9 @@
 // for a scalar one, so this is 11 memory accesses for four outputs instead of 44. The taps,
 // their order and the update rule are max_forward.comp's, so results and indices are too.
 #include "pool_push.glsl"
-layout(local_size_x = 64) in;
+// 8 columns (one SIMD row of llvmpipe) by 8 planes a group: rows are often only a few vec4s
+// wide, and 64 lanes along them left most of a group idle.
+layout(local_size_x = 8, local_size_y = 1, local_size_z = 8) in;
 layout(std430, binding = 0) readonly buffer X { vec4 x[]; };
 layout(std430, binding = 1) writeonly buffer Y { vec4 y[]; };
 layout(std430, binding = 2) writeonly buffer I { ivec4 idx[]; };
@@ -21,7 +23,7 @@ void take(inout float best, inout int bi, float v, int at) {
 void main() {
   uint q = gl_GlobalInvocationID.x, oh = gl_GlobalInvocationID.y, plane = gl_GlobalInvocationID.z;
   const uint W4 = pc.W / 4u, OW4 = pc.OW / 4u;
-  if (q >= OW4) return;
+  if (q >= OW4 || plane >= pc.count) return;  // count: planes in this dispatch
   const float ninf = uintBitsToFloat(0xff800000u);
   vec4 best = vec4(ninf);
   ivec4 bi = ivec4(-1);

@@ -1,2 +1,5 @@
 heatnet_shader(NAME resize/bilinear_forward SOURCE bilinear_forward.comp)
-heatnet_shader(NAME resize/bilinear_backward SOURCE bilinear_backward.comp)
+heatnet_shader(NAME resize/bilinear_backward_cols SOURCE bilinear_backward_cols.comp)
+heatnet_shader(NAME resize/bilinear_backward_rows SOURCE bilinear_backward_rows.comp)
+heatnet_shader(NAME resize/bilinear_backward_cols_vec4 SOURCE bilinear_backward_cols.comp DEFINES VEC4)
+heatnet_shader(NAME resize/bilinear_backward_rows_vec4 SOURCE bilinear_backward_rows.comp DEFINES VEC4)

@@ -89,10 +89,12 @@ MaxPoolResult max_pool2d(const Tensor& x, const Pool2d& p) {
       PoolPush push = g;
       push.count = uint32_t(nq * out_plane);
       push.in_off = wx.offset, push.out_off = wy.offset, push.idx_off = wi.offset;
-      if (stem && stem_windows({wx.offset, wy.offset, wi.offset}))
-        s.dispatch(*stem, {wx.span, wy.span, wi.span}, push, {(g.OW / 4 + 63) / 64, g.OH, uint32_t(nq)});
-      else
+      if (stem && stem_windows({wx.offset, wy.offset, wi.offset})) {  // groups: 8 quads x 8 planes
+        push.count = uint32_t(nq);
+        s.dispatch(*stem, {wx.span, wy.span, wi.span}, push, {(g.OW / 4 + 7) / 8, g.OH, uint32_t(nq + 7) / 8});
+      } else {
         s.dispatch(k, {wx.span, wy.span, wi.span}, push, {(g.OW + 63) / 64, g.OH, uint32_t(nq)});
+      }
     });
   });
   return {y, idx};
@@ -127,10 +129,12 @@ Tensor max_pool2d_backward(const Tensor& grad_out, const Tensor& indices, const 
       PoolPush push = g;
       push.count = uint32_t(nq * in_plane);
       push.in_off = wd.offset, push.idx_off = wi.offset, push.out_off = wx.offset;
-      if (stem && stem_windows({wd.offset, wi.offset, wx.offset}))  // a lane: 2 rows x 8 columns of inputs
-        s.dispatch(*stem, {wd.span, wi.span, wx.span}, push, {(g.W / 8 + 63) / 64, g.OH, uint32_t(nq)});
-      else
+      if (stem && stem_windows({wd.offset, wi.offset, wx.offset})) {  // a lane: 2 rows x 8 columns of inputs
+        push.count = uint32_t(nq);
+        s.dispatch(*stem, {wd.span, wi.span, wx.span}, push, {(g.W / 8 + 7) / 8, g.OH, uint32_t(nq + 7) / 8});
+      } else {
         s.dispatch(k, {wd.span, wi.span, wx.span}, push, {(block_cols + 63) / 64, block_rows, uint32_t(nq)});
+      }
     });
   });
   return dx;

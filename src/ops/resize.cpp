@@ -1,5 +1,6 @@
 // Bilinear resize: the source-coordinate scale is computed on the host in float, exactly as
-// PyTorch's area_pixel_compute_scale, and the kernels share one tap computation.
+// PyTorch's area_pixel_compute_scale, and the kernels share one tap computation. The backward
+// is two separable gathers (columns, then rows) through a padded buffer of column sums.
 #include "heatnet/ops/resize.hpp"
 
 #include <algorithm>
@@ -89,30 +90,49 @@ Tensor resize_bilinear_backward(const Tensor& grad_out, const Shape& input_shape
   gpu::Device& dev = device_of(grad_out);
   Tensor dx(dev, input_shape);
   if (!dx.numel()) return dx;
-  gpu::Kernel& k = dev.kernels().get("resize/bilinear_backward");
+  gpu::Kernel& cols = dev.kernels().get("resize/bilinear_backward_cols");
+  gpu::Kernel& rows = dev.kernels().get("resize/bilinear_backward_rows");
+  // The vec4 variants read dy and write dx four floats a load, where rows and windows allow.
+  const bool vec4_rows = ow % 4 == 0 && input_shape[3] % 4 == 0;
+  gpu::Kernel* cols4 = vec4_rows ? &dev.kernels().get("resize/bilinear_backward_cols_vec4") : nullptr;
+  gpu::Kernel* rows4 = vec4_rows ? &dev.kernels().get("resize/bilinear_backward_rows_vec4") : nullptr;
   gpu::Stream& s = dev.stream();
   ResizePush g{0, 0, 0, uint32_t(input_shape[2]), uint32_t(input_shape[3]), uint32_t(oh), uint32_t(ow),
                align_corners ? 1u : 0u, source_scale(input_shape[2], oh, align_corners, scale_h),
                source_scale(input_shape[3], ow, align_corners, scale_w)};
-  // The gather visits, per input pixel, the candidate output rows and, in each row that taps
-  // it, the candidate columns (bilinear_backward.comp's `candidates`: 2 / scale + 6 a side).
-  auto span = [](float scale, uint32_t out) {
-    return scale <= 0.0f ? uint64_t(out) : std::min<uint64_t>(out, uint64_t(std::ceil(2.0 / scale)) + 6);
+  // Two separable passes (bilinear_backward_cols/rows.comp): a lane of the first visits the
+  // candidate output columns of four input columns (`candidates`: 2 / scale + 6 a side for
+  // one, 3 / scale more for the other three), a lane of the second the candidate output rows.
+  auto span = [](float scale, uint32_t out, double extra) {
+    return scale <= 0.0f ? uint64_t(out) : std::min<uint64_t>(out, uint64_t(std::ceil((2.0 + extra) / scale)) + 7);
   };
-  const uint64_t rows = span(g.rh, g.OH), cols = span(g.rw, g.OW);
-  require_loop_trips(rows * (1 + cols), op,
+  const uint64_t trips = std::max(span(g.rw, g.OW, 3.0), span(g.rh, g.OH, 0.0));
+  require_loop_trips(trips, op,
                      "the gradient of " + shape_string(input_shape) + " resized to " + std::to_string(oh) + "x" +
                          std::to_string(ow));
-  const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
-  for_each_plane_chunk(dev, uint64_t(input_shape[0] * input_shape[1]), std::max(in_plane, out_plane), op,
-                       [&](uint64_t p0, uint64_t np) {
-                         Window wd = window(grad_out, p0 * out_plane, np * out_plane),
-                                wx = window(dx, p0 * in_plane, np * in_plane);
-                         ResizePush push = g;
-                         push.count = uint32_t(np * in_plane);
-                         push.in_off = wd.offset, push.out_off = wx.offset;
-                         s.dispatch(k, {wd.span, wx.span}, push, s.groups_for(k, push.count));
-                       });
+  const uint32_t W4 = (g.W + 3) / 4 * 4, quads = W4 / 4;
+  const auto& limits = dev.profile().max_workgroup_count;
+  if (std::max(quads, g.H) > limits[1])
+    fail(op, "input " + shape_string(input_shape) + " exceeds the device's workgroup count");
+  const uint64_t planes = uint64_t(input_shape[0] * input_shape[1]);
+  const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW, t_plane = uint64_t(g.OH) * W4;
+  Tensor t(dev, {int64_t(planes), int64_t(g.OH), int64_t(W4)});  // the column sums, rows padded to vec4s
+  for_each_plane_chunk(dev, planes, std::max({in_plane, out_plane, t_plane}), op, [&](uint64_t p0, uint64_t np) {
+    // Groups: 8 quads of output rows by 8 planes, column quads for the columns; 8 column quads
+    // by 8 planes, input rows for the rows.
+    for_each_chunk(np, limits[2], [&](uint64_t q0, uint64_t nq) {
+      Window wd = window(grad_out, (p0 + q0) * out_plane, nq * out_plane),
+             wt = window(t, (p0 + q0) * t_plane, nq * t_plane), wx = window(dx, (p0 + q0) * in_plane, nq * in_plane);
+      ResizePush push = g;
+      push.count = uint32_t(nq);  // planes
+      push.in_off = wd.offset, push.out_off = wt.offset;
+      const bool v4 = vec4_rows && wd.offset % 4 == 0 && wx.offset % 4 == 0;
+      s.dispatch(v4 ? *cols4 : cols, {wd.span, wt.span}, push, {(g.OH + 31) / 32, quads, uint32_t(nq + 7) / 8});
+      push.count = uint32_t(nq);  // planes
+      push.in_off = wt.offset, push.out_off = wx.offset;
+      s.dispatch(v4 ? *rows4 : rows, {wt.span, wx.span}, push, {(quads + 7) / 8, g.H, uint32_t(nq + 7) / 8});
+    });
+  });
   return dx;
 }
 

@@ -38,6 +38,8 @@ TEST_CASE("bilinear resize to a size, align_corners=false") {
   check({1, 2, 5, 7}, 1, 1, false, 4);
   check({1, 3, 1, 1}, 4, 5, false, 5);    // the pyramid-pooling case: a 1x1 bin upsampled
   check({1, 2, 3, 6}, 25, 41, false, 6);  // large odd factors
+  check({2, 3, 6, 8}, 12, 16, false, 7);  // widths of whole vec4s: the vec4 backward
+  check({1, 2, 5, 12}, 9, 4, false, 8);
 }
 
 TEST_CASE("bilinear resize to a size, align_corners=true") {
@@ -59,6 +61,8 @@ TEST_CASE("bilinear resize runs in plane chunks") {
   SmallChunks small(512);
   check({3, 4, 9, 11}, 18, 22, false, 31);
   check({3, 4, 9, 11}, 5, 6, true, 32);
+  check({3, 4, 9, 12}, 18, 24, false, 33);
+  check({3, 4, 9, 12}, 7, 8, true, 34);
 }
 
 TEST_CASE("the bilinear reference gradient agrees with finite differences") {
@@ -78,13 +82,17 @@ TEST_CASE("bilinear resize validates its arguments") {
   CHECK_THROWS_AS(ops::resize_bilinear_backward(Tensor::zeros({1, 2, 8, 8}), {1, 3, 4, 4}), Error);
 }
 
-// llvmpipe ends an invocation's loops after 65,535 iterations: the gather for 1x1 -> 200x400
-// visits 200 rows of 400 columns (80,200 trips) and was silently cut short.
+// llvmpipe ends an invocation's loops after 65,535 iterations: the one-pass gather for
+// 1x1 -> 200x400 visited 200 rows of 400 columns (80,200 trips) and was silently cut short.
+// The separable passes loop over one axis each, so only a very long axis is refused.
 TEST_CASE("resize_bilinear_backward refuses a gradient beyond llvmpipe's loop limit") {
-  Tensor g = Tensor::zeros({1, 1, 200, 400});
+  Tensor g = Tensor::zeros({1, 1, 1, 40000});
   REQUIRE_THROWS_WITH(ops::resize_bilinear_backward(g, {1, 1, 1, 1}, false),
                       Catch::Matchers::Contains("resize_bilinear_backward") && Catch::Matchers::Contains("loop limit"));
+  auto big = ops::resize_bilinear_backward(Tensor::full({1, 1, 200, 400}, 1.0f), {1, 1, 1, 1}, false).to_vector<float>();
+  CHECK(big[0] == Approx(200.0 * 400.0));
   // The PSP head's largest case at 650x1920 input, 1x1 bins to 82x240, still runs.
   auto v = ops::resize_bilinear_backward(Tensor::full({1, 1, 82, 240}, 1.0f), {1, 1, 1, 1}, false).to_vector<float>();
   CHECK(v[0] == Approx(82.0 * 240.0));
 }
+
