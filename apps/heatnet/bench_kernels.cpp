@@ -4,10 +4,12 @@
 // bandwidth; the target is at least half).
 #include "bench_kernels.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench_conv.hpp"
@@ -164,6 +166,13 @@ void add_bench_kernels(CLI::App& bench) {
         for (const auto& n : slow) std::printf(" [%s]", n.c_str());
       }
       std::printf("\n");
+    }
+    if (!stream.timings().empty()) {  // HEATNET_PROFILE=1: device time by kernel over every run above
+      std::vector<std::pair<double, std::string>> rows;
+      for (const auto& [name, t] : stream.timings()) rows.push_back({t.total_ms, name + " x" + std::to_string(t.count)});
+      std::sort(rows.rbegin(), rows.rend());
+      std::printf("device time by kernel (HEATNET_PROFILE, every run):\n");
+      for (size_t i = 0; i < rows.size() && i < 30; ++i) std::printf("  %8.1f ms  %s\n", rows[i].first, rows[i].second.c_str());
     }
     if (!json_path->empty()) {
       nlohmann::json j = {{"device", dev.profile().name}, {"driver", dev.profile().driver},

@@ -1,19 +1,51 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // d(loss)/d(logits) for hard labels: g w / den * (softmax - onehot) on counted pixels, else 0.
+// With -DQUAD (inner % 4 == 0): four consecutive pixels a lane as vec4s on an (inner / 4, N)
+// grid; each pixel's arithmetic is the scalar kernel's, uncounted pixels are selected to 0.
+#ifdef QUAD
+#define HN_REAL vec4
+#define HN_INT ivec4
+#else
+#define HN_REAL float
+#define HN_INT int
+#endif
 #include "hn_index.glsl"
 #include "hn_channels.glsl"
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer X { float x[]; };
-layout(std430, binding = 1) readonly buffer L { int labels[]; };
+layout(std430, binding = 0) readonly buffer X { HN_REAL x[]; };
+layout(std430, binding = 1) readonly buffer L { HN_INT labels[]; };
 layout(std430, binding = 2) readonly buffer G { float grad_loss[]; };
 layout(std430, binding = 3) readonly buffer D { float den[]; };
-layout(std430, binding = 4) writeonly buffer Gx { float gx[]; };
+layout(std430, binding = 4) writeonly buffer Gx { HN_REAL gx[]; };
 #ifdef WEIGHTED
-layout(std430, binding = 5) readonly buffer W { float w[]; };
+layout(std430, binding = 5) readonly buffer W { HN_REAL w[]; };
 #endif
 layout(push_constant) uniform Push { uint C; uint inner; uint pixels; int ignore_index; uint mode; } pc;
 void main() {
+#ifdef QUAD
+  const uint stride = pc.inner / 4u, q = gl_GlobalInvocationID.x;
+  if (q >= stride) return;
+  uint pix = gl_GlobalInvocationID.y * stride + q;  // the lane's pixel quad
+  uint base = gl_GlobalInvocationID.y * pc.C * stride + q;
+  ivec4 label = labels[pix];
+  bvec4 counted = bvec4(uvec4(notEqual(label, ivec4(pc.ignore_index))) & uvec4(greaterThanEqual(label, ivec4(0))) &
+                        uvec4(lessThan(label, ivec4(pc.C))));
+  vec4 weight = vec4(1.0);
+#ifdef WEIGHTED
+  weight = w[pix];
+#endif
+  vec4 coef = grad_loss[0] * weight / den[0];
+  vec4 m, s;
+  hn_channel_max(x, base, pc.C, stride, m);
+  hn_channel_expsum(x, base, pc.C, stride, m, s);
+  vec4 inv = 1.0 / s;
+  for (uint c = 0; c < pc.C; ++c) {
+    uint i = base + c * stride;
+    vec4 p = exp(x[i] - m) * inv;
+    gx[i] = mix(vec4(0.0), coef * (p - mix(vec4(0.0), vec4(1.0), equal(label, ivec4(c)))), counted);
+  }
+#else
   uint pix = hn_global_index();
   if (pix >= pc.pixels) return;
   int label = labels[pix];
@@ -37,4 +69,5 @@ void main() {
     float p = exp(x[i] - m) * inv;
     gx[i] = coef * (p - (c == uint(label) ? 1.0 : 0.0));
   }
+#endif
 }

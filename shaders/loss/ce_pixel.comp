@@ -2,18 +2,54 @@
 #extension GL_GOOGLE_include_directive : require
 // Hard-label cross entropy per pixel: num = v w (lse - x_label), den = the pixel's share of
 // the mean's denominator (see CeNormalize in loss.hpp). Summed by the host afterwards.
+// With -DQUAD (inner % 4 == 0): four consecutive pixels a lane as vec4s on an (inner / 4, N)
+// grid (a quarter of the per-lane loads, no per-lane division); each pixel's arithmetic is
+// the scalar kernel's, and pixels that are not counted are selected to 0, not computed.
+#ifdef QUAD
+#define HN_REAL vec4
+#define HN_INT ivec4
+#define HN_BOOL bvec4
+#else
+#define HN_REAL float
+#define HN_INT int
+#define HN_BOOL bool
+#endif
 #include "hn_index.glsl"
 #include "hn_channels.glsl"
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer X { float x[]; };
-layout(std430, binding = 1) readonly buffer L { int labels[]; };
-layout(std430, binding = 2) writeonly buffer Num { float num[]; };
-layout(std430, binding = 3) writeonly buffer Den { float den[]; };
+layout(std430, binding = 0) readonly buffer X { HN_REAL x[]; };
+layout(std430, binding = 1) readonly buffer L { HN_INT labels[]; };
+layout(std430, binding = 2) writeonly buffer Num { HN_REAL num[]; };
+layout(std430, binding = 3) writeonly buffer Den { HN_REAL den[]; };
 #ifdef WEIGHTED
-layout(std430, binding = 4) readonly buffer W { float w[]; };
+layout(std430, binding = 4) readonly buffer W { HN_REAL w[]; };
 #endif
 layout(push_constant) uniform Push { uint C; uint inner; uint pixels; int ignore_index; uint mode; } pc;
 void main() {
+#ifdef QUAD
+  const uint stride = pc.inner / 4u, q = gl_GlobalInvocationID.x;
+  if (q >= stride) return;
+  uint pix = gl_GlobalInvocationID.y * stride + q;  // the lane's pixel quad
+  uint base = gl_GlobalInvocationID.y * pc.C * stride + q;
+  HN_INT label = labels[pix];
+  bvec4 counted = bvec4(uvec4(notEqual(label, ivec4(pc.ignore_index))) & uvec4(greaterThanEqual(label, ivec4(0))) &
+                        uvec4(lessThan(label, ivec4(pc.C))));
+  HN_REAL weight = vec4(1.0);
+#ifdef WEIGHTED
+  weight = w[pix];
+#endif
+  HN_REAL d = pc.mode == 2 ? vec4(1.0) : mix(vec4(0.0), pc.mode == 0 ? weight : vec4(1.0), counted);
+  // The channel maximum and each pixel's label logit in one pass (the same values and order).
+  HN_REAL m = x[base], s, xl = mix(vec4(0.0), m, equal(label, ivec4(0)));
+  for (uint c = 1; c < pc.C; ++c) {
+    vec4 v = x[base + c * stride];
+    m = max(m, v);
+    xl = mix(xl, v, equal(label, ivec4(c)));
+  }
+  hn_channel_expsum(x, base, pc.C, stride, m, s);
+  num[pix] = mix(vec4(0.0), weight * (m + log(s) - xl), counted);
+  den[pix] = d;
+#else
   uint pix = hn_global_index();
   if (pix >= pc.pixels) return;
   int label = labels[pix];
@@ -33,4 +69,5 @@ void main() {
   }
   num[pix] = n;
   den[pix] = d;
+#endif
 }

@@ -1,24 +1,37 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// softmax (or with -DLOG log-softmax) over channels, one invocation per pixel.
+// softmax (or with -DLOG log-softmax) over channels, one invocation per pixel; with -DQUAD
+// (inner % 4 == 0) four consecutive pixels a lane as vec4s on an (inner / 4, N) grid: a
+// quarter of the per-lane loads (llvmpipe pays about the same for a vec4 load as for a
+// scalar one) and no per-lane division, with each pixel's arithmetic and order unchanged.
+#ifdef QUAD
+#define HN_REAL vec4
+#endif
 #include "hn_index.glsl"
 #include "hn_channels.glsl"
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer Src { float x[]; };
-layout(std430, binding = 1) writeonly buffer Dst { float y[]; };
+layout(std430, binding = 0) readonly buffer Src { HN_REAL x[]; };
+layout(std430, binding = 1) writeonly buffer Dst { HN_REAL y[]; };
 layout(push_constant) uniform Push { uint C; uint inner; uint pixels; } pc;
 void main() {
+#ifdef QUAD
+  const uint stride = pc.inner / 4u, q = gl_GlobalInvocationID.x;
+  if (q >= stride) return;
+  uint base = gl_GlobalInvocationID.y * pc.C * stride + q;
+#else
+  const uint stride = pc.inner;
   uint pix = hn_global_index();
   if (pix >= pc.pixels) return;
   uint base = hn_pixel_base(pix, pc.C, pc.inner);
-  float m, s;
-  hn_channel_max(x, base, pc.C, pc.inner, m);
-  hn_channel_expsum(x, base, pc.C, pc.inner, m, s);
+#endif
+  HN_REAL m, s;
+  hn_channel_max(x, base, pc.C, stride, m);
+  hn_channel_expsum(x, base, pc.C, stride, m, s);
 #ifdef LOG
-  float shift = m + log(s);
-  for (uint c = 0; c < pc.C; ++c) y[base + c * pc.inner] = x[base + c * pc.inner] - shift;
+  HN_REAL shift = m + log(s);
+  for (uint c = 0; c < pc.C; ++c) y[base + c * stride] = x[base + c * stride] - shift;
 #else
-  float inv = 1.0 / s;
-  for (uint c = 0; c < pc.C; ++c) y[base + c * pc.inner] = exp(x[base + c * pc.inner] - m) * inv;
+  HN_REAL inv = 1.0 / s;
+  for (uint c = 0; c < pc.C; ++c) y[base + c * stride] = exp(x[base + c * stride] - m) * inv;
 #endif
 }

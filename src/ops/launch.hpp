@@ -121,6 +121,19 @@ inline ChannelLayout channel_layout(const Tensor& x, const char* op, const char*
               std::to_string(kMaxLoopTrips / kChannelPasses) + " (llvmpipe's loop limit)");
   return {u32(C), u32(inner), u32(x.dim(0) * inner)};
 }
+// The channel shaders' QUAD variants take four consecutive pixels a lane (vec4 loads; every
+// index inside their bindings is then a multiple of 4) on an (inner / 4, N) grid.
+inline bool quad_pixels(const ChannelLayout& lay) { return lay.inner % 4 == 0 && lay.inner > 0; }
+template <class Push>
+void launch_quads(const Tensor& on, const char* shader, std::initializer_list<gpu::Arg> args, const Push& push,
+                  const ChannelLayout& lay) {
+  if (lay.pixels == 0) return;
+  gpu::Device& dev = device_of(on);
+  gpu::Kernel& k = dev.kernels().get(shader);
+  const uint32_t rows = lay.pixels / lay.inner;
+  require(rows <= dev.profile().max_workgroup_count[1], "channel kernels", "batch exceeds the workgroup count");
+  dev.stream().dispatch(k, args, push, {(lay.inner / 4 + 63) / 64, rows, 1});
+}
 // The (N, ...) shape of per-pixel values for an (N, C, ...) tensor.
 inline Shape pixel_shape(const Tensor& x) {
   Shape s = x.shape();

@@ -47,13 +47,34 @@ std::pair<Tensor, Tensor> hard_pixels(const Tensor& logits, const Tensor& labels
     Tensor xs = logits.slice_rows(b, e), ls = labels.slice_rows(b, e), ws = detail::rows_of(weights, b, e);
     Tensor ns = num.slice_rows(b, e), ds = den.slice_rows(b, e);
     push.pixels = detail::u32(ls.numel());
-    if (weights.defined())
+    const detail::ChannelLayout lay{push.C, push.inner, push.pixels};
+    const bool quad = detail::quad_pixels(lay);  // four pixels a lane, the same bits
+    if (weights.defined() && quad)
+      detail::launch_quads(logits, "loss/ce_pixel_weighted_quad", {xs.span(), ls.span(), ns.span(), ds.span(), ws.span()},
+                           push, lay);
+    else if (weights.defined())
       detail::launch(logits, "loss/ce_pixel_weighted", {xs.span(), ls.span(), ns.span(), ds.span(), ws.span()}, push,
                      push.pixels);
+    else if (quad)
+      detail::launch_quads(logits, "loss/ce_pixel_quad", {xs.span(), ls.span(), ns.span(), ds.span()}, push, lay);
     else
       detail::launch(logits, "loss/ce_pixel", {xs.span(), ls.span(), ns.span(), ds.span()}, push, push.pixels);
   });
   return {num, den};
+}
+
+// The denominator shares alone (ce_den.comp): what the backward needs of the forward's pass.
+Tensor hard_den(const Tensor& logits, const Tensor& labels, const Tensor& weights, CePush push, const char* op) {
+  Tensor den(detail::device_of(logits), labels.shape());
+  detail::for_pieces(labels.dim(0), detail::batch_rows(op, {&labels, &weights}), [&](int64_t b, int64_t e) {
+    Tensor ls = labels.slice_rows(b, e), ds = den.slice_rows(b, e), ws = detail::rows_of(weights, b, e);
+    push.pixels = detail::u32(ls.numel());
+    if (weights.defined())
+      detail::launch(logits, "loss/ce_den_weighted", {ls.span(), ds.span(), ws.span()}, push, push.pixels);
+    else
+      detail::launch(logits, "loss/ce_den", {ls.span(), ds.span()}, push, push.pixels);
+  });
+  return den;
 }
 
 void check_scalar(const Tensor& g, const char* op) {
@@ -97,15 +118,23 @@ Tensor cross_entropy_backward(const Tensor& grad_loss, const Tensor& logits, con
   if (o.normalize == CeNormalize::All)
     detail::stream_of(logits).fill(d.span(), std::bit_cast<uint32_t>(float(labels.numel())));
   else
-    d = sum(hard_pixels(logits, labels, weights, push, op).second);
+    d = sum(hard_den(logits, labels, weights, push, op));
   Tensor gx(detail::device_of(logits), logits.shape());
   detail::for_pieces(logits.dim(0), detail::batch_rows(op, {&logits}), [&](int64_t b, int64_t e) {
     Tensor xs = logits.slice_rows(b, e), ls = labels.slice_rows(b, e), ws = detail::rows_of(weights, b, e);
     Tensor gs = gx.slice_rows(b, e);
     push.pixels = detail::u32(ls.numel());
-    if (weights.defined())
+    const detail::ChannelLayout lay{push.C, push.inner, push.pixels};
+    const bool quad = detail::quad_pixels(lay);  // four pixels a lane, the same bits
+    if (weights.defined() && quad)
+      detail::launch_quads(logits, "loss/ce_backward_weighted_quad",
+                           {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span(), ws.span()}, push, lay);
+    else if (weights.defined())
       detail::launch(logits, "loss/ce_backward_weighted",
                      {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span(), ws.span()}, push, push.pixels);
+    else if (quad)
+      detail::launch_quads(logits, "loss/ce_backward_quad", {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span()},
+                           push, lay);
     else
       detail::launch(logits, "loss/ce_backward", {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span()}, push,
                      push.pixels);

@@ -5,14 +5,18 @@
 namespace heatnet::ops {
 namespace {
 
-Tensor forward(const Tensor& x, const char* shader, const char* op) {
+// `shader` and its QUAD variant `quad` (four pixels a lane; the same bits).
+Tensor forward(const Tensor& x, const char* shader, const char* quad, const char* op) {
   detail::check_dtype(x, DType::F32, op, "input");
   detail::channel_layout(x, op, "input");
   Tensor y(detail::device_of(x), x.shape());
   detail::for_pieces(x.dim(0), detail::batch_rows(op, {&x}), [&](int64_t b, int64_t e) {
     Tensor xs = x.slice_rows(b, e), ys = y.slice_rows(b, e);
     auto lay = detail::channel_layout(xs, op, "input");
-    if (lay.C) detail::launch(x, shader, {xs.span(), ys.span()}, lay, lay.pixels);
+    if (lay.C && detail::quad_pixels(lay))
+      detail::launch_quads(x, quad, {xs.span(), ys.span()}, lay, lay);
+    else if (lay.C)
+      detail::launch(x, shader, {xs.span(), ys.span()}, lay, lay.pixels);
   });
   return y;
 }
@@ -33,8 +37,10 @@ Tensor backward(const Tensor& g, const Tensor& y, const char* shader, const char
 
 }  // namespace
 
-Tensor softmax(const Tensor& x) { return forward(x, "softmax/softmax", "softmax"); }
-Tensor log_softmax(const Tensor& x) { return forward(x, "softmax/log_softmax", "log_softmax"); }
+Tensor softmax(const Tensor& x) { return forward(x, "softmax/softmax", "softmax/softmax_quad", "softmax"); }
+Tensor log_softmax(const Tensor& x) {
+  return forward(x, "softmax/log_softmax", "softmax/log_softmax_quad", "log_softmax");
+}
 Tensor softmax_backward(const Tensor& g, const Tensor& y) {
   return backward(g, y, "softmax/softmax_backward", "softmax_backward");
 }

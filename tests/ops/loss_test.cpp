@@ -25,7 +25,7 @@ Tensor scalar(float v) { return Tensor::from<float>({1}, std::vector<float>{v});
 }  // namespace
 
 TEST_CASE("hard-label cross entropy: every normalisation, with and without weights") {
-  const Shape shapes[] = {{2, 5, 3, 7}, {1, 13, 9, 11}, {3, 2, 1, 5}};
+  const Shape shapes[] = {{2, 5, 3, 7}, {1, 13, 9, 11}, {3, 2, 1, 5}, {2, 5, 4, 6}, {1, 9, 8, 12}};  // last two: quads
   uint32_t seed = 100;
   for (const Shape& s : shapes) {
     size_t N = size_t(s[0]), C = size_t(s[1]), inner = size_t(s[2] * s[3]);
@@ -142,3 +142,4 @@ TEST_CASE("losses refuse mismatched shapes and types") {
   REQUIRE_THROWS_WITH(ops::mse(x, Tensor::zeros({2, 3})), Catch::Matchers::Contains("same shape"));
   REQUIRE_THROWS_WITH(ops::mse_backward(Tensor::zeros({2}), x, 0.0f), Catch::Matchers::Contains("one value"));
 }
+

@@ -10,7 +10,8 @@ using namespace heatnet;
 using namespace heatnet::test;
 
 TEST_CASE("softmax and log_softmax match the reference, forward and backward") {
-  const Shape shapes[] = {{2, 5, 3, 7}, {1, 13, 9, 11}, {3, 1, 4, 5}, {2, 4, 1, 1}, {2, 3, 5}, {1, 40, 3, 3}, {2, 100, 2, 3}};
+  const Shape shapes[] = {{2, 5, 3, 7}, {1, 13, 9, 11}, {3, 1, 4, 5}, {2, 4, 1, 1}, {2, 3, 5}, {1, 40, 3, 3}, {2, 100, 2, 3},
+                          {2, 5, 4, 6}, {1, 9, 8, 12}};  // the last two: four pixels a lane
   uint32_t seed = 1;
   for (const Shape& s : shapes) {
     size_t N = size_t(s[0]), C = size_t(s[1]), inner = size_t(shape_numel(s)) / (N * C);
