@@ -3,3 +3,6 @@ heatnet_shader(NAME resize/bilinear_backward_cols SOURCE bilinear_backward_cols.
 heatnet_shader(NAME resize/bilinear_backward_rows SOURCE bilinear_backward_rows.comp)
 heatnet_shader(NAME resize/bilinear_backward_cols_vec4 SOURCE bilinear_backward_cols.comp DEFINES VEC4)
 heatnet_shader(NAME resize/bilinear_backward_rows_vec4 SOURCE bilinear_backward_rows.comp DEFINES VEC4)
+heatnet_shader(NAME resize/bilinear_forward_cols SOURCE bilinear_forward_cols.comp)
+heatnet_shader(NAME resize/bilinear_forward_rows SOURCE bilinear_forward_rows.comp)
+heatnet_shader(NAME resize/bilinear_forward_rows_vec4 SOURCE bilinear_forward_rows.comp DEFINES VEC4)

@@ -51,6 +51,32 @@ Tensor forward(const Tensor& x, int64_t oh, int64_t ow, bool align, double sh, d
   const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
   const auto& limits = dev.profile().max_workgroup_count;
   if (g.OH > limits[1]) fail(op, "output height " + std::to_string(g.OH) + " exceeds the device's workgroup count");
+  if (g.OH >= g.H) {
+    // Upsampling rows: two separable passes (bilinear_forward_cols/rows.comp) through the row
+    // terms of every input row at the output width, four output columns a lane. Downsampling
+    // keeps the one-pass kernel, which would otherwise make row terms nothing reads.
+    gpu::Kernel& cols = dev.kernels().get("resize/bilinear_forward_cols");
+    gpu::Kernel& rows = dev.kernels().get("resize/bilinear_forward_rows");
+    gpu::Kernel* rows4 = g.OW % 4 == 0 ? &dev.kernels().get("resize/bilinear_forward_rows_vec4") : nullptr;
+    const uint32_t quads = (g.OW + 3) / 4;
+    const uint64_t planes = uint64_t(x.dim(0) * x.dim(1)), t_plane = uint64_t(g.H) * quads * 4;
+    Tensor t(dev, {int64_t(planes), int64_t(g.H), int64_t(quads) * 4});  // row terms, rows padded to vec4s
+    for_each_plane_chunk(dev, planes, std::max({in_plane, out_plane, t_plane}), op, [&](uint64_t p0, uint64_t np) {
+      // Groups: 8 column quads by 8 planes; input rows (first pass), output row quads (second).
+      for_each_chunk(np, limits[2], [&](uint64_t q0, uint64_t nq) {
+        Window wx = window(x, (p0 + q0) * in_plane, nq * in_plane), wt = window(t, (p0 + q0) * t_plane, nq * t_plane),
+               wy = window(y, (p0 + q0) * out_plane, nq * out_plane);
+        ResizePush push = g;
+        push.count = uint32_t(nq);  // planes
+        push.in_off = wx.offset, push.out_off = wt.offset;
+        s.dispatch(cols, {wx.span, wt.span}, push, {(quads + 7) / 8, g.H, uint32_t(nq + 7) / 8});
+        push.in_off = wt.offset, push.out_off = wy.offset;
+        s.dispatch(rows4 && wy.offset % 4 == 0 ? *rows4 : rows, {wt.span, wy.span}, push,
+                   {(quads + 7) / 8, (g.OH + 3) / 4, uint32_t(nq + 7) / 8});
+      });
+    });
+    return y;
+  }
   for_each_plane_chunk(dev, uint64_t(x.dim(0) * x.dim(1)), std::max(in_plane, out_plane), op,
                        [&](uint64_t p0, uint64_t np) {
                          // Groups: output columns by 64, rows, planes (z, at most the device's limit).
