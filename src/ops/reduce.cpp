@@ -9,7 +9,7 @@
 namespace heatnet::ops {
 namespace {
 
-constexpr uint64_t kFlatPerGroup = 256 * 8;  // WG * ITEMS in reduce_flat.comp
+constexpr uint64_t kFlatPerGroup = 256 * 8;  // elements a group folds (reduce_flat_strands.comp)
 
 struct FlatPush {
   uint32_t count, square;
@@ -56,14 +56,19 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
   for (;;) {
     uint64_t groups = (n + kFlatPerGroup - 1) / kFlatPerGroup;
     bool last = groups == 1;
-    Tensor out(dev, {int64_t(groups)});
+    Tensor out(dev, {int64_t(groups)}), part(dev, {int64_t(groups) * 256});  // part: 256 strands a group
     // Pieces are whole groups (chunk_elements is a multiple of kFlatPerGroup), so the tree and
     // its bits are the same however the first level is split.
     for_pieces(int64_t(n), chunk_elements(x), [&](int64_t b, int64_t e) {
       int64_t g0 = b / int64_t(kFlatPerGroup), g1 = (e + int64_t(kFlatPerGroup) - 1) / int64_t(kFlatPerGroup);
       FlatPush push{u32(e - b), first && square, last ? float(scale) : 1.0f};
-      launch(x, "reduce/flat", {flat_range(cur, b, e).span(), out.slice_rows(g0, g1).span()}, push,
-             uint64_t(g1 - g0) * 256);
+      gpu::BufferSpan src = flat_range(cur, b, e).span(), strands = part.slice_rows(g0 * 256, g1 * 256).span();
+      const uint64_t full = uint64_t(e - b) / kFlatPerGroup;  // whole groups; at most one partial after them
+      if (full) launch(x, "reduce/flat_strands", {src, strands}, push, full * 64);
+      if (uint64_t(e - b) % kFlatPerGroup)
+        launch(x, "reduce/flat_strands_tail", {src, part.slice_rows((g0 + int64_t(full)) * 256, g1 * 256).span()}, push, 64);
+      push.count = u32(g1 - g0);
+      launch(x, "reduce/flat_tree", {strands, out.slice_rows(g0, g1).span()}, push, uint64_t(g1 - g0));
     });
     cur = out;
     n = groups;

@@ -16,7 +16,37 @@ double ref_sum(const std::vector<float>& v, bool square) {
   for (float x : v) s += square ? double(x) * x : x;
   return s;
 }
+// The flat sum's order in float: groups of 2048 consecutive values, each as 256 strands of 8
+// (strand l: elements l, l + 256, ...) folded pairwise (t += t + 128, ... + 1), repeated per
+// level. Training trajectories (the tiny demo's) depend on these bits.
+float tree_sum(std::vector<float> v) {
+  while (true) {
+    std::vector<float> next;
+    for (size_t g = 0; g < v.size(); g += 2048) {
+      float a[256];
+      for (size_t l = 0; l < 256; ++l) {
+        a[l] = 0.0f;
+        for (size_t k = 0; k < 8; ++k)
+          if (g + k * 256 + l < v.size()) a[l] += v[g + k * 256 + l];
+      }
+      for (size_t stride = 128; stride > 0; stride >>= 1)
+        for (size_t t = 0; t < stride; ++t) a[t] += a[t + stride];
+      next.push_back(a[0]);
+    }
+    if (next.size() == 1) return next[0];
+    v = std::move(next);
+  }
+}
 }  // namespace
+
+TEST_CASE("the flat sum keeps its fixed tree order to the bit") {
+  for (int64_t n : {5, 2048, 4101, 300001}) {
+    INFO("n " << n);
+    auto v = random_floats(size_t(n), uint32_t(n) + 3, -1, 2);
+    float got = ops::sum(Tensor::from<float>({n}, v)).to_vector<float>()[0];
+    CHECK(std::bit_cast<uint32_t>(got) == std::bit_cast<uint32_t>(tree_sum(v)));
+  }
+}
 
 TEST_CASE("sum, mean and sum_squares over the whole tensor") {
   for (int64_t n : {1, 7, 255, 2048, 2049, 100003, 600000}) {
