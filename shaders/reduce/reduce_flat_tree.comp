@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // dst[g] = the 256 strand sums of group g (reduce_flat_strands) folded pairwise (t += t + 128,
 // then + 64, ... + 1), times `scale`: the shared-memory tree of the earlier one-workgroup-a-
-// group kernel, one invocation a group on a private array, so the same bits.
+// group kernel, one invocation a group on a private array, so the same bits (part is read
+// as vec4s: one per-lane load for four strands).
 #include "hn_index.glsl"
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Part { vec4 part[]; };

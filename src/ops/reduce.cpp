@@ -64,9 +64,9 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
       FlatPush push{u32(e - b), first && square, last ? float(scale) : 1.0f};
       gpu::BufferSpan src = flat_range(cur, b, e).span(), strands = part.slice_rows(g0 * 256, g1 * 256).span();
       const uint64_t full = uint64_t(e - b) / kFlatPerGroup;  // whole groups; at most one partial after them
-      if (full) launch(x, "reduce/flat_strands", {src, strands}, push, full * 64);
+      if (full) launch(x, "reduce/flat_strands", {src, strands}, push, full * 256);
       if (uint64_t(e - b) % kFlatPerGroup)
-        launch(x, "reduce/flat_strands_tail", {src, part.slice_rows((g0 + int64_t(full)) * 256, g1 * 256).span()}, push, 64);
+        launch(x, "reduce/flat_strands_tail", {src, part.slice_rows((g0 + int64_t(full)) * 256, g1 * 256).span()}, push, 256);
       push.count = u32(g1 - g0);
       launch(x, "reduce/flat_tree", {strands, out.slice_rows(g0, g1).span()}, push, uint64_t(g1 - g0));
     });
