@@ -1,0 +1,42 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// One level of the deterministic sum tree, first pass: the level folds each run of 2048
+// consecutive elements (a group) into one value; strand l (< 256) of group g sums elements
+// g * 2048 + k * 256 + l for k = 0..7 in order into part[g * 256 + l], and reduce_flat_tree
+// folds each group's 256 strands pairwise. These are the sums and the order of the earlier
+// one-workgroup-a-group kernel (256 lanes, then a shared-memory tree), so its bits, without
+// its barriers (llvmpipe runs them as coroutine switches). One strand a lane: neighbouring
+// lanes read neighbouring floats, which llvmpipe's code turns into vector loads (measured
+// faster than four strands a lane from vec4 loads, which stay per-lane gathers). With -DTAIL
+// it makes the strands of the one partial group (g = count / 2048) up to `count`, into part
+// bound at that group: a separate variant, since llvmpipe ran the tail's masked loads in
+// every lane when the bulk kernel held them too.
+#include "hn_index.glsl"
+layout(local_size_x = 256) in;
+layout(std430, binding = 0) readonly buffer Src { float src[]; };
+layout(std430, binding = 1) writeonly buffer Part { float part[]; };
+layout(push_constant) uniform Push { uint count; uint square; float scale; } pc;
+void main() {
+  uint i = hn_global_index();
+  uint g = i >> 8u, lane = i & 255u;
+#ifdef TAIL
+  if (g > 0u) return;
+  uint base = pc.count / 2048u * 2048u + lane;
+  float acc = 0.0;
+  for (uint k = 0u; k < 8u; ++k) {
+    uint j = base + k * 256u;
+    if (j < pc.count) {
+      float v = src[j];
+      acc += pc.square != 0u ? v * v : v;
+    }
+  }
+#else
+  if (g >= pc.count / 2048u) return;
+  float acc = 0.0;
+  for (uint k = 0u; k < 8u; ++k) {
+    float v = src[g * 2048u + k * 256u + lane];
+    acc += pc.square != 0u ? v * v : v;
+  }
+#endif
+  part[i] = acc;
+}
