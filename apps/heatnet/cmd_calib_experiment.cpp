@@ -174,6 +174,7 @@ void add_calib_experiment_command(CLI::App& app) {
       const int W = (*bench)[0], H = (*bench)[1];
       calib::LossConfig cfg;
       cfg.K_rgb = {0.8 * W, 0.8 * W, W / 2.0, H / 2.0};
+      cfg.edge_scale = calib::parse_edge_scale(*edge_scale);
       // Two batches of distinct pairs, alternated, so every iteration uploads its images as a
       // calibration with random batches does.
       std::vector<calib::LossPair> bench_pairs;
@@ -204,9 +205,9 @@ void add_calib_experiment_command(CLI::App& app) {
       // CPU time of the process (lavapipe's threads included): on this shared 2-core machine
       // the wall time depends on what else runs, the CPU time much less.
       const double cpu_ms = 1e3 * double(std::clock() - c0) / CLOCKS_PER_SEC / reps;
-      std::printf("{\"size\": [%d, %d], \"batch\": %d, \"ms_per_iteration\": %.1f, \"cpu_ms_per_iteration\": %.1f, "
+      std::printf("{\"size\": [%d, %d], \"batch\": %d, \"edge_scale\": \"%s\", \"ms_per_iteration\": %.1f, \"cpu_ms_per_iteration\": %.1f, "
                   "\"paper_schedule_s\": %.0f}\n",
-                  W, H, *batch, ms, cpu_ms, ms * 8000 / 1e3);
+                  W, H, *batch, edge_scale->c_str(), ms, cpu_ms, ms * 8000 / 1e3);
       print_profile();
       return;
     }
@@ -260,14 +261,14 @@ void add_calib_experiment_command(CLI::App& app) {
     o.batch = *batch;
     o.seed = *seed;
     o.loss.K_rgb = rf.K_rgb;
-    o.loss.edge_scale = *edge_scale == "fixed" ? calib::EdgeScale::Fixed : *edge_scale == "centred" ? calib::EdgeScale::Centred : calib::EdgeScale::Matched;
+    o.loss.edge_scale = calib::parse_edge_scale(*edge_scale);
     o.loss.blur_sigma = *sigma;
     o.loss.blur_taps = *taps;
     o.progress = [](int it, int total, double loss) {
       if (it % std::max(1, total / 20) == 0 || it == total) std::fprintf(stderr, "  %d/%d loss %.6g\n", it, total, loss);
     };
     if (*scan) {
-      scan_axes(lp, rf.K_rgb, truth, *edge_scale == "fixed" ? calib::EdgeScale::Fixed : *edge_scale == "centred" ? calib::EdgeScale::Centred : calib::EdgeScale::Matched, *sigma, *taps);
+      scan_axes(lp, rf.K_rgb, truth, calib::parse_edge_scale(*edge_scale), *sigma, *taps);
       return;
     }
     if (*probe) {

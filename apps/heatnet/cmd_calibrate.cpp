@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct CalibrateArgs {
-  std::string data, rig, out, depth = "stereo", schedule = "paper";
+  std::string data, rig, out, depth = "stereo", schedule = "paper", edge_scale = "fixed";
   int iterations = 0, batch = 10, pairs = 600;
   uint64_t seed = 1;
   bool small_angle = false, quiet = false;
@@ -43,6 +43,7 @@ void run(const CalibrateArgs& a) {
   o.batch = a.batch;
   o.seed = a.seed;
   o.loss.K_rgb = rig.K_rgb;
+  o.loss.edge_scale = calib::parse_edge_scale(a.edge_scale);
   if (!a.quiet) o.progress = progress_bar;
   calib::CalibRun r = calib::calibrate(gpu::Device::global(), pairs, init, o);
   calib::CalibResult res;
@@ -78,7 +79,8 @@ void add_calibrate_command(CLI::App& app) {
       "Writes CALIB.json (K_thermal, dist_thermal, T_thermal_from_rgb, K_rgb, baseline_m, final_loss, iterations)\n"
       "and beside it <stem>_camchain.yaml, <stem>_loss.png, <stem>_before.png, <stem>_after.png.\n"
       "Schedules: paper (8000 iterations at full resolution, step halved every 500), pyramid (1/4, 1/2, 1/1\n"
-      "resolution, 1250 iterations), pyramid2 (1/2, 1/1, 900 iterations); --iterations rescales any.");
+      "resolution, 1250 iterations), pyramid-fine (pyramid, then 400 at full resolution with a sigma-1 blur),\n"
+      "pyramid2 (1/2, 1/1, 900 iterations); --iterations rescales any.");
   auto a = std::make_shared<CalibrateArgs>();
   cmd->add_option("--data", a->data, "Drive folder (or a folder of drives: all of them)")->required()->type_name("DIR");
   cmd->add_option("--rig", a->rig, "Rig file (JSON)")->required()->type_name("RIG.json");
@@ -87,6 +89,8 @@ void add_calibrate_command(CLI::App& app) {
       ->check(CLI::IsMember({"stereo", "files"}));
   cmd->add_option("--schedule", a->schedule, "paper (default), pyramid, pyramid-fine or pyramid2")
       ->check(CLI::IsMember({"paper", "pyramid", "pyramid-fine", "pyramid2"}));
+  cmd->add_option("--edge-scale", a->edge_scale, "fixed (default, the paper's), matched or centred (calib/loss.hpp)")
+      ->check(CLI::IsMember({"fixed", "matched", "centred"}));
   cmd->add_option("--iterations", a->iterations, "Total iterations (default: the schedule's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", a->batch, "Pairs per iteration (default 10)")->check(CLI::PositiveNumber);
   cmd->add_option("--pairs", a->pairs, "Random pairs drawn from the drive (default 600)")->check(CLI::PositiveNumber);

@@ -19,7 +19,7 @@ std::vector<Stage> named_schedule(const std::string& name, int iterations) {
   } else if (name == "pyramid") {
     s = {Stage{2, 600, 200, 1.0}, Stage{1, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}};
   } else if (name == "pyramid-fine") {
-    s = {Stage{2, 600, 200, 1.0}, Stage{1, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}, Stage{0, 400, 100, 0.25, 1.0, 7}};
+    s = {Stage{2, 600, 200, 1.0}, Stage{1, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}, Stage{0, 1000, 250, 0.5, 1.0, 7}};
   } else if (name == "pyramid2") {
     s = {Stage{1, 600, 200, 1.0}, Stage{0, 300, 100, 0.5}};
   } else {

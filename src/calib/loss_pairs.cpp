@@ -71,6 +71,13 @@ LossPair downsample(const LossPair& p, double focal_ratio) {
   return make_loss_pair(grey, depth, W, H, th, Wt, Ht, focal_ratio);
 }
 
+EdgeScale parse_edge_scale(const std::string& name) {
+  if (name == "fixed") return EdgeScale::Fixed;
+  if (name == "matched") return EdgeScale::Matched;
+  if (name == "centred") return EdgeScale::Centred;
+  throw UsageError("unknown edge scale '" + name + "' (fixed, matched or centred)");
+}
+
 MatchedScale matched_scale(double uu, double uw, double ww) {
   // |u - k w|^2 with k = |u| / |w|: 2 uu - 2 k uw; its gradient in w is -2 k (u - c w) with
   // c = uw / ww, written over u and u - w. No thermal sample at all: the loss is uu, flat.

@@ -22,6 +22,7 @@
 // Loss: L = (1 / (B H W)) sum over the batch and pixels of (G * E)^2, G the 51-tap sigma-3
 // Gaussian (cv::getGaussianKernel) applied separably with a zero border.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "heatnet/calib/camera_model.hpp"
@@ -53,6 +54,8 @@ struct LossPair {
 // pixels that leave the thermal image, y is not); the scaled forms depend on where edges
 // fall only.
 enum class EdgeScale { Fixed, Matched, Centred };
+// "fixed", "matched" or "centred"; anything else is a UsageError.
+EdgeScale parse_edge_scale(const std::string& name);
 
 // The matched loss of one image from uu = |G*A|^2, uw = <G*A, G*S>, ww = |G*S|^2 (sums over
 // its pixels), and dL/dE expressed over G*A and G*E: G dL/dE = 2 (alpha G*A + beta G*E),
