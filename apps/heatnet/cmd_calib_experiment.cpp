@@ -37,14 +37,15 @@ Metrics evaluate(const calib::ThermalParams& est, const calib::ThermalParams& tr
 // The mean loss over all `pairs` (batches of up to 10) at pyramid level `level`, for each of
 // `params` (full-resolution parameters): whether the objective prefers the truth to what the
 // optimiser found, over the same images.
-std::vector<double> full_loss(const std::vector<calib::LossPair>& pairs, const calib::Pinhole& K, int level,
+std::vector<double> full_loss(const std::vector<calib::LossPair>& pairs, const calib::LossConfig& base, int level,
                               const std::vector<calib::ThermalParams>& params) {
+  const calib::Pinhole& K = base.K_rgb;
   std::vector<calib::LossPair> lp = pairs;
   const double fr = K.fx / params[0].fx;
   for (int l = 0; l < level; ++l)
     for (auto& p : lp) p = calib::downsample(p, fr);
   const double sc = std::ldexp(1.0, -level);
-  calib::LossConfig cfg;
+  calib::LossConfig cfg = base;
   cfg.K_rgb = calib::scale_pinhole(K, sc);
   const int nb = std::min<int>(10, int(lp.size()));
   calib::GpuLoss gl(gpu::Device::global(), lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, nb, cfg);
@@ -276,7 +277,7 @@ void add_calib_experiment_command(CLI::App& app) {
       std::vector<calib::LossPair> level = lp;
       for (int l = 0; l < 3; ++l) {
         const double sc = std::ldexp(1.0, -l);
-        calib::LossConfig cfg;
+        calib::LossConfig cfg = o.loss;
         cfg.K_rgb = calib::scale_pinhole(rf.K_rgb, sc);
         const int nb = std::min<int>(10, int(level.size()));
         calib::GpuLoss gl(gpu::Device::global(), level[0].width, level[0].height, level[0].thermal_width,
@@ -329,7 +330,7 @@ void add_calib_experiment_command(CLI::App& app) {
     print_profile();
     if (*check)
       for (int l = 0; l < 3; ++l) {
-        const auto L = full_loss(lp, rf.K_rgb, l, {init, truth, r.params});
+        const auto L = full_loss(lp, o.loss, l, {init, truth, r.params});
         std::fprintf(stderr, "level %d: loss over all pairs: start %.6f truth %.6f found %.6f\n", l, L[0], L[1], L[2]);
       }
     char line[1024];
