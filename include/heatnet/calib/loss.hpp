@@ -98,7 +98,9 @@ class GpuLoss {
   ~GpuLoss();
   GpuLoss(const GpuLoss&) = delete;
   GpuLoss& operator=(const GpuLoss&) = delete;
-  // Uploads the batch (at most max_batch pairs, each of the sizes above).
+  // Uploads the batch (at most max_batch pairs, each of the sizes above). A slot whose pair
+  // is the same object (by address) as last time is not uploaded again: a pair must not be
+  // changed in place between calls, nor another pair built at a freed one's address.
   void set_batch(const std::vector<const LossPair*>& pairs);
   // Loss of the current batch and, if grad is given, its 14 gradients.
   double evaluate(const ThermalParams& params, ParamVec* grad = nullptr);
