@@ -151,6 +151,7 @@ FrameData load_frame(const DriveFrame& f, const RigFile& rig, DepthSource depth,
       b[i] = uint8_t(std::lround(std::clamp(gr[i], 0.0f, 1.0f) * 255));
     }
     d.depth = stereo_depth(a, b, l.width, l.height, rig.K_rgb.fx, rig.baseline_m);
+    fill_depth_rows(d.depth, l.width, l.height);
   } else {
     const io::NpyArray a = io::read_npy(f.depth);
     if (a.shape.size() != 2 || a.shape[0] != l.height || a.shape[1] != l.width)

@@ -38,4 +38,23 @@ std::vector<float> stereo_depth(const std::vector<uint8_t>& left, const std::vec
   return depth;
 }
 
+void fill_depth_rows(std::vector<float>& depth, int W, int H) {
+  if (depth.size() != size_t(W) * H) throw Error("fill_depth_rows: size mismatch");
+  for (int y = 0; y < H; ++y) {
+    float* row = depth.data() + size_t(y) * W;
+    int prev = -1;  // last column with depth
+    for (int x = 0; x <= W; ++x) {
+      if (x < W && !(row[x] > 0)) continue;
+      if (x - prev > 1) {  // a gap (prev, x)
+        float v = 0;
+        if (prev >= 0 && x < W) v = std::max(row[prev], row[x]);
+        else if (prev >= 0) v = row[prev];
+        else if (x < W) v = row[x];
+        for (int k = prev + 1; k < x; ++k) row[k] = v;
+      }
+      prev = x;
+    }
+  }
+}
+
 }  // namespace heatnet::calib

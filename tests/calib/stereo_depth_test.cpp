@@ -51,3 +51,17 @@ TEST_CASE("stereo_depth: metric depth inside a near square, none for far matches
   CHECK(fattened <= 5);
   CHECK(far_depth - fattened == 0);
 }
+
+TEST_CASE("fill_depth_rows: a gap gets the farther of its ends, leading and trailing gaps their neighbour, empty rows stay empty") {
+  const int W = 8, H = 3;
+  std::vector<float> d = {0, 0, 4, 0, 0, 9, 0, 0,   // leading gap, inner gap (4 | 9), trailing gap
+                          0, 0, 0, 0, 0, 0, 0, 0,   // no depth at all
+                          2, 0, 3, 3, 0, 0, 0, 5};  // two inner gaps
+  fill_depth_rows(d, W, H);
+  const std::vector<float> want = {4, 4, 4, 9, 9, 9, 9, 9,  //
+                                   0, 0, 0, 0, 0, 0, 0, 0,  //
+                                   2, 3, 3, 3, 5, 5, 5, 5};
+  CHECK(d == want);
+  std::vector<float> bad(5);
+  CHECK_THROWS(fill_depth_rows(bad, W, H));
+}

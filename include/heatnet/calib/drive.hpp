@@ -50,6 +50,13 @@ FrameData load_frame(const DriveFrame& f, const RigFile& rig, DepthSource depth,
 // cv::StereoSGBM: depth = f baseline / disparity, 0 where the matcher found none.
 std::vector<float> stereo_depth(const std::vector<uint8_t>& left, const std::vector<uint8_t>& right, int width,
                                 int height, double focal_px, double baseline_m);
+// Fills the holes of a depth map along its rows: a gap between two depths gets the farther
+// of them (holes in stereo are mostly occluded background), a row's leading and trailing gaps
+// its nearest depth; rows without any depth stay empty. The calibration loss needs depth on
+// a pixel set that does not follow the RGB texture: on stereo's own pixels (which the matcher
+// finds where the RGB is textured) even true depth gives the loss a minimum near the issue's
+// initial guess.
+void fill_depth_rows(std::vector<float>& depth, int width, int height);
 
 }  // namespace heatnet::calib
 
