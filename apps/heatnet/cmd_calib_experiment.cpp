@@ -152,9 +152,6 @@ void add_calib_experiment_command(CLI::App& app) {
   auto taps = std::make_shared<int>(51);
   cmd->add_option("--blur-sigma", *sigma, "Sigma of the loss's Gaussian in RGB pixels (default 3, the paper's)");
   cmd->add_option("--blur-taps", *taps, "Taps of the loss's Gaussian (odd; default 51, the paper's)");
-  auto true_on_stereo = std::make_shared<bool>(false);
-  cmd->add_flag("--true-depth-on-stereo-pixels", *true_on_stereo,
-                "With --depth stereo: true depth, but only on the pixels the stereo matcher gave depth to");
   auto scan = std::make_shared<bool>(false);
   cmd->add_flag("--scan", *scan, "Only print where the double-precision loss is lowest along ten axes through the truth");
   auto edge_scale = std::make_shared<std::string>("fixed");
@@ -252,7 +249,7 @@ void add_calib_experiment_command(CLI::App& app) {
     const auto t_load = std::chrono::steady_clock::now();
     std::vector<std::string> keys;
     const std::vector<fs::path> dirs(data->begin(), data->end());
-    auto lp = calib::load_pairs(dirs, rf, ds, *pairs, *seed, &keys);
+    const auto lp = calib::load_pairs(dirs, rf, ds, *pairs, *seed, &keys);
     const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
     // The metric uses the true depth of the same frames, whatever depth the calibration had.
     std::vector<calib::FrameData> eval;
@@ -260,17 +257,6 @@ void add_calib_experiment_command(CLI::App& app) {
       for (const auto& f : calib::list_drive(d, calib::DepthSource::Files))
         if (std::find(keys.begin(), keys.end(), (d / f.key).string()) != keys.end())
           eval.push_back(calib::load_frame(f, rf, calib::DepthSource::Files));
-    if (*true_on_stereo) {
-      // Which matters, the stereo depth's errors or the pixels it covers: true depth on them.
-      if (ds != calib::DepthSource::Stereo || eval.size() != lp.size()) throw UsageError("--true-depth-on-stereo-pixels needs --depth stereo");
-      for (size_t i = 0; i < lp.size(); ++i) {
-        std::vector<float> d = eval[i].depth;
-        for (size_t k = 0; k < d.size(); ++k)
-          if (!(lp[i].depth[k] > 0)) d[k] = 0;
-        lp[i] = calib::make_loss_pair(eval[i].grey, d, eval[i].width, eval[i].height, eval[i].thermal, eval[i].thermal_width,
-                                      eval[i].thermal_height, rf.K_rgb.fx / init.fx);
-      }
-    }
     calib::CalibOptions o;
     o.stages = calib::named_schedule(*schedule, *iterations);
     o.batch = *batch;

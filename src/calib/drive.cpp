@@ -151,7 +151,6 @@ FrameData load_frame(const DriveFrame& f, const RigFile& rig, DepthSource depth,
       b[i] = uint8_t(std::lround(std::clamp(gr[i], 0.0f, 1.0f) * 255));
     }
     d.depth = stereo_depth(a, b, l.width, l.height, rig.K_rgb.fx, rig.baseline_m);
-    fill_depth_rows(d.depth, l.width, l.height);
   } else {
     const io::NpyArray a = io::read_npy(f.depth);
     if (a.shape.size() != 2 || a.shape[0] != l.height || a.shape[1] != l.width)
@@ -222,6 +221,7 @@ std::vector<LossPair> load_pairs(const std::vector<fs::path>& dirs, const RigFil
     FrameData d = load_frame(f, rig, depth);
     if (!out.empty() && (d.width != out[0].width || d.height != out[0].height))
       throw InputError(f.rgb_left.string() + ": RGB image size differs from the drive's first frame");
+    fill_depth_rows(d.depth, d.width, d.height);  // the loss wants depth where the RGB has no texture too
     out.push_back(make_loss_pair(d.grey, d.depth, d.width, d.height, d.thermal, d.thermal_width, d.thermal_height, ratio));
     if (keys) keys->push_back(f.key);
   }

@@ -52,10 +52,12 @@ std::vector<float> stereo_depth(const std::vector<uint8_t>& left, const std::vec
                                 int height, double focal_px, double baseline_m);
 // Fills the holes of a depth map along its rows: a gap between two depths gets the farther
 // of them (holes in stereo are mostly occluded background), a row's leading and trailing gaps
-// its nearest depth; rows without any depth stay empty. The calibration loss needs depth on
-// a pixel set that does not follow the RGB texture: on stereo's own pixels (which the matcher
-// finds where the RGB is textured) even true depth gives the loss a minimum near the issue's
-// initial guess.
+// its nearest depth; rows without any depth stay empty. load_pairs fills the depth of every
+// pair (either source) for the loss, which needs depth on a pixel set that does not follow
+// the RGB texture: on stereo's own pixels (which the matcher finds where the RGB is textured)
+// even true depth gave the loss a local minimum near the initial guess, and filled
+// true depth (sky between objects gets their depth, so the skyline's thermal edge is compared
+// whole) calibrates closer than unfilled.
 void fill_depth_rows(std::vector<float>& depth, int width, int height);
 
 }  // namespace heatnet::calib
@@ -67,7 +69,8 @@ namespace heatnet::calib {
 std::vector<std::filesystem::path> find_drives(const std::vector<std::filesystem::path>& dirs);
 
 // Up to `max_pairs` frames of the drives under `dirs` (a seeded random choice when there are
-// more), loaded and prepared for the loss (focal ratio from rig.K_rgb and rig.initial).
+// more), loaded, their depth filled (fill_depth_rows) and prepared for the loss (focal ratio
+// from rig.K_rgb and rig.initial).
 // `keys` gets the chosen frames' keys (drive path / key).
 std::vector<LossPair> load_pairs(const std::vector<std::filesystem::path>& dirs, const RigFile& rig, DepthSource depth, int max_pairs,
                                  uint64_t seed, std::vector<std::string>* keys = nullptr);
