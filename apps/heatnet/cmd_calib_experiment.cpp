@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -27,12 +26,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The five numbers live in calib/accuracy.hpp (calib-compare reports the same for any CALIB.json).
 using Metrics = calib::AccuracyMetrics;
-Metrics evaluate(const calib::ThermalParams& est, const calib::ThermalParams& truth, const calib::Pinhole& K,
-                 const std::vector<calib::FrameData>& frames) {
-  return calib::calibration_accuracy(est, truth, K, frames);
-}
 
 // The mean loss over all `pairs` (batches of up to 10) at pyramid level `level`, for each of
 // `params` (full-resolution parameters): whether the objective prefers the truth to what the
@@ -324,9 +318,9 @@ void add_calib_experiment_command(CLI::App& app) {
                   has_true, has_est, est_no_true, bad10, par_n ? par_sum / double(par_n) : 0.0, par_max, par_big);
       return;
     }
-    const Metrics before = evaluate(init, truth, rf.K_rgb, eval);
+    const Metrics before = calib::calibration_accuracy(init, truth, rf.K_rgb, eval);
     const calib::CalibRun r = calib::calibrate(gpu::Device::global(), lp, init, o);
-    const Metrics after = evaluate(r.params, truth, rf.K_rgb, eval);
+    const Metrics after = calib::calibration_accuracy(r.params, truth, rf.K_rgb, eval);
     print_profile();
     if (*check)
       for (int l = 0; l < 3; ++l) {

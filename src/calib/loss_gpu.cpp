@@ -186,9 +186,11 @@ void GpuLoss::set_batch(const std::vector<const LossPair*>& pairs) {
 
 namespace {
 
-// Per-image sums over the planes of a chunk tensor {images * W * H}: shape {images}.
-std::vector<double> plane_sums(const Tensor& t, int images, int W, int H) {
-  const std::vector<float> v = ops::sum_per_channel(t.reshape({1, images, H, W})).to_vector<float>();
+// Per-image sums over the planes of a chunk tensor {images * W * H}: shape {images}, on the device.
+Tensor plane_sums(const Tensor& t, int images, int W, int H) { return ops::sum_per_channel(t.reshape({1, images, H, W})); }
+
+std::vector<double> to_doubles(const Tensor& t) {
+  const std::vector<float> v = t.to_vector<float>();
   return std::vector<double>(v.begin(), v.end());
 }
 
@@ -207,9 +209,11 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
   const bool fixed = m.cfg.edge_scale == EdgeScale::Fixed;
   const int n_plane = m.W * m.H;
   // Forward: blurred = G*E per chunk; for the matched scales also the per-image sums.
+  // Recorded per chunk, read back after the loop (one wait): for the fixed scale the sum of
+  // squares; for the others |G*A|^2 and sum G*A (when the images changed), <G*A, B>, |B|^2, sum B.
   std::vector<Tensor> losses;
   struct Sums {
-    std::vector<double> ub, bb, sb;
+    Tensor uu, su, ub, bb, sb;
   };
   std::vector<Sums> sums;
   int done = 0, active = 0;
@@ -227,15 +231,16 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
       losses.push_back(ops::sum_squares(ch.blurred));
       continue;
     }
+    Sums s;
     if (ch.u_stale) {  // rgb_edge is A (0 without depth): u = G*A, constant while the images stay
       m.run_blur(ch, ch.redge, ch.u);
-      ch.uu = plane_sums(ops::mul(ch.u, ch.u), ch.images, m.W, m.H);
-      ch.su = plane_sums(ch.u, ch.images, m.W, m.H);
-      ch.u_stale = false;
+      s.uu = plane_sums(ops::mul(ch.u, ch.u), ch.images, m.W, m.H);
+      s.su = plane_sums(ch.u, ch.images, m.W, m.H);
     }
-    sums.push_back({plane_sums(ops::mul(ch.u, ch.blurred), ch.images, m.W, m.H),
-                    plane_sums(ops::mul(ch.blurred, ch.blurred), ch.images, m.W, m.H),
-                    plane_sums(ch.blurred, ch.images, m.W, m.H)});
+    s.ub = plane_sums(ops::mul(ch.u, ch.blurred), ch.images, m.W, m.H);
+    s.bb = plane_sums(ops::mul(ch.blurred, ch.blurred), ch.images, m.W, m.H);
+    s.sb = plane_sums(ch.blurred, ch.images, m.W, m.H);
+    sums.push_back(std::move(s));
   }
   double L = 0;
   if (fixed) {
@@ -245,14 +250,21 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
     done = 0;
     for (int k = 0; k < active; ++k) {
       Impl::Chunk& ch = m.chunks[size_t(k)];
+      if (ch.u_stale) {
+        ch.uu = to_doubles(sums[size_t(k)].uu);
+        ch.su = to_doubles(sums[size_t(k)].su);
+        ch.u_stale = false;
+      }
+      const std::vector<double> ub = to_doubles(sums[size_t(k)].ub), bb = to_doubles(sums[size_t(k)].bb),
+                                sb = to_doubles(sums[size_t(k)].sb);
       std::vector<float> coef(3 * size_t(ch.images), 0.0f);
       for (int b = 0; b < ch.images && done + b < m.batch; ++b) {
         const size_t B = size_t(b);
-        double uu = ch.uu[B], uw = uu - sums[size_t(k)].ub[B], ww = uu - 2 * sums[size_t(k)].ub[B] + sums[size_t(k)].bb[B];
+        double uu = ch.uu[B], uw = uu - ub[B], ww = uu - 2 * ub[B] + bb[B];
         double mu = 0, mw = 0;
         if (m.cfg.edge_scale == EdgeScale::Centred) {
           mu = ch.su[B] / n_plane;
-          mw = (ch.su[B] - sums[size_t(k)].sb[B]) / n_plane;
+          mw = (ch.su[B] - sb[B]) / n_plane;
           uu -= mu * mu * n_plane;
           uw -= mu * mw * n_plane;
           ww -= mw * mw * n_plane;

@@ -91,21 +91,18 @@ double loss_reference(const std::vector<const LossPair*>& pairs, const ThermalPa
         B[i] = u[i] - w[i];
         L += B[i] * B[i] / N;
       }
-    } else if (cfg.edge_scale == EdgeScale::Centred) {
-      double su = 0, sw = 0;
-      for (size_t i = 0; i < n; ++i) su += u[i], sw += w[i];
-      const double mu = su / double(n), mw = sw / double(n);
+    } else {  // Matched; Centred the same on the maps less their means
+      double mu = 0, mw = 0;
+      if (cfg.edge_scale == EdgeScale::Centred) {
+        for (size_t i = 0; i < n; ++i) mu += u[i], mw += w[i];
+        mu /= double(n);
+        mw /= double(n);
+      }
       double uu = 0, uw = 0, ww = 0;
       for (size_t i = 0; i < n; ++i) uu += (u[i] - mu) * (u[i] - mu), uw += (u[i] - mu) * (w[i] - mw), ww += (w[i] - mw) * (w[i] - mw);
       const MatchedScale m = matched_scale(uu, uw, ww);
       L += m.loss / N;
       for (size_t i = 0; i < n; ++i) B[i] = m.alpha * (u[i] - mu) + m.beta * (u[i] - mu - w[i] + mw);
-    } else {
-      double uu = 0, uw = 0, ww = 0;
-      for (size_t i = 0; i < n; ++i) uu += u[i] * u[i], uw += u[i] * w[i], ww += w[i] * w[i];
-      const MatchedScale m = matched_scale(uu, uw, ww);
-      L += m.loss / N;
-      for (size_t i = 0; i < n; ++i) B[i] = m.alpha * u[i] + m.beta * (u[i] - w[i]);
     }
     if (!grad) continue;
     for (double& b : B) b *= 2 / N;
