@@ -151,11 +151,13 @@ void add_calib_experiment_command(CLI::App& app) {
   auto edge_scale = std::make_shared<std::string>("fixed");
   cmd->add_option("--edge-scale", *edge_scale, "fixed (default, the paper's), matched or centred: how the thermal edges are scaled (calib/loss.hpp)")
       ->check(CLI::IsMember({"matched", "fixed", "centred"}));
+  auto occlusion = std::make_shared<bool>(false);
+  cmd->add_flag("--occlusion", *occlusion, "Leave out the RGB pixels the thermal camera cannot see (re-found at every stage)");
   cmd->add_flag("--probe", *probe, "Only print the loss between the truth and the initial guess, per pyramid level");
   cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
   cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
   cmd->add_option("--depth", *depth, "stereo (default) or files")->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", *schedule, "paper (default), pyramid, pyramid-fine or pyramid2")->check(CLI::IsMember({"paper", "pyramid", "pyramid-fine", "pyramid2"}));
+  cmd->add_option("--schedule", *schedule, "paper (default), pyramid, pyramid-fine, pyramid2, or stages L:ITERS:HALVE:LR[:SIGMA:TAPS],...");
   cmd->add_option("--iterations", *iterations, "Total iterations (default: the schedule's)");
   cmd->add_option("--pairs", *pairs, "Pairs (default 600, or all the drive has)");
   cmd->add_option("--batch", *batch, "Batch (default 10)");
@@ -257,6 +259,7 @@ void add_calib_experiment_command(CLI::App& app) {
     o.seed = *seed;
     o.loss.K_rgb = rf.K_rgb;
     o.loss.edge_scale = calib::parse_edge_scale(*edge_scale);
+    o.mask_occlusion = *occlusion;
     o.loss.blur_sigma = *sigma;
     o.loss.blur_taps = *taps;
     o.progress = [](int it, int total, double loss) {
@@ -327,14 +330,15 @@ void add_calib_experiment_command(CLI::App& app) {
         const auto L = full_loss(lp, o.loss, l, {init, truth, r.params});
         std::fprintf(stderr, "level %d: loss over all pairs: start %.6f truth %.6f found %.6f\n", l, L[0], L[1], L[2]);
       }
-    char line[1024];
+    char line[2048];
     std::snprintf(line, sizeof line,
-                  "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"pairs\": %zu, \"rgb\": [%d, %d], \"thermal\": [%d, %d], "
+                  "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"edge_scale\": \"%s\", \"occlusion\": %s, \"pairs\": %zu, \"rgb\": [%d, %d], \"thermal\": [%d, %d], "
                   "\"iterations\": %lld, \"seconds\": %.2f, \"ms_per_iteration\": %.2f, \"load_seconds\": %.2f, "
                   "\"before\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
                   "\"after\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
                   "\"dist\": [%.5f, %.5f, %.6f, %.6f], \"dist_true\": [%.5f, %.5f, %.6f, %.6f], \"final_loss\": %.6g}",
-                  (unsigned long long)*seed, depth->c_str(), schedule->c_str(), lp.size(), lp[0].width, lp[0].height,
+                  (unsigned long long)*seed, depth->c_str(), schedule->c_str(), edge_scale->c_str(),
+                  *occlusion ? "true" : "false", lp.size(), lp[0].width, lp[0].height,
                   lp[0].thermal_width, lp[0].thermal_height, r.iterations, r.seconds,
                   1e3 * r.seconds / double(std::max(1LL, r.iterations)), load_s, before.reproj_px, before.rot_deg,
                   before.trans_cm, before.focal_pct, before.pp_px, after.reproj_px, after.rot_deg, after.trans_cm,

@@ -17,6 +17,7 @@ namespace {
 
 struct CalibrateArgs {
   std::string data, rig, out, depth = "stereo", schedule = "paper", edge_scale = "fixed";
+  bool occlusion = false;
   int iterations = 0, batch = 10, pairs = 600;
   uint64_t seed = 1;
   bool small_angle = false, quiet = false;
@@ -36,14 +37,15 @@ void run(const CalibrateArgs& a) {
   const calib::RigFile rig = calib::read_rig_file(a.rig);
   calib::ThermalParams init = rig.initial;
   if (a.small_angle) init.form = calib::ExpForm::SmallAngle;
+  calib::CalibOptions o;
+  o.stages = calib::named_schedule(a.schedule, a.iterations);  // a bad schedule stops before the loading
   std::vector<std::string> keys;
   const std::vector<calib::LossPair> pairs = calib::load_pairs({a.data}, rig, depth, a.pairs, a.seed, &keys);
-  calib::CalibOptions o;
-  o.stages = calib::named_schedule(a.schedule, a.iterations);
   o.batch = a.batch;
   o.seed = a.seed;
   o.loss.K_rgb = rig.K_rgb;
   o.loss.edge_scale = calib::parse_edge_scale(a.edge_scale);
+  o.mask_occlusion = a.occlusion;
   if (!a.quiet) o.progress = progress_bar;
   calib::CalibRun r = calib::calibrate(gpu::Device::global(), pairs, init, o);
   calib::CalibResult res;
@@ -87,10 +89,10 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--out", a->out, "Calibration output (JSON)")->required()->type_name("CALIB.json");
   cmd->add_option("--depth", a->depth, "stereo (OpenCV SGBM on fl_rgb/fr_rgb, default) or files")
       ->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", a->schedule, "paper (default), pyramid, pyramid-fine or pyramid2")
-      ->check(CLI::IsMember({"paper", "pyramid", "pyramid-fine", "pyramid2"}));
+  cmd->add_option("--schedule", a->schedule, "paper (default), pyramid, pyramid-fine, pyramid2, or stages L:ITERS:HALVE:LR[:SIGMA:TAPS],...");
   cmd->add_option("--edge-scale", a->edge_scale, "fixed (default, the paper's), matched or centred (calib/loss.hpp)")
       ->check(CLI::IsMember({"fixed", "matched", "centred"}));
+  cmd->add_flag("--occlusion", a->occlusion, "Leave out the RGB pixels the thermal camera cannot see (re-found at every stage)");
   cmd->add_option("--iterations", a->iterations, "Total iterations (default: the schedule's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", a->batch, "Pairs per iteration (default 10)")->check(CLI::PositiveNumber);
   cmd->add_option("--pairs", a->pairs, "Random pairs drawn from the drive (default 600)")->check(CLI::PositiveNumber);

@@ -6,15 +6,106 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <random>
+#include <sstream>
 
+#include "heatnet/calib/lbfgs.hpp"
+#include "heatnet/calib/occlusion.hpp"
 #include "heatnet/error.hpp"
 
 namespace heatnet::calib {
 
+namespace {
+
+// Stages separated by commas: "level:iterations:halve_every:lr_scale[:sigma:taps]" (Adam) or
+// "lbfgs:level:steps[:sigma:taps]".
+std::vector<Stage> parse_stage_list(const std::string& text) {
+  std::vector<Stage> s;
+  std::stringstream list(text);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    std::vector<double> f;
+    std::stringstream fields(item);
+    std::string field;
+    const bool lbfgs = item.rfind("lbfgs:", 0) == 0;
+    if (lbfgs) std::getline(fields, field, ':');  // the "lbfgs" tag
+    while (std::getline(fields, field, ':')) {
+      char* end = nullptr;
+      f.push_back(std::strtod(field.c_str(), &end));
+      if (field.empty() || *end != '\0') throw UsageError("schedule stage '" + item + "': '" + field + "' is not a number");
+    }
+    if (lbfgs) {
+      if (f.size() != 2 && f.size() != 4) throw UsageError("schedule stage '" + item + "': want lbfgs:level:steps[:sigma:taps]");
+      f.insert(f.begin() + 2, {1.0, 1.0});  // halving and lr unused
+    }
+    if (f.size() != 4 && f.size() != 6)
+      throw UsageError("schedule stage '" + item + "': want level:iterations:halve_every:lr_scale[:sigma:taps]");
+    Stage st{int(f[0]), int(f[1]), int(f[2]), f[3]};
+    st.lbfgs = lbfgs;
+    if (f.size() == 6) st.blur_sigma = f[4], st.blur_taps = int(f[5]);
+    if (st.level < 0 || st.level > 4 || st.iterations < 1 || st.halve_every < 1 || !(st.lr_scale > 0) ||
+        (f.size() == 6 && (!(st.blur_sigma > 0) || st.blur_taps < 1 || st.blur_taps % 2 == 0)))
+      throw UsageError("schedule stage '" + item + "': out of range (level 0-4, iterations and halving >= 1, lr > 0, "
+                       "sigma > 0, odd taps)");
+    s.push_back(st);
+  }
+  if (s.empty()) throw UsageError("schedule: no stages");
+  return s;
+}
+
+// The loss over all of `lp` (means of the batches' losses weighted by their sizes) and its
+// gradient with respect to the full-resolution parameters.
+double full_loss(GpuLoss& loss, const std::vector<LossPair>& lp, const ThermalParams& level_params, double s, int batch,
+                 ParamVec& grad) {
+  double total = 0;
+  grad.fill(0);
+  for (size_t i = 0; i < lp.size(); i += size_t(batch)) {
+    std::vector<const LossPair*> b;
+    for (size_t j = i; j < std::min(lp.size(), i + size_t(batch)); ++j) b.push_back(&lp[j]);
+    loss.set_batch(b);
+    ParamVec g;
+    const double w = double(b.size()) / double(lp.size());
+    total += w * loss.evaluate(level_params, &g);
+    for (int k = 0; k < kNumParams; ++k) grad[size_t(k)] += w * g[size_t(k)] * (k >= 6 && k < 10 ? s : 1.0);
+  }
+  return total;
+}
+
+// An L-BFGS stage in the variables theta / base_lr, so that a unit in each is one Adam step.
+ParamVec lbfgs_stage(GpuLoss& loss, const std::vector<LossPair>& lp, const ThermalParams& init, double s,
+                     const Stage& st, int batch, const double* base_lr, const ParamVec& theta,
+                     const std::function<void(double)>& on_step) {
+  ParamVec z0;
+  for (int k = 0; k < kNumParams; ++k) z0[size_t(k)] = theta[size_t(k)] / base_lr[k];
+  const Objective f = [&](const ParamVec& z, ParamVec& gz) {
+    ParamVec th;
+    for (int k = 0; k < kNumParams; ++k) th[size_t(k)] = z[size_t(k)] * base_lr[k];
+    const double L = full_loss(loss, lp, scale_params(ThermalParams::from_vector(th, init.form), s), s, batch, gz);
+    for (int k = 0; k < kNumParams; ++k) gz[size_t(k)] *= base_lr[k];
+    return L;
+  };
+  LbfgsOptions lo;
+  lo.iterations = st.iterations;
+  int done = 0;
+  lo.progress = [&](int, double L) {
+    ++done;
+    on_step(L);
+  };
+  const LbfgsResult r = minimise_lbfgs(f, z0, lo);
+  for (; done < st.iterations; ++done) on_step(r.value);  // stopped early: the curve still has every step
+  ParamVec out;
+  for (int k = 0; k < kNumParams; ++k) out[size_t(k)] = r.x[size_t(k)] * base_lr[k];
+  return out;
+}
+
+}  // namespace
+
 std::vector<Stage> named_schedule(const std::string& name, int iterations) {
   std::vector<Stage> s;
-  if (name == "paper") {
+  if (name.find(':') != std::string::npos) {
+    s = parse_stage_list(name);
+  } else if (name == "paper") {
     s = {Stage{0, 8000, 500, 1.0}};
   } else if (name == "pyramid") {
     s = {Stage{2, 600, 200, 1.0}, Stage{1, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}};
@@ -48,12 +139,19 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     max_level = std::max(max_level, st.level);
     total += st.iterations;
   }
-  // The pyramid: levels[l][i] is pair i halved l times.
+  // The pyramid: levels[l][i] is pair i halved l times (rebuilt at each stage when the
+  // occluded pixels are masked, since they follow the estimate).
   const double focal_ratio = o.loss.K_rgb.fx / init.fx;
   std::vector<std::vector<LossPair>> levels(size_t(max_level) + 1);
-  levels[0] = pairs;
-  for (int l = 1; l <= max_level; ++l)
-    for (const LossPair& p : levels[size_t(l) - 1]) levels[size_t(l)].push_back(downsample(p, focal_ratio));
+  const auto build_levels = [&](const ThermalParams& at) {
+    levels[0].clear();
+    for (const LossPair& p : pairs) levels[0].push_back(o.mask_occlusion ? without_occluded(p, o.loss.K_rgb, at) : p);
+    for (int l = 1; l <= max_level; ++l) {
+      levels[size_t(l)].clear();
+      for (const LossPair& p : levels[size_t(l) - 1]) levels[size_t(l)].push_back(downsample(p, focal_ratio));
+    }
+  };
+  if (!o.mask_occlusion) build_levels(init);
 
   const double px = pairs[0].thermal_width / 640.0;
   const double base_lr[kNumParams] = {2e-4, 2e-4, 2e-4, 5e-4, 5e-4, 5e-4, 0.5 * px, 0.5 * px, 0.5 * px, 0.5 * px,
@@ -66,11 +164,25 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
   const int batch = std::min<int>(o.batch, int(pairs.size()));
   for (const Stage& st : o.stages) {
     if (st.iterations == 0) continue;
+    if (o.mask_occlusion) build_levels(ThermalParams::from_vector(theta, init.form));
     const double s = std::ldexp(1.0, -st.level);
     const auto& lp = levels[size_t(st.level)];
     LossConfig cfg = o.loss;
     cfg.K_rgb = scale_pinhole(o.loss.K_rgb, s);
     if (st.blur_sigma > 0) cfg.blur_sigma = st.blur_sigma, cfg.blur_taps = st.blur_taps;
+    if (st.lbfgs) {
+      // As many pairs a pass as fit in about 1 GiB of loss planes (16 floats a pixel): with all
+      // of them resident, a pass uploads nothing and G*A is blurred once for the stage.
+      const uint64_t per_pair = uint64_t(lp[0].width) * lp[0].height * 16 * sizeof(float);
+      const int chunk = int(std::clamp<uint64_t>((uint64_t(1) << 30) / per_pair, uint64_t(batch), lp.size()));
+      GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, chunk, cfg);
+      theta = lbfgs_stage(loss, lp, init, s, st, chunk, base_lr, theta, [&](double L) {
+        ++t;
+        run.loss_curve.push_back(L);
+        if (o.progress) o.progress(int(t), total, L);
+      });
+      continue;
+    }
     GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, batch, cfg);
     std::vector<size_t> order(lp.size());
     for (int it = 0; it < st.iterations; ++it) {

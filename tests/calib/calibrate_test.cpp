@@ -31,19 +31,24 @@ double mean_reprojection(const ThermalParams& a, const ThermalParams& b, const P
       }
   return sum / double(n);
 }
+struct SmoothScene {
+  Pinhole K;
+  ThermalParams truth, init;
+  std::vector<LossPair> pairs;
+};
 
-}  // namespace
-
-TEST_CASE("calibrator: Adam on the GPU loss recovers a perturbed calibration of a smooth scene") {
+// Six pairs of sinusoid fields seen through smooth depth, and a guess 1 degree, 2% and 1.5 px off.
+SmoothScene smooth_scene() {
   const int W = 96, H = 72, Wt = 80, Ht = 64;
-  const Pinhole K{86, 86, (W - 1) / 2.0, (H - 1) / 2.0};
-  ThermalParams truth;
+  SmoothScene sc;
+  sc.K = Pinhole{86, 86, (W - 1) / 2.0, (H - 1) / 2.0};
+  const Pinhole& K = sc.K;
+  ThermalParams& truth = sc.truth;
   truth.fx = 64;
   truth.fy = 64.5;
   truth.cx = Wt / 2.0 - 0.7;
   truth.cy = Ht / 2.0 + 0.4;
   truth.xi = {-0.06, 0.002, 0.013, 0.02, -0.035, 0.01};
-  std::vector<LossPair> pairs;
   for (int k = 0; k < 6; ++k) {
     std::vector<float> th(size_t(Wt) * Ht), grey(size_t(W) * H), depth(size_t(W) * H);
     for (int y = 0; y < Ht; ++y)
@@ -56,9 +61,10 @@ TEST_CASE("calibrator: Adam on the GPU loss recovers a perturbed calibration of 
         project(truth, back_project(K, x, y, depth[i]), q);
         grey[i] = float(0.5 + 0.2 * field(q.x, q.y, k));
       }
-    pairs.push_back(make_loss_pair(grey, depth, W, H, th, Wt, Ht, K.fx / truth.fx));
+    sc.pairs.push_back(make_loss_pair(grey, depth, W, H, th, Wt, Ht, K.fx / truth.fx));
   }
-  ThermalParams init = truth;
+  ThermalParams& init = sc.init;
+  init = truth;
   Pose T = truth.pose();
   T.R = exp_so3(glm::dvec3(0.6, -0.5, 0.62) * (1.0 * 3.14159265358979 / 180)) * T.R;
   init.xi = log_se3(T);
@@ -66,6 +72,16 @@ TEST_CASE("calibrator: Adam on the GPU loss recovers a perturbed calibration of 
   init.fy *= 1.02;
   init.cx += 1.5;
   init.cy -= 1.5;
+  return sc;
+}
+
+}  // namespace
+
+TEST_CASE("calibrator: Adam on the GPU loss recovers a perturbed calibration of a smooth scene") {
+  const SmoothScene sc = smooth_scene();
+  const Pinhole& K = sc.K;
+  const auto& pairs = sc.pairs;
+  const ThermalParams &truth = sc.truth, &init = sc.init;
   CalibOptions o;
   o.stages = {Stage{0, 300, 100, 4.0}};
   o.batch = 3;
@@ -81,4 +97,24 @@ TEST_CASE("calibrator: Adam on the GPU loss recovers a perturbed calibration of 
   double first = 0, last = 0;
   for (int i = 0; i < 10; ++i) first += c[size_t(i)], last += c[c.size() - 10 + size_t(i)];
   CHECK(last < first);
+}
+
+TEST_CASE("calibrator: an L-BFGS stage on all pairs recovers the smooth scene's calibration in few steps") {
+  const SmoothScene sc = smooth_scene();
+  CalibOptions o;
+  Stage st{0, 25, 1, 1.0};
+  st.lbfgs = true;
+  o.stages = {st};
+  o.batch = 4;  // 6 pairs: chunks of 4 and 2, weighted by their sizes
+  o.loss.K_rgb = sc.K;
+  o.loss.blur_taps = 21;
+  const CalibRun r = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
+  const double before = mean_reprojection(sc.init, sc.truth, sc.K, sc.pairs);
+  const double after = mean_reprojection(r.params, sc.truth, sc.K, sc.pairs);
+  WARN("smooth scene, L-BFGS: reprojection " << before << " px -> " << after << " px in " << r.iterations << " steps, "
+                                             << r.seconds << " s");
+  CHECK(r.iterations == 25);
+  CHECK(after < 0.1 * before);
+  // Every accepted step lowers the full loss: the curve never rises.
+  for (size_t i = 1; i < r.loss_curve.size(); ++i) CHECK(r.loss_curve[i] <= r.loss_curve[i - 1]);
 }

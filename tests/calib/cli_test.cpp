@@ -152,3 +152,21 @@ TEST_CASE("calibrate: bad input stops with one line naming the file or key, exit
     expect(d, w.rig, "files", dep.filename().string());
   }
 }
+
+TEST_CASE("calibrate: a stage-list schedule (Adam, then L-BFGS) with occlusion masking; a bad list stops in one line") {
+  World& w = world();
+  const fs::path out = w.tmp.path / "stages.json";
+  auto r = test::run_command(cli() + " calibrate --data " + w.drive.string() + " --rig " + w.rig.string() + " --out " +
+                             out.string() + " --depth files --schedule 1:3:2:1,lbfgs:0:2:1:7 --occlusion --batch 2 --quiet");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK(calib::read_calib_json(out).iterations.value_or(0) == 5);
+  const fs::path bad = w.tmp.path / "bad_stages.json";
+  r = test::run_command(cli() + " calibrate --data " + w.drive.string() + " --rig " + w.rig.string() + " --out " +
+                        bad.string() + " --depth files --schedule 1:3:2,lbfgs:0:2 --quiet");
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(lines(r.output) == 1);
+  CHECK(r.output.find("'1:3:2'") != std::string::npos);
+  CHECK_FALSE(fs::exists(bad));
+}

@@ -28,6 +28,11 @@ struct Stage {
   double lr_scale = 1;      // of the step sizes above at the stage's start
   double blur_sigma = 0;    // > 0: this stage's Gaussian (in its level's pixels), else the loss config's
   int blur_taps = 0;        // with blur_sigma
+  // L-BFGS on the loss over all pairs instead of Adam on batches: `iterations` quasi-Newton
+  // steps (halve_every and lr_scale unused). Deterministic, and it follows the objective's
+  // valleys, which batch noise hides from Adam; each step costs all pairs (about 1.3
+  // evaluations of them on average).
+  bool lbfgs = false;
 };
 
 struct CalibOptions {
@@ -35,6 +40,9 @@ struct CalibOptions {
   int batch = 10;
   uint64_t seed = 1;
   LossConfig loss;                     // K_rgb of the finest level; blur 51 taps, sigma 3
+  // At every stage's start, leave out the RGB pixels the thermal camera cannot see at the
+  // current estimate (calib/occlusion.hpp).
+  bool mask_occlusion = false;
   // Called after every iteration: (iteration done, total, loss of the batch).
   std::function<void(int, int, double)> progress;
 };

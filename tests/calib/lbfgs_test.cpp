@@ -1,0 +1,98 @@
+// The calibrator's L-BFGS on functions with known minima, and the stage-list schedule syntax.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "heatnet/calib/lbfgs.hpp"
+#include "heatnet/calib/calibrator.hpp"
+#include "heatnet/error.hpp"
+
+using namespace heatnet;
+using namespace heatnet::calib;
+
+TEST_CASE("lbfgs: an ill-conditioned, rotated quadratic (condition 1e4) to its minimum") {
+  // f = sum_i lambda_i (q_i . (x - c))^2 with an orthonormal q from Gram-Schmidt on random rows.
+  std::array<ParamVec, kNumParams> q{};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < kNumParams; ++i) {
+    for (int k = 0; k < kNumParams; ++k) q[size_t(i)][size_t(k)] = u(rng);
+    for (int j = 0; j < i; ++j) {
+      double d = 0;
+      for (int k = 0; k < kNumParams; ++k) d += q[size_t(i)][size_t(k)] * q[size_t(j)][size_t(k)];
+      for (int k = 0; k < kNumParams; ++k) q[size_t(i)][size_t(k)] -= d * q[size_t(j)][size_t(k)];
+    }
+    double n = 0;
+    for (double v : q[size_t(i)]) n += v * v;
+    for (double& v : q[size_t(i)]) v /= std::sqrt(n);
+  }
+  ParamVec c;
+  for (int k = 0; k < kNumParams; ++k) c[size_t(k)] = 0.3 * k - 2;
+  const auto f = [&](const ParamVec& x, ParamVec& g) {
+    double value = 0;
+    g.fill(0);
+    for (int i = 0; i < kNumParams; ++i) {
+      const double lambda = std::pow(1e4, double(i) / (kNumParams - 1));
+      double p = 0;
+      for (int k = 0; k < kNumParams; ++k) p += q[size_t(i)][size_t(k)] * (x[size_t(k)] - c[size_t(k)]);
+      value += lambda * p * p;
+      for (int k = 0; k < kNumParams; ++k) g[size_t(k)] += 2 * lambda * p * q[size_t(i)][size_t(k)];
+    }
+    return value;
+  };
+  ParamVec g;
+  const double start = f(ParamVec{}, g);
+  LbfgsOptions o;
+  o.iterations = 40;
+  const LbfgsResult r = minimise_lbfgs(f, ParamVec{}, o);
+  INFO("steps " << r.steps << " evaluations " << r.evaluations << " value " << r.value);
+  CHECK(r.value < 1e-12 * start);
+  for (int k = 0; k < kNumParams; ++k) CHECK(std::abs(r.x[size_t(k)] - c[size_t(k)]) < 1e-5);
+  CHECK(r.evaluations <= 2 * 40 + 1 + 12);
+}
+
+TEST_CASE("lbfgs: the extended Rosenbrock function's curved valley to (1, ..., 1)") {
+  const auto f = [](const ParamVec& x, ParamVec& g) {
+    double value = 0;
+    g.fill(0);
+    for (int i = 0; i < kNumParams; i += 2) {
+      const double a = x[size_t(i)], b = x[size_t(i) + 1], t = b - a * a;
+      value += 100 * t * t + (1 - a) * (1 - a);
+      g[size_t(i)] += -400 * a * t - 2 * (1 - a);
+      g[size_t(i) + 1] += 200 * t;
+    }
+    return value;
+  };
+  ParamVec x0;
+  for (int i = 0; i < kNumParams; i += 2) x0[size_t(i)] = -1.2, x0[size_t(i) + 1] = 1;
+  LbfgsOptions o;
+  o.iterations = 300;
+  const LbfgsResult r = minimise_lbfgs(f, x0, o);
+  CHECK(r.value < 1e-10);
+  for (double v : r.x) CHECK(std::abs(v - 1) < 1e-4);
+}
+
+TEST_CASE("lbfgs: a flat function takes no step") {
+  const auto f = [](const ParamVec&, ParamVec& g) {
+    g.fill(0);
+    return 3.0;
+  };
+  ParamVec x0;
+  x0.fill(0.5);
+  const LbfgsResult r = minimise_lbfgs(f, x0, {});
+  CHECK(r.steps == 0);
+  CHECK(r.x == x0);
+  CHECK(r.value == 3.0);
+}
+
+TEST_CASE("calibrator: schedules as stage lists, L-BFGS stages among them, and bad lists refused") {
+  const auto s = named_schedule("2:600:200:1,0:100:50:0.25:1:7,lbfgs:0:30:0.5:5");
+  REQUIRE(s.size() == 3);
+  CHECK((s[0].level == 2 && s[0].iterations == 600 && s[0].halve_every == 200 && s[0].lr_scale == 1 && !s[0].lbfgs));
+  CHECK((s[1].blur_sigma == 1 && s[1].blur_taps == 7 && s[1].lr_scale == 0.25));
+  CHECK((s[2].lbfgs && s[2].level == 0 && s[2].iterations == 30 && s[2].blur_sigma == 0.5 && s[2].blur_taps == 5));
+  CHECK(named_schedule("lbfgs:1:20")[0].blur_sigma == 0);  // the loss config's blur
+  for (const char* bad : {"2:600:200", "2:600:x:1", "2:600:200:1:1", "0:10:5:1:1:6", "lbfgs:0", "lbfgs:0:0", "-1:5:5:1",
+                          "0:10:5:0", "fast"})
+    CHECK_THROWS_AS(named_schedule(bad), UsageError);
+}
