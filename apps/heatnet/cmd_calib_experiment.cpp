@@ -127,7 +127,8 @@ void add_calib_experiment_command(CLI::App& app) {
       "direction) in pose, focal lengths 5% off, principal point 10 px off in x and y (random signs), zero\n"
       "distortion, all by --seed. Prints the five metrics: mean reprojection distance in thermal pixels\n"
       "(every second true-depth pixel of the drive's chosen frames), rotation (deg), translation (cm),\n"
-      "focal (%), principal point (px).");
+      "focal (%), principal point (px), and each per axis (after_axes). Schedules as in heatnet calibrate\n"
+      "--help (names or stage lists).");
   auto data = std::make_shared<std::vector<std::string>>();
   auto truth_path = std::make_shared<std::string>(),
        depth = std::make_shared<std::string>("stereo"), schedule = std::make_shared<std::string>("paper"),
@@ -157,7 +158,7 @@ void add_calib_experiment_command(CLI::App& app) {
   cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
   cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
   cmd->add_option("--depth", *depth, "stereo (default) or files")->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", *schedule, "paper (default), pyramid, pyramid-fine, pyramid2, or stages L:ITERS:HALVE:LR[:SIGMA:TAPS],...");
+  cmd->add_option("--schedule", *schedule, "paper (default), pyramid, pyramid-fine, pyramid-lbfgs, pyramid2, or a stage list (below)");
   cmd->add_option("--iterations", *iterations, "Total iterations (default: the schedule's)");
   cmd->add_option("--pairs", *pairs, "Pairs (default 600, or all the drive has)");
   cmd->add_option("--batch", *batch, "Batch (default 10)");
@@ -344,6 +345,17 @@ void add_calib_experiment_command(CLI::App& app) {
                   before.trans_cm, before.focal_pct, before.pp_px, after.reproj_px, after.rot_deg, after.trans_cm,
                   after.focal_pct, after.pp_px, r.params.dist[0], r.params.dist[1], r.params.dist[2], r.params.dist[3],
                   truth.dist[0], truth.dist[1], truth.dist[2], truth.dist[3], r.final_loss);
+    std::string out = line;
+    char axes[512];
+    std::snprintf(axes, sizeof axes,
+                  ", \"after_axes\": {\"rot_deg\": [%.4f, %.4f, %.4f], \"trans_cm\": [%.3f, %.3f, %.3f], "
+                  "\"focal_pct\": [%.3f, %.3f], \"pp_px\": [%.3f, %.3f]}}",
+                  after.rot_axes_deg.x, after.rot_axes_deg.y, after.rot_axes_deg.z, after.trans_axes_cm.x,
+                  after.trans_axes_cm.y, after.trans_axes_cm.z, after.focal_axes_pct.x, after.focal_axes_pct.y,
+                  after.pp_axes_px.x, after.pp_axes_px.y);
+    out.pop_back();  // the closing brace: the axes go inside the object
+    out += axes;
+    std::snprintf(line, sizeof line, "%s", out.c_str());
     std::printf("%s\n", line);
     if (!json_out->empty()) io::write_atomic(*json_out, std::string(line) + "\n");
   });

@@ -31,6 +31,10 @@ AccuracyMetrics calibration_accuracy(const ThermalParams& est, const ThermalPara
   m.trans_cm = glm::length(Te.t - Tt.t) * 100;
   m.focal_pct = 100 * std::max(std::abs(est.fx / truth.fx - 1), std::abs(est.fy / truth.fy - 1));
   m.pp_px = std::hypot(est.cx - truth.cx, est.cy - truth.cy);
+  m.rot_axes_deg = log_so3(dR) * (180 / 3.14159265358979323846);
+  m.trans_axes_cm = (Te.t - Tt.t) * 100.0;
+  m.focal_axes_pct = {100 * (est.fx / truth.fx - 1), 100 * (est.fy / truth.fy - 1)};
+  m.pp_axes_px = {est.cx - truth.cx, est.cy - truth.cy};
   return m;
 }
 

@@ -92,6 +92,10 @@ TEST_CASE("calibrator: schedules as stage lists, L-BFGS stages among them, and b
   CHECK((s[1].blur_sigma == 1 && s[1].blur_taps == 7 && s[1].lr_scale == 0.25));
   CHECK((s[2].lbfgs && s[2].level == 0 && s[2].iterations == 30 && s[2].blur_sigma == 0.5 && s[2].blur_taps == 5));
   CHECK(named_schedule("lbfgs:1:20")[0].blur_sigma == 0);  // the loss config's blur
+  const auto named = named_schedule("pyramid-lbfgs");
+  REQUIRE(named.size() == 5);
+  CHECK((named.back().lbfgs && named.back().level == 0 && named.back().blur_sigma == 0.5 && named.back().blur_taps == 5));
+  CHECK((!named[3].lbfgs && named[3].blur_sigma == 1 && named[3].blur_taps == 7));
   for (const char* bad : {"2:600:200", "2:600:x:1", "2:600:200:1:1", "0:10:5:1:1:6", "lbfgs:0", "lbfgs:0:0", "-1:5:5:1",
                           "0:10:5:0", "fast"})
     CHECK_THROWS_AS(named_schedule(bad), UsageError);

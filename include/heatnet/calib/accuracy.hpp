@@ -16,6 +16,10 @@ namespace heatnet::calib {
 
 struct AccuracyMetrics {
   double reproj_px = 0, rot_deg = 0, trans_cm = 0, focal_pct = 0, pp_px = 0;
+  // The same per axis, to see which way an estimate went: rotation vector of R_est R_true^T
+  // (deg, thermal frame), t_est - t_true (cm), fx and fy (%), cx and cy (px).
+  glm::dvec3 rot_axes_deg{0.0}, trans_axes_cm{0.0};
+  glm::dvec2 focal_axes_pct{0.0}, pp_axes_px{0.0};
 };
 
 AccuracyMetrics calibration_accuracy(const ThermalParams& est, const ThermalParams& truth, const Pinhole& K_rgb,

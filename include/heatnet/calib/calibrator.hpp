@@ -52,9 +52,12 @@ struct CalibOptions {
 // 170 from half the step, full resolution 150 halved every 50 from a quarter), "pyramid2"
 // (1/2 resolution 600 halved every 200, full resolution 300 halved every 100 from half the
 // step: the 1/4 level of a small rig is smaller than the blur's aperture), "pyramid-fine"
-// (pyramid, then 400 full-resolution iterations with a sigma-1, 7-tap blur from a quarter of
-// the step: the wide blur's minimum is pulled by unrelated edges nearby, see calib/loss.hpp).
-// `iterations`
+// (pyramid, then 1000 full-resolution iterations with a sigma-1, 7-tap blur from half the
+// step: the wide blur's minimum is pulled by unrelated edges nearby, see calib/loss.hpp),
+// "pyramid-lbfgs" (pyramid, 500 iterations at sigma 1, then 40 L-BFGS steps on all pairs at
+// sigma 0.5, 5 taps: the batch noise hides the objective's valleys from Adam). A name with
+// ':' is a stage list: "L:ITERS:HALVE:LR[:SIGMA:TAPS]" (Adam) or "lbfgs:L:STEPS[:SIGMA:TAPS]",
+// comma-separated; a bad one is a UsageError naming the stage. `iterations`
 // > 0 rescales the iteration counts (and halving periods) to that total.
 std::vector<Stage> named_schedule(const std::string& name, int iterations = 0);
 
