@@ -7,8 +7,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "heatnet/calib/lbfgs.hpp"
 #include "heatnet/calib/occlusion.hpp"
@@ -148,12 +150,25 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
   const double focal_ratio = o.loss.K_rgb.fx / init.fx;
   std::vector<std::vector<LossPair>> levels(size_t(max_level) + 1);
   const auto build_levels = [&](const ThermalParams& at) {
-    levels[0].clear();
-    for (const LossPair& p : pairs) levels[0].push_back(o.mask_occlusion ? without_occluded(p, o.loss.K_rgb, at) : p);
-    for (int l = 1; l <= max_level; ++l) {
-      levels[size_t(l)].clear();
-      for (const LossPair& p : levels[size_t(l) - 1]) levels[size_t(l)].push_back(downsample(p, focal_ratio));
-    }
+    for (auto& level : levels) level.assign(pairs.size(), LossPair{});
+    // Pairs are independent: one thread per core (the occlusion search is the costly part).
+    const size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, pairs.size());
+    std::vector<std::thread> pool;
+    std::vector<std::exception_ptr> failed(threads);
+    for (size_t k = 0; k < threads; ++k)
+      pool.emplace_back([&, k] {
+        try {
+          for (size_t i = k; i < pairs.size(); i += threads) {
+            levels[0][i] = o.mask_occlusion ? without_occluded(pairs[i], o.loss.K_rgb, at) : pairs[i];
+            for (int l = 1; l <= max_level; ++l) levels[size_t(l)][i] = downsample(levels[size_t(l) - 1][i], focal_ratio);
+          }
+        } catch (...) {
+          failed[k] = std::current_exception();
+        }
+      });
+    for (std::thread& t : pool) t.join();
+    for (const auto& e : failed)
+      if (e) std::rethrow_exception(e);
   };
   if (!o.mask_occlusion) build_levels(init);
 
