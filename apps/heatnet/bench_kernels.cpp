@@ -107,6 +107,8 @@ std::vector<MemKernel> memory_kernels(gpu::Stream& stream) {
       {"filters gaussian blur 5x5", 2 * I, s([=] { (void)ops::gaussian_blur(*image, 5, 1.0); })},
       {"filters gaussian blur 51 taps", 2 * I, s([=] { (void)ops::gaussian_blur(*image, 51, 8.0); })},
       {"filters sobel x", 2 * I, s([=] { (void)ops::sobel(*image, ops::Axis::X); })},
+      {"filters central difference x", 2 * I, s([=] { (void)ops::central_difference(*image, ops::Axis::X); })},
+      {"filters central difference y", 2 * I, s([=] { (void)ops::central_difference(*image, ops::Axis::Y); })},
       {"reduce sum", F, s([=] { (void)ops::sum(*x); })},
       {"reduce sum per channel", F, s([=] { (void)ops::sum_per_channel(*x); })},
       {"optim sgd momentum", 5 * W, s([=] { ops::sgd_step(*params, *grads, *sgd, {1e-3f, 0.9f, 0, 1e-4f, false}); })},

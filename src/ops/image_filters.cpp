@@ -1,7 +1,10 @@
 #include "heatnet/ops/image_filters.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "launch.hpp"
 #include "ops/op_checks.hpp"
@@ -47,6 +50,126 @@ Tensor run(const Tensor& x, const std::vector<float>& taps, Axis axis, Border bo
   return out;
 }
 
+// The vec4 kernels (filter_x_quads.comp, filter_y_quads.comp): a lane's block along x, rows
+// along y, as their -DWT and -DM.
+uint32_t env_u(const char* n, uint32_t d) { const char* v = std::getenv(n); return v ? uint32_t(std::atoi(v)) : d; }
+const uint32_t kQuadBlock = env_u("HN_WT", 8), kQuadRows = env_u("HN_M", 16);
+
+struct XPush {
+  uint32_t W4, rows;
+  int32_t A, S;
+  uint32_t border, b0, b1;
+};
+struct YPush {
+  uint32_t W4, H, planes;
+  int32_t r, S;
+  uint32_t border, t0, t1;
+};
+
+bool legacy_filters() {  // HEATNET_FILTER_LEGACY=1: filter1d.comp's scalar passes only (benchmarks)
+  static const bool on = [] {
+    const char* v = std::getenv("HEATNET_FILTER_LEGACY");
+    return v && *v && std::string(v) != "0";
+  }();
+  return on;
+}
+
+// Taps four at a time, `lead` zeros first and zeros after up to a multiple of 4.
+Tensor tap_quads(const Tensor& on, const std::vector<float>& taps, size_t lead) {
+  const size_t n = (lead + taps.size() + 3) / 4 * 4;
+  Tensor k(detail::device_of(on), {int64_t(n)});
+  gpu::Stream& s = detail::stream_of(on);
+  s.fill(k.span(), 0u);
+  for (size_t i = 0; i < taps.size(); ++i) s.fill(k.span().sub((lead + i) * 4, 4), std::bit_cast<uint32_t>(taps[i]));
+  return k;
+}
+
+// The blocks (or row tiles) b in [0, n) with b * size in [lo, hi]: those whose reads stay inside.
+struct Split {
+  uint64_t lo, hi;
+};
+Split interior(int64_t lo, int64_t hi, int64_t size, uint64_t n) {
+  const int64_t first = (std::max<int64_t>(lo, 0) + size - 1) / size, last = hi < 0 ? -1 : hi / size;
+  const uint64_t a = uint64_t(std::min<int64_t>(first, int64_t(n)));
+  return {a, std::max(a, uint64_t(std::clamp<int64_t>(last + 1, 0, int64_t(n))))};
+}
+
+// The vec4 path when x is (N, C, H, W) float32 with W a multiple of 4, its binding starts on a
+// vec4 and the border kernels stay within llvmpipe's loop limit; an undefined tensor otherwise
+// (the caller runs filter1d.comp).
+Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Border border, const char* op) {
+  if (legacy_filters() || x.rank() != 4 || x.dtype() != DType::F32 || x.dim(3) % 4 != 0 || x.numel() == 0 ||
+      taps.size() % 2 == 0)
+    return {};
+  if ((x.storage()->offset() + x.offset()) % 16 != 0) return {};
+  gpu::Device& dev = detail::device_of(x);
+  const uint64_t W = uint64_t(x.dim(3)), H = uint64_t(x.dim(2)), W4 = W / 4, r = taps.size() / 2;
+  // border_map.glsl folds once: reflect-101 needs the radius within L - 1.
+  const uint64_t L = axis == Axis::X ? W : H;
+  if (border == Border::Reflect101 && L > 1 && r > L - 1) return {};
+  const int64_t rows = detail::batch_rows(op, {&x});
+  const uint64_t planes = uint64_t(std::min(rows, x.dim(0)) * x.dim(1));
+  const auto& maxg = dev.profile().max_workgroup_count;
+  Tensor out(dev, x.shape());
+  if (axis == Axis::X) {
+    const uint64_t A = (r + 3) / 4, S = (4 * A - r + taps.size() + 3) / 4, blocks = (W4 + kQuadBlock - 1) / kQuadBlock;
+    if (S > detail::kMaxLoopTrips || (planes * H + 7) / 8 > maxg[1]) return {};
+    Tensor k = tap_quads(x, taps, 4 * A - r);
+    // Interior blocks: the first vec4 read, b WT - A, at least 0; the last, b WT + WT + S - 1 - A, below W4.
+    const Split in = interior(int64_t(A), int64_t(W4) - int64_t(kQuadBlock + S) + int64_t(A), kQuadBlock, blocks);
+    gpu::Kernel& inner = dev.kernels().get(("image_filters/filter_x_quads" + std::to_string(kQuadBlock)).c_str());
+    gpu::Kernel& edge = dev.kernels().get(("image_filters/filter_x_quads" + std::to_string(kQuadBlock) + "_border").c_str());
+    detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
+      Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
+      const uint32_t nr = detail::u32((e - b) * x.dim(1) * x.dim(2));
+      // Border blocks: groups of 1 x 64 rows; interior: 8 blocks x 8 rows.
+      auto go = [&](bool border_blocks, uint64_t b0, uint64_t b1) {
+        if (b1 <= b0) return;
+        if (border_blocks && std::getenv("HN_NOBORDER")) return;
+        XPush push{uint32_t(W4), nr, int32_t(A), int32_t(S), uint32_t(border), uint32_t(b0), uint32_t(b1)};
+        const bool b88 = std::getenv("HN_B88") != nullptr;
+        const gpu::Groups g = border_blocks && !b88 ? gpu::Groups{uint32_t(b1 - b0), (nr + 63) / 64, 1}
+                                            : gpu::Groups{uint32_t(b1 - b0 + 7) / 8, (nr + 7) / 8, 1};
+        if (border_blocks)
+          dev.stream().dispatch(b88 ? dev.kernels().get("image_filters/filter_x_quads8_border88") : edge, {xs.span(), k.span(), os.span(), xs.span()}, push, g);
+        else
+          dev.stream().dispatch(inner, {xs.span(), k.span(), os.span()}, push, g);
+      };
+      go(true, 0, in.lo);
+      go(false, in.lo, in.hi);
+      go(true, in.hi, blocks);
+    });
+  } else {
+    const uint64_t S = (taps.size() + 3) / 4, tiles = (H + kQuadRows - 1) / kQuadRows;
+    if (S > detail::kMaxLoopTrips || tiles > maxg[1] || planes > maxg[2]) return {};
+    Tensor k = tap_quads(x, taps, 0);
+    // Interior tiles: the first row read, t M - r, at least 0; the last, t M - r + M - 2 + 4 S, below H.
+    const Split in = interior(int64_t(r), int64_t(H) + int64_t(r) + 1 - int64_t(kQuadRows) - 4 * int64_t(S), kQuadRows, tiles);
+    gpu::Kernel& inner = dev.kernels().get(("image_filters/filter_y_quads" + std::to_string(kQuadRows)).c_str());
+    gpu::Kernel& edge = dev.kernels().get(("image_filters/filter_y_quads" + std::to_string(kQuadRows) + "_border").c_str());
+    detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
+      Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
+      const uint32_t np = detail::u32((e - b) * x.dim(1));
+      auto go = [&](gpu::Kernel& kern, uint64_t t0, uint64_t t1) {
+        if (t1 <= t0) return;
+        YPush push{uint32_t(W4), uint32_t(H), np, int32_t(r), int32_t(S), uint32_t(border), uint32_t(t0), uint32_t(t1)};
+        dev.stream().dispatch(kern, {xs.span(), k.span(), os.span()}, push,
+                              {uint32_t((W4 + 63) / 64), uint32_t(t1 - t0), np});
+      };
+      go(edge, 0, in.lo);
+      go(inner, in.lo, in.hi);
+      go(edge, in.hi, tiles);
+    });
+  }
+  return out;
+}
+
+// A 1-D correlation: the vec4 kernels where they apply, else filter1d.comp.
+Tensor forward1d(const Tensor& x, const std::vector<float>& taps, Axis axis, Border border, const char* op) {
+  Tensor q = run_quads(x, taps, axis, border, op);
+  return q.defined() ? q : run(x, taps, axis, border, false, op);
+}
+
 std::vector<float> to_float(const std::vector<double>& v) { return {v.begin(), v.end()}; }
 Axis other(Axis a) { return a == Axis::X ? Axis::Y : Axis::X; }
 
@@ -55,7 +178,7 @@ const std::vector<float> kSobelDeriv{-1, 0, 1}, kSobelSmooth{1, 2, 1}, kCentral{
 }  // namespace
 
 Tensor filter1d(const Tensor& x, const std::vector<float>& taps, Axis axis, Border border) {
-  return run(x, taps, axis, border, false, "filter1d");
+  return forward1d(x, taps, axis, border, "filter1d");
 }
 Tensor filter1d_adjoint(const Tensor& g, const std::vector<float>& taps, Axis axis, Border border) {
   return run(g, taps, axis, border, true, "filter1d_adjoint");
@@ -82,7 +205,7 @@ std::vector<double> gaussian_kernel(int ksize, double sigma) {
 
 Tensor gaussian_blur(const Tensor& x, int ksize, double sigma, Border border) {
   auto k = to_float(gaussian_kernel(ksize, sigma));
-  return filter1d(filter1d(x, k, Axis::X, border), k, Axis::Y, border);
+  return forward1d(forward1d(x, k, Axis::X, border, "gaussian_blur"), k, Axis::Y, border, "gaussian_blur");
 }
 Tensor gaussian_blur_backward(const Tensor& g, int ksize, double sigma, Border border) {
   auto k = to_float(gaussian_kernel(ksize, sigma));
@@ -90,13 +213,15 @@ Tensor gaussian_blur_backward(const Tensor& g, int ksize, double sigma, Border b
 }
 
 Tensor sobel(const Tensor& x, Axis axis, Border border) {
-  return filter1d(filter1d(x, kSobelSmooth, other(axis), border), kSobelDeriv, axis, border);
+  return forward1d(forward1d(x, kSobelSmooth, other(axis), border, "sobel"), kSobelDeriv, axis, border, "sobel");
 }
 Tensor sobel_backward(const Tensor& g, Axis axis, Border border) {
   return filter1d_adjoint(filter1d_adjoint(g, kSobelDeriv, axis, border), kSobelSmooth, other(axis), border);
 }
 
-Tensor central_difference(const Tensor& x, Axis axis, Border border) { return filter1d(x, kCentral, axis, border); }
+Tensor central_difference(const Tensor& x, Axis axis, Border border) {
+  return forward1d(x, kCentral, axis, border, "central_difference");
+}
 Tensor central_difference_backward(const Tensor& g, Axis axis, Border border) {
   return filter1d_adjoint(g, kCentral, axis, border);
 }

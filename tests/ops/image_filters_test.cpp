@@ -93,3 +93,36 @@ TEST_CASE("filter1d refuses a filter beyond llvmpipe's loop limit") {
   // 51 taps (HeatNet's blur) run.
   CHECK(ops::filter1d_adjoint(Tensor::zeros({1, 1, 4, 650}), std::vector<float>(51, 0.0f), Axis::X, Border::Reflect101).numel() == 2600);
 }
+
+TEST_CASE("the vec4 filter kernels (widths a multiple of 4) match the reference at every border") {
+  // Heights not a multiple of the 16-row tiles, widths past and below the 32-column blocks,
+  // filters wider than the image (folded borders), one-row and one-column-block images.
+  const Shape shapes[] = {{1, 2, 9, 12}, {2, 1, 37, 68}, {1, 1, 1, 4}, {1, 3, 20, 4}, {1, 1, 70, 132}};
+  struct Case { int ksize; double sigma; };
+  uint32_t seed = 700;
+  for (const Shape& s : shapes)
+    for (Border b : kBorders) {
+      INFO("shape " << shape_string(s) << " border " << int(b));
+      auto xv = random_floats(size_t(shape_numel(s)), seed++);
+      Tensor x = Tensor::from<float>(s, xv);
+      const int bi = int(b);
+      size_t P = size_t(s[0] * s[1]), H = size_t(s[2]), W = size_t(s[3]);
+      for (Axis axis : {Axis::X, Axis::Y}) {
+        int a = axis == Axis::Y, o = 1 - a;
+        ref::Vec deriv{-1, 0, 1}, smooth{1, 2, 1}, central{-0.5, 0, 0.5};
+        CHECK(rel_l2(ops::sobel(x, axis, b).to_vector<float>(), separable(to_double(xv), smooth, o, deriv, a, s, bi, false)) <= 1e-5);
+        CHECK(rel_l2(ops::central_difference(x, axis, b).to_vector<float>(), ref::filter1d(to_double(xv), central, P, H, W, a, bi, false)) <= 1e-5);
+      }
+      for (Case c : {Case{51, 3.0}, Case{5, 0.0}, Case{9, 1.7}, Case{7, -1}, Case{3, 0.0}}) {
+        INFO("ksize " << c.ksize);
+        auto k = ops::gaussian_kernel(c.ksize, c.sigma);
+        CHECK(rel_l2(ops::gaussian_blur(x, c.ksize, c.sigma, b).to_vector<float>(), separable(to_double(xv), k, 0, k, 1, s, bi, false)) <= 1e-5);
+      }
+      // A single 1-D filter of 13 asymmetric taps, both axes.
+      std::vector<float> taps(13);
+      for (size_t i = 0; i < taps.size(); ++i) taps[i] = float(i % 5) - 1.5f;
+      ref::Vec kd(taps.begin(), taps.end());
+      for (int a = 0; a < 2; ++a)
+        CHECK(rel_l2(ops::filter1d(x, taps, a ? Axis::Y : Axis::X, b).to_vector<float>(), ref::filter1d(to_double(xv), kd, P, H, W, a, bi, false)) <= 1e-5);
+    }
+}
