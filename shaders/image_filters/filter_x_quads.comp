@@ -3,13 +3,14 @@
 #extension GL_EXT_control_flow_attributes : require
 // 1-D correlation along x for widths that are multiples of 4: a lane makes WT consecutive
 // output vec4s of one row. llvmpipe pays about as much for a per-lane vec4 load as for a
-// scalar one and runs both sides of every branch, so the taps go four at a time (kq: the taps
+// scalar one, so the taps go four at a time (kq: the taps
 // shifted right by 4 A - r and zero-padded to S vec4s) over a sliding window of WT + 1 input
 // vec4s: WT + S loads for 4 WT outputs instead of 4 WT (2 r + 1). Each output adds its taps
 // in increasing order from 0, as filter1d.comp (a padded zero tap adds +0, which changes no
 // sum). Without -DBORDER the lane's window must lie inside the row (the host dispatches the
-// border blocks separately with -DBORDER), so the interior runs no border code.
-#if defined(BORDER) && !defined(BORDER88)
+// border blocks separately with -DBORDER), so the interior runs no border code (border code
+// in every lane made the whole pass 2-4x slower).
+#ifdef BORDER
 layout(local_size_x = 1, local_size_y = 64) in;  // a vector: 8 rows of one border block
 #else
 layout(local_size_x = 8, local_size_y = 8) in;  // a vector: 8 consecutive blocks of one row
@@ -25,7 +26,8 @@ layout(push_constant) uniform Push { uint W4; uint rows; int A; int S; uint bord
 
 #ifdef BORDER
 #include "border_map.glsl"
-vec4 fetch(uint base, int qv) {  // four scalar loads, each from where its column folds to
+vec4 fetch(uint base, int qv) {  // past the row's ends four scalar loads, each from where it folds to
+  if (qv >= 0 && qv < int(pc.W4)) return src[base + uint(qv)];
   vec4 v;
   [[unroll]] for (int e = 0; e < 4; ++e) {
     const int x = border_map(4 * qv + e, 4 * int(pc.W4));

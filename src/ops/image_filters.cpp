@@ -52,8 +52,7 @@ Tensor run(const Tensor& x, const std::vector<float>& taps, Axis axis, Border bo
 
 // The vec4 kernels (filter_x_quads.comp, filter_y_quads.comp): a lane's block along x, rows
 // along y, as their -DWT and -DM.
-uint32_t env_u(const char* n, uint32_t d) { const char* v = std::getenv(n); return v ? uint32_t(std::atoi(v)) : d; }
-const uint32_t kQuadBlock = env_u("HN_WT", 8), kQuadRows = env_u("HN_M", 16);
+constexpr uint32_t kQuadBlock = 8, kQuadRows = 16;
 
 struct XPush {
   uint32_t W4, rows;
@@ -95,8 +94,8 @@ Split interior(int64_t lo, int64_t hi, int64_t size, uint64_t n) {
 }
 
 // The vec4 path when x is (N, C, H, W) float32 with W a multiple of 4, its binding starts on a
-// vec4 and the border kernels stay within llvmpipe's loop limit; an undefined tensor otherwise
-// (the caller runs filter1d.comp).
+// vec4 and a reflect-101 border folds at most once; an undefined tensor otherwise (the caller
+// runs filter1d.comp). Results are filter1d.comp's bit for bit (same taps, same order).
 Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Border border, const char* op) {
   if (legacy_filters() || x.rank() != 4 || x.dtype() != DType::F32 || x.dim(3) % 4 != 0 || x.numel() == 0 ||
       taps.size() % 2 == 0)
@@ -117,27 +116,27 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
     Tensor k = tap_quads(x, taps, 4 * A - r);
     // Interior blocks: the first vec4 read, b WT - A, at least 0; the last, b WT + WT + S - 1 - A, below W4.
     const Split in = interior(int64_t(A), int64_t(W4) - int64_t(kQuadBlock + S) + int64_t(A), kQuadBlock, blocks);
-    gpu::Kernel& inner = dev.kernels().get(("image_filters/filter_x_quads" + std::to_string(kQuadBlock)).c_str());
-    gpu::Kernel& edge = dev.kernels().get(("image_filters/filter_x_quads" + std::to_string(kQuadBlock) + "_border").c_str());
+    gpu::Kernel& inner = dev.kernels().get("image_filters/filter_x_quads");
+    gpu::Kernel& edge = dev.kernels().get("image_filters/filter_x_quads_border");
+    // In vec4 columns: [0, c0) and [c1, W4) border, [c0, c1) interior.
+    const uint64_t c0 = in.lo * kQuadBlock, c1 = std::min<uint64_t>(in.hi * kQuadBlock, W4);
     detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
       Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
       const uint32_t nr = detail::u32((e - b) * x.dim(1) * x.dim(2));
-      // Border blocks: groups of 1 x 64 rows; interior: 8 blocks x 8 rows.
-      auto go = [&](bool border_blocks, uint64_t b0, uint64_t b1) {
-        if (b1 <= b0) return;
-        if (border_blocks && std::getenv("HN_NOBORDER")) return;
+      // Border blocks: groups of 1 block x 64 rows; interior: 8 blocks x 8 rows.
+      auto border_cols = [&](uint64_t from, uint64_t to) {
+        if (to <= from) return;
+        const uint64_t b0 = from / kQuadBlock, b1 = (to + kQuadBlock - 1) / kQuadBlock;
         XPush push{uint32_t(W4), nr, int32_t(A), int32_t(S), uint32_t(border), uint32_t(b0), uint32_t(b1)};
-        const bool b88 = std::getenv("HN_B88") != nullptr;
-        const gpu::Groups g = border_blocks && !b88 ? gpu::Groups{uint32_t(b1 - b0), (nr + 63) / 64, 1}
-                                            : gpu::Groups{uint32_t(b1 - b0 + 7) / 8, (nr + 7) / 8, 1};
-        if (border_blocks)
-          dev.stream().dispatch(b88 ? dev.kernels().get("image_filters/filter_x_quads8_border88") : edge, {xs.span(), k.span(), os.span(), xs.span()}, push, g);
-        else
-          dev.stream().dispatch(inner, {xs.span(), k.span(), os.span()}, push, g);
+        dev.stream().dispatch(edge, {xs.span(), k.span(), os.span(), xs.span()}, push, {uint32_t(b1 - b0), (nr + 63) / 64, 1});
       };
-      go(true, 0, in.lo);
-      go(false, in.lo, in.hi);
-      go(true, in.hi, blocks);
+      border_cols(0, c0);
+      if (in.hi > in.lo) {
+        XPush push{uint32_t(W4), nr, int32_t(A), int32_t(S), uint32_t(border), uint32_t(in.lo), uint32_t(in.hi)};
+        dev.stream().dispatch(inner, {xs.span(), k.span(), os.span()}, push,
+                              {uint32_t(in.hi - in.lo + 7) / 8, (nr + 7) / 8, 1});
+      }
+      border_cols(c1, W4);
     });
   } else {
     const uint64_t S = (taps.size() + 3) / 4, tiles = (H + kQuadRows - 1) / kQuadRows;
@@ -145,8 +144,8 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
     Tensor k = tap_quads(x, taps, 0);
     // Interior tiles: the first row read, t M - r, at least 0; the last, t M - r + M - 2 + 4 S, below H.
     const Split in = interior(int64_t(r), int64_t(H) + int64_t(r) + 1 - int64_t(kQuadRows) - 4 * int64_t(S), kQuadRows, tiles);
-    gpu::Kernel& inner = dev.kernels().get(("image_filters/filter_y_quads" + std::to_string(kQuadRows)).c_str());
-    gpu::Kernel& edge = dev.kernels().get(("image_filters/filter_y_quads" + std::to_string(kQuadRows) + "_border").c_str());
+    gpu::Kernel& inner = dev.kernels().get("image_filters/filter_y_quads");
+    gpu::Kernel& edge = dev.kernels().get("image_filters/filter_y_quads_border");
     detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
       Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
       const uint32_t np = detail::u32((e - b) * x.dim(1));
