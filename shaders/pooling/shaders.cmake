@@ -4,3 +4,4 @@ heatnet_shader(NAME pooling/adaptive_avg_forward SOURCE adaptive_avg_forward.com
 heatnet_shader(NAME pooling/adaptive_avg_backward SOURCE adaptive_avg_backward.comp)
 heatnet_shader(NAME pooling/max_forward_stem SOURCE max_forward_stem.comp)
 heatnet_shader(NAME pooling/max_backward_stem SOURCE max_backward_stem.comp)
+heatnet_shader(NAME pooling/adaptive_avg_forward_quads SOURCE adaptive_avg_forward_quads.comp)

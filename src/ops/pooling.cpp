@@ -4,6 +4,7 @@
 #include "heatnet/ops/pooling.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <initializer_list>
 #include <string>
 
@@ -152,6 +153,13 @@ Tensor adaptive_avg_pool2d(const Tensor& x, int64_t out_h, int64_t out_w) {
   Tensor y(dev, os);
   if (!y.numel()) return y;
   gpu::Kernel& k = dev.kernels().get("pooling/adaptive_avg_forward");
+  // Widths that are multiples of 4: rows of a bin as vec4s (adaptive_avg_forward_quads.comp, the
+  // same bits); HEATNET_POOL_LEGACY=1 keeps the scalar kernel (benchmarks).
+  static const bool legacy = [] {
+    const char* v = std::getenv("HEATNET_POOL_LEGACY");
+    return v && *v && std::string(v) != "0";
+  }();
+  gpu::Kernel* quads = x.dim(3) % 4 == 0 && !legacy ? &dev.kernels().get("pooling/adaptive_avg_forward_quads") : nullptr;
   gpu::Stream& s = dev.stream();
   PoolPush g{0, 0, 0, 0, uint32_t(x.dim(2)), uint32_t(x.dim(3)), uint32_t(out_h), uint32_t(out_w)};
   {  // each output sums its window: at most (ceil(H / OH) + 1) rows of (ceil(W / OW) + 1)
@@ -165,7 +173,8 @@ Tensor adaptive_avg_pool2d(const Tensor& x, int64_t out_h, int64_t out_w) {
     PoolPush push = g;
     push.count = uint32_t(np * out_plane);
     push.in_off = wx.offset, push.out_off = wy.offset;
-    s.dispatch(k, {wx.span, wy.span}, push, s.groups_for(k, push.count));
+    gpu::Kernel& kk = quads && wx.offset % 4 == 0 ? *quads : k;
+    s.dispatch(kk, {wx.span, wy.span}, push, s.groups_for(kk, push.count));
   });
   return y;
 }

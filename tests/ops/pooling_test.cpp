@@ -111,6 +111,10 @@ TEST_CASE("adaptive_avg_pool2d with PyTorch's bins, forward and backward") {
   check_adaptive({1, 2, 3, 4}, 5, 7, 31);   // more bins than inputs: overlapping bins
   check_adaptive({2, 1, 10, 9}, 7, 4, 32);
   check_adaptive({1, 3, 8, 8}, 8, 8, 33);  // identity
+  // Widths that are multiples of 4 take the vec4 kernel: bins that start and end inside a vec4.
+  for (int o : {1, 2, 3, 6}) check_adaptive({2, 3, 12, 20}, o, o, uint32_t(40 + o));
+  check_adaptive({1, 2, 5, 8}, 7, 3, 45);
+  check_adaptive({2, 2, 16, 4}, 3, 5, 46);  // more column bins than inputs
 }
 
 TEST_CASE("pooling runs in plane chunks") {
@@ -118,6 +122,7 @@ TEST_CASE("pooling runs in plane chunks") {
   check_max_pool({3, 4, 9, 11}, ops::Pool2d::square(3, 2, 1), 41);
   check_max_pool({3, 4, 9, 16}, ops::Pool2d::square(3, 2, 1), 43);
   check_adaptive({3, 4, 9, 11}, 3, 2, 42);
+  check_adaptive({3, 4, 9, 12}, 3, 2, 44);  // the vec4 kernel over plane chunks
 }
 
 TEST_CASE("the pooling reference gradients agree with finite differences") {
