@@ -2,22 +2,23 @@
 #extension GL_GOOGLE_include_directive : require
 // Sorts each input pixel's key list ascending, so the gather sums in an order that does not
 // depend on atomic scheduling. llvmpipe ends an invocation's loops after 65,535 iterations, so
-// no invocation sorts a whole long list: invocation g handles keys [g * GROUP, g * GROUP + GROUP)
+// no invocation sorts a whole long list: invocation g handles keys [g * group, g * group + group)
 // of the key array (owner[e] names the list of key e) and the host runs a bitonic merge sort in
 // bounded steps (mode):
 //   0 CHUNK: insertion-sort each aligned chunk of `chunk` keys of a list (<= chunk^2 / 2 trips);
 //   1 FLIP:  compare i with 2d - 1 - i inside each block of 2d (merges two sorted blocks of d);
 //   2 HALF:  compare i with i + d inside each block of 2d (bitonic half-cleaner).
 // Keys past a list's end count as +infinity (their comparisons are skipped). Lists no longer
-// than `gate` are already sorted at this step and are left alone.
+// than `gate` are already sorted at this step and are left alone. The merge steps (one
+// exchange a key) take 4096 keys an invocation, the chunk sorts 64: most merge steps find
+// every list short and return at once, and llvmpipe's cost for those is per invocation.
 #include "hn_index.glsl"
-#define GROUP 64u
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Offset { uint offset[]; };
 layout(std430, binding = 1) readonly buffer Owner { uint owner[]; };
 layout(std430, binding = 2) buffer Keys { uint keys[]; };
 layout(std430, binding = 3) readonly buffer Longest { uint longest; };  // the longest list
-layout(push_constant) uniform Push { uint T; uint mode; uint d; uint gate; uint chunk; } pc;
+layout(push_constant) uniform Push { uint T; uint mode; uint d; uint gate; uint chunk; uint group; } pc;
 
 void exchange(uint a, uint b) {
   uint ka = keys[a], kb = keys[b];
@@ -31,9 +32,9 @@ void main() {
   if (longest <= pc.gate) return;  // every list is sorted at this step already
   uint g = hn_global_index();
   uint total = offset[pc.T];
-  uint e0 = g * GROUP;
+  uint e0 = g * pc.group;
   if (e0 >= total) return;
-  uint e1 = min(e0 + GROUP, total);
+  uint e1 = min(e0 + pc.group, total);
   for (uint e = e0; e < e1; ++e) {
     uint t = owner[e], begin = offset[t], len = offset[t + 1u] - begin, i = e - begin;
     if (len <= pc.gate) {  // sorted already: skip the rest of this list

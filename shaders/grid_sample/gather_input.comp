@@ -20,6 +20,38 @@ layout(push_constant) uniform Push {
 } pc;
 #define HN_GRID_PUSH_DECLARED
 #include "bilinear.glsl"
+#ifdef QUADS
+// The first pass with -DQUADS: one invocation per input pixel and four channels, which share
+// the pixel's list, its keys, grid points and weights (a quarter of those loads and of the
+// weight arithmetic); each channel adds the same terms in the same order as one invocation
+// per element did, so the bits are the same.
+void main() {
+  uint i = hn_global_index();
+  uint plane = pc.Hin * pc.Win, hw = pc.Hout * pc.Wout, T = pc.N * plane;
+  if (i >= pc.count) return;  // count: T x ceil(C / 4)
+  uint cq = i / T, t = i - cq * T, n = t / plane, c0 = 4u * cq;
+  uint begin = offset[t], end = offset[t + 1u];
+  uint e1 = end - begin > pc.trips ? begin + pc.trips : end;
+  vec4 acc = vec4(0.0);
+  uint g0 = (n * pc.C + c0) * hw;  // grad_out of channel c0 at pixel 0
+  bvec4 live = lessThan(uvec4(c0) + uvec4(0u, 1u, 2u, 3u), uvec4(pc.C));
+  for (uint e = begin; e < e1; ++e) {
+    uint key = keys[e], p = key >> 2u, k = key & 3u;
+    vec2 g = grid[n * hw + p];
+    Bilinear b = bilinear(g.x, g.y);
+    float w = b.w[k];
+    acc.x += w * gout[g0 + p];
+    if (live.y) acc.y += w * gout[g0 + hw + p];
+    if (live.z) acc.z += w * gout[g0 + 2u * hw + p];
+    if (live.w) acc.w += w * gout[g0 + 3u * hw + p];
+  }
+  uint o = (n * pc.C + c0) * plane + (t - n * plane);
+  gin[o] = acc.x;
+  if (live.y) gin[o + plane] = acc.y;
+  if (live.z) gin[o + 2u * plane] = acc.z;
+  if (live.w) gin[o + 3u * plane] = acc.w;
+}
+#else
 void main() {
   uint i = hn_global_index();
   if (i >= pc.count) return;
@@ -48,3 +80,4 @@ void main() {
   }
   gin[i] = acc;
 }
+#endif

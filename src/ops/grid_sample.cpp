@@ -13,14 +13,15 @@ struct ScanPush {
   uint32_t T, blocks, trips;
 };
 struct SortPush {
-  uint32_t T, mode, d, gate, chunk;
+  uint32_t T, mode, d, gate, chunk, group;
 };
 struct GatherPush {
   Push p;
   uint32_t first_entry, trips;
 };
 constexpr uint64_t kScanBlock = 256;  // BLOCK in scan.comp
-constexpr uint64_t kSortGroup = 64;   // GROUP in bucket_sort.comp
+constexpr uint64_t kSortGroup = 64;   // keys an invocation of bucket_sort.comp's chunk sorts
+constexpr uint64_t kMergeGroup = 4096;  // and of its merge steps (one exchange a key: 4096 trips)
 // llvmpipe ends an invocation's loops after 65,535 iterations in total; no invocation here loops
 // more than kMaxLoopTrips times: scan_top over <= kMaxLoopTrips blocks, the gather in passes of
 // kMaxLoopTrips entries, the sort's chunks of kSortChunk keys (chunk^2 / 2 + GROUP trips).
@@ -89,12 +90,13 @@ void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin,
   // Bitonic merge sort of every list in bounded steps (bucket_sort.comp). A list holds at most
   // one corner of each output pixel of its sample, so at most Hout * Wout keys; the steps a
   // shorter longest list (counted by scan_sums) does not need return at once.
-  const uint64_t longest = uint64_t(push.Hout) * push.Wout, groups = (nkeys + kSortGroup - 1) / kSortGroup;
+  const uint64_t longest = uint64_t(push.Hout) * push.Wout;
   const uint32_t chunk = lim.sort_chunk;
   auto sort_step = [&](uint32_t mode, uint64_t d, uint64_t gate) {
-    SortPush s{sp.T, mode, detail::u32(int64_t(d)), detail::u32(int64_t(gate)), chunk};
+    const uint64_t group = mode == 0 ? kSortGroup : kMergeGroup;
+    SortPush s{sp.T, mode, detail::u32(int64_t(d)), detail::u32(int64_t(gate)), chunk, detail::u32(int64_t(group))};
     detail::launch(grid, "grid_sample/bucket_sort", {offset.span(), owner.span(), keys.span(), longest_count.span()}, s,
-                   groups);
+                   (nkeys + group - 1) / group);
   };
   sort_step(0, 0, 1);
   for (uint64_t B = chunk; B < longest; B *= 2) {  // merge sorted blocks of B into blocks of 2B
@@ -102,13 +104,15 @@ void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin,
     for (uint64_t d = B / 2; d >= chunk; d /= 2) sort_step(2, d, B);
     sort_step(0, 0, B);
   }
+  // The first pass: one invocation per pixel and four channels (gather_input_quads); the later
+  // ones: per long list and channel.
   GatherPush gp{push, 0, detail::u32(int64_t(lim.gather_trips))};
-  gp.p.count = detail::u32(gin.numel());
+  gp.p.count = detail::u32(int64_t(T * ((push.C + 3) / 4)));
   for (uint64_t first = 0; first == 0 || first < longest; first += lim.gather_trips) {
     gp.first_entry = detail::u32(int64_t(first));
     if (first > 0) gp.p.count = detail::u32(int64_t(max_long * push.C));  // the long lists only
     if (gp.p.count == 0) break;
-    detail::launch(grid, "grid_sample/gather_input",
+    detail::launch(grid, first == 0 ? "grid_sample/gather_input_quads" : "grid_sample/gather_input",
                    {grad_out.span(), grid.span(), offset.span(), keys.span(), gin.span(), longest_count.span()}, gp,
                    gp.p.count);
   }

@@ -21,7 +21,8 @@ struct Case {
 TEST_CASE("grid_sample forward and both gradients match the reference") {
   uint32_t seed = 600;
   for (Case c : {Case{{2, 3, 5, 7, 4, 6, false}, 1.2f}, Case{{1, 1, 9, 4, 11, 13, true}, 1.1f},
-                 Case{{3, 2, 1, 5, 3, 2, false}, 1.0f}, Case{{1, 4, 6, 6, 12, 12, true}, 0.5f}})
+                 Case{{3, 2, 1, 5, 3, 2, false}, 1.0f}, Case{{1, 4, 6, 6, 12, 12, true}, 0.5f},
+                 Case{{2, 6, 5, 8, 7, 9, false}, 1.1f}})  // 6 channels: a full and a partial channel quad
     for (bool align : {false, true}) {
       ref::GridShape s = c.s;
       s.align = align;
@@ -94,7 +95,7 @@ struct SmallGridLimits {
 // llvmpipe ends an invocation's loops after 65,535 iterations: the per-pixel sort (once one
 // insertion sort, ~L^2 / 2 trips for a list of L) and the gather (L trips) must split.
 TEST_CASE("grid_sample input gradient sorts and sums lists longer than the loop limits") {
-  const int64_t N = 3, C = 2, H = 16, W = 16, Ho = 40, Wo = 40;
+  const int64_t N = 3, C = 5, H = 16, W = 16, Ho = 40, Wo = 40;  // 5 channels: two channel quads
   auto gv = random_floats(N * Ho * Wo * 2, 31, -1.05f, 1.05f);
   for (size_t i = 0; i < gv.size() / 2; i += 3) gv[2 * i] = gv[2 * i + 1] = 0.03f;  // a third on one pixel
   auto ov = random_floats(N * C * Ho * Wo, 32);
