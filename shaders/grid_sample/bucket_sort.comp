@@ -10,8 +10,9 @@
 //   2 HALF:  compare i with i + d inside each block of 2d (bitonic half-cleaner).
 // Keys past a list's end count as +infinity (their comparisons are skipped). Lists no longer
 // than `gate` are already sorted at this step and are left alone. The merge steps (one
-// exchange a key) take 4096 keys an invocation, the chunk sorts 64: most merge steps find
-// every list short and return at once, and llvmpipe's cost for those is per invocation.
+// exchange a key) take 4096 keys an invocation, the chunk sorts 256 (64 for chunks over 128):
+// most steps find every list short and return at once, and llvmpipe's cost for those is per
+// invocation.
 #include "hn_index.glsl"
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Offset { uint offset[]; };

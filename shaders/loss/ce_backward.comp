@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 // d(loss)/d(logits) for hard labels: g w / den * (softmax - onehot) on counted pixels, else 0.
 // With -DQUAD (inner % 4 == 0): four consecutive pixels a lane as vec4s on an (inner / 4, N)
 // grid; each pixel's arithmetic is the scalar kernel's, uncounted pixels are selected to 0.
@@ -37,6 +38,25 @@ void main() {
 #endif
   vec4 coef = grad_loss[0] * weight / den[0];
   vec4 m, s;
+#ifdef CMAX
+  // -DCMAX (C <= CMAX): the logits are read once and their exps kept (registers: the loops
+  // unroll); the same operations in the same order, so the same bits.
+  vec4 xc[CMAX];
+  [[unroll]] for (uint c = 0; c < CMAX; ++c) xc[c] = c < pc.C ? x[base + c * stride] : vec4(0.0);
+  m = xc[0];
+  [[unroll]] for (uint c = 1; c < CMAX; ++c)
+    if (c < pc.C) m = max(m, xc[c]);
+  s = vec4(0.0);
+  [[unroll]] for (uint c = 0; c < CMAX; ++c) {
+    xc[c] = exp(xc[c] - m);
+    if (c < pc.C) s += xc[c];
+  }
+  vec4 inv = 1.0 / s;
+  [[unroll]] for (uint c = 0; c < CMAX; ++c) {
+    if (c < pc.C)
+      gx[base + c * stride] = mix(vec4(0.0), coef * (xc[c] * inv - mix(vec4(0.0), vec4(1.0), equal(label, ivec4(c)))), counted);
+  }
+#else
   hn_channel_max(x, base, pc.C, stride, m);
   hn_channel_expsum(x, base, pc.C, stride, m, s);
   vec4 inv = 1.0 / s;
@@ -45,6 +65,7 @@ void main() {
     vec4 p = exp(x[i] - m) * inv;
     gx[i] = mix(vec4(0.0), coef * (p - mix(vec4(0.0), vec4(1.0), equal(label, ivec4(c)))), counted);
   }
+#endif
 #else
   uint pix = hn_global_index();
   if (pix >= pc.pixels) return;

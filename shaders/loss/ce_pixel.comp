@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 // Hard-label cross entropy per pixel: num = v w (lse - x_label), den = the pixel's share of
 // the mean's denominator (see CeNormalize in loss.hpp). Summed by the host afterwards.
 // With -DQUAD (inner % 4 == 0): four consecutive pixels a lane as vec4s on an (inner / 4, N)
@@ -40,6 +41,21 @@ void main() {
 #endif
   HN_REAL d = pc.mode == 2 ? vec4(1.0) : mix(vec4(0.0), pc.mode == 0 ? weight : vec4(1.0), counted);
   // The channel maximum and each pixel's label logit in one pass (the same values and order).
+#ifdef CMAX
+  // -DCMAX (C <= CMAX): the logits are read once and kept for the exp pass (registers: the
+  // loops unroll); the same operations in the same order, so the same bits.
+  vec4 xc[CMAX];
+  [[unroll]] for (uint c = 0; c < CMAX; ++c) xc[c] = c < pc.C ? x[base + c * stride] : vec4(0.0);
+  HN_REAL m = xc[0], s = vec4(0.0), xl = mix(vec4(0.0), m, equal(label, ivec4(0)));
+  [[unroll]] for (uint c = 1; c < CMAX; ++c) {
+    if (c < pc.C) {
+      m = max(m, xc[c]);
+      xl = mix(xl, xc[c], equal(label, ivec4(c)));
+    }
+  }
+  [[unroll]] for (uint c = 0; c < CMAX; ++c)
+    if (c < pc.C) s += exp(xc[c] - m);
+#else
   HN_REAL m = x[base], s, xl = mix(vec4(0.0), m, equal(label, ivec4(0)));
   for (uint c = 1; c < pc.C; ++c) {
     vec4 v = x[base + c * stride];
@@ -47,6 +63,7 @@ void main() {
     xl = mix(xl, v, equal(label, ivec4(c)));
   }
   hn_channel_expsum(x, base, pc.C, stride, m, s);
+#endif
   num[pix] = mix(vec4(0.0), weight * (m + log(s) - xl), counted);
   den[pix] = d;
 #else

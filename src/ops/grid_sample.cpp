@@ -20,7 +20,7 @@ struct GatherPush {
   uint32_t first_entry, trips;
 };
 constexpr uint64_t kScanBlock = 256;  // BLOCK in scan.comp
-constexpr uint64_t kSortGroup = 64;   // keys an invocation of bucket_sort.comp's chunk sorts
+constexpr uint64_t kSortGroup = 64;   // keys an invocation of bucket_sort.comp's chunk sorts (x4 for chunks <= 128)
 constexpr uint64_t kMergeGroup = 4096;  // and of its merge steps (one exchange a key: 4096 trips)
 // llvmpipe ends an invocation's loops after 65,535 iterations in total; no invocation here loops
 // more than kMaxLoopTrips times: scan_top over <= kMaxLoopTrips blocks, the gather in passes of
@@ -93,7 +93,9 @@ void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin,
   const uint64_t longest = uint64_t(push.Hout) * push.Wout;
   const uint32_t chunk = lim.sort_chunk;
   auto sort_step = [&](uint32_t mode, uint64_t d, uint64_t gate) {
-    const uint64_t group = mode == 0 ? kSortGroup : kMergeGroup;
+    // A chunk sort's invocation meets at most group / chunk + 1 chunk starts of about chunk^2 / 2
+    // trips each: 256 keys stay under the loop limit for chunks up to 128.
+    const uint64_t group = mode != 0 ? kMergeGroup : chunk <= 128 ? 4 * kSortGroup : kSortGroup;
     SortPush s{sp.T, mode, detail::u32(int64_t(d)), detail::u32(int64_t(gate)), chunk, detail::u32(int64_t(group))};
     detail::launch(grid, "grid_sample/bucket_sort", {offset.span(), owner.span(), keys.span(), longest_count.span()}, s,
                    (nkeys + group - 1) / group);

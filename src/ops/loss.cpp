@@ -1,6 +1,8 @@
 #include "heatnet/ops/loss.hpp"
 
 #include <bit>
+#include <cstdlib>
+#include <string>
 
 #include "heatnet/ops/reduce.hpp"
 #include "launch.hpp"
@@ -38,6 +40,17 @@ CePush check_hard(const Tensor& logits, const Tensor& labels, const CrossEntropy
   return {lay.C, lay.inner, lay.pixels, o.ignore_index, uint32_t(o.normalize)};
 }
 
+// Up to 16 channels the quad kernels keep the logits in registers between their channel
+// passes (-DCMAX variants, the same bits): the variant's suffix, "" for the kernels that read
+// them again. HEATNET_CE_LEGACY=1 keeps the rereads (benchmarks).
+std::string cached_channels(uint32_t C) {
+  static const bool legacy = [] {
+    const char* v = std::getenv("HEATNET_CE_LEGACY");
+    return v && *v && std::string(v) != "0";
+  }();
+  return legacy || C > 16 ? "" : C <= 12 ? "_c12" : "_c16";
+}
+
 // Per-pixel numerators and denominator shares (ce_pixel.comp), by batch pieces.
 std::pair<Tensor, Tensor> hard_pixels(const Tensor& logits, const Tensor& labels, const Tensor& weights,
                                       CePush push, const char* op) {
@@ -49,14 +62,16 @@ std::pair<Tensor, Tensor> hard_pixels(const Tensor& logits, const Tensor& labels
     push.pixels = detail::u32(ls.numel());
     const detail::ChannelLayout lay{push.C, push.inner, push.pixels};
     const bool quad = detail::quad_pixels(lay);  // four pixels a lane, the same bits
+    const std::string cached = cached_channels(push.C);
     if (weights.defined() && quad)
-      detail::launch_quads(logits, "loss/ce_pixel_weighted_quad", {xs.span(), ls.span(), ns.span(), ds.span(), ws.span()},
-                           push, lay);
+      detail::launch_quads(logits, ("loss/ce_pixel_weighted_quad" + cached).c_str(),
+                           {xs.span(), ls.span(), ns.span(), ds.span(), ws.span()}, push, lay);
     else if (weights.defined())
       detail::launch(logits, "loss/ce_pixel_weighted", {xs.span(), ls.span(), ns.span(), ds.span(), ws.span()}, push,
                      push.pixels);
     else if (quad)
-      detail::launch_quads(logits, "loss/ce_pixel_quad", {xs.span(), ls.span(), ns.span(), ds.span()}, push, lay);
+      detail::launch_quads(logits, ("loss/ce_pixel_quad" + cached).c_str(), {xs.span(), ls.span(), ns.span(), ds.span()},
+                           push, lay);
     else
       detail::launch(logits, "loss/ce_pixel", {xs.span(), ls.span(), ns.span(), ds.span()}, push, push.pixels);
   });
@@ -126,15 +141,16 @@ Tensor cross_entropy_backward(const Tensor& grad_loss, const Tensor& logits, con
     push.pixels = detail::u32(ls.numel());
     const detail::ChannelLayout lay{push.C, push.inner, push.pixels};
     const bool quad = detail::quad_pixels(lay);  // four pixels a lane, the same bits
+    const std::string cached = cached_channels(push.C);
     if (weights.defined() && quad)
-      detail::launch_quads(logits, "loss/ce_backward_weighted_quad",
+      detail::launch_quads(logits, ("loss/ce_backward_weighted_quad" + cached).c_str(),
                            {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span(), ws.span()}, push, lay);
     else if (weights.defined())
       detail::launch(logits, "loss/ce_backward_weighted",
                      {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span(), ws.span()}, push, push.pixels);
     else if (quad)
-      detail::launch_quads(logits, "loss/ce_backward_quad", {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span()},
-                           push, lay);
+      detail::launch_quads(logits, ("loss/ce_backward_quad" + cached).c_str(),
+                           {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span()}, push, lay);
     else
       detail::launch(logits, "loss/ce_backward", {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span()}, push,
                      push.pixels);

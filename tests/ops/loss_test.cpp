@@ -25,7 +25,10 @@ Tensor scalar(float v) { return Tensor::from<float>({1}, std::vector<float>{v});
 }  // namespace
 
 TEST_CASE("hard-label cross entropy: every normalisation, with and without weights") {
-  const Shape shapes[] = {{2, 5, 3, 7}, {1, 13, 9, 11}, {3, 2, 1, 5}, {2, 5, 4, 6}, {1, 9, 8, 12}};  // last two: quads
+  // From {2, 5, 4, 6}: quads, with the logits kept in registers up to 12 (c12) and 16 channels
+  // (c16), read again beyond.
+  const Shape shapes[] = {{2, 5, 3, 7}, {1, 13, 9, 11}, {3, 2, 1, 5}, {2, 5, 4, 6}, {1, 9, 8, 12},
+                          {2, 13, 2, 6}, {1, 16, 3, 4}, {1, 17, 4, 4}};
   uint32_t seed = 100;
   for (const Shape& s : shapes) {
     size_t N = size_t(s[0]), C = size_t(s[1]), inner = size_t(s[2] * s[3]);
