@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 // y = (x - mean[c]) * scale[c] + bias[c] over one element chunk (scale = weight * invstd).
-// VEC4: four floats of one channel a lane (hn_lanes.glsl).
+// VEC4: four floats of one channel a lane (hn_lanes.glsl); GROUP_CHANNEL: see below.
 #include "hn_index.glsl"
 #include "hn_lanes.glsl"
 layout(local_size_x = 256) in;
@@ -12,8 +13,22 @@ layout(std430, binding = 3) readonly buffer Bias { float bias[]; };
 layout(std430, binding = 4) writeonly buffer Y { ELEM y[]; };
 layout(push_constant) uniform Push { uint count, x_off, y_off, mean_off, bias_off, base, inner, channels; } pc;
 void main() {
+#ifdef GROUP_CHANNEL
+  // Each group: 4 x 256 vec4s inside one channel (the host checks), lane l taking vec4s
+  // l, l + 256, l + 512, l + 768 (neighbouring lanes still read neighbouring vec4s). The
+  // channel's parameters are loaded once for the four, and no lane divides: the same formula.
+  const uint g = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, i0 = g * 1024u + gl_LocalInvocationID.x;
+  if (i0 >= pc.count) return;
+  const uint c = ((pc.base + g * 1024u * LANES) / pc.inner) % pc.channels;
+  const float m = mean[pc.mean_off + c], k = scale[c], b = bias[pc.bias_off + c];
+  [[unroll]] for (uint r = 0u; r < 4u; ++r) {
+    const uint i = i0 + 256u * r;
+    y[pc.y_off + i] = (x[pc.x_off + i] - m) * k + b;
+  }
+#else
   uint i = hn_global_index();
   if (i >= pc.count) return;
   uint c = ((pc.base + i * LANES) / pc.inner) % pc.channels;
   y[pc.y_off + i] = (x[pc.x_off + i] - mean[pc.mean_off + c]) * scale[c] + bias[pc.bias_off + c];
+#endif
 }

@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 // dx = k1 * (dy - mean_dy - (x - mean) * k2) per element chunk; coef[c] = (k1, mean_dy, k2, 0).
-// VEC4: four floats of one channel a lane (hn_lanes.glsl).
+// VEC4: four floats of one channel a lane (hn_lanes.glsl); GROUP_CHANNEL: see below.
 #include "hn_index.glsl"
 #include "hn_lanes.glsl"
 layout(local_size_x = 256) in;
@@ -12,9 +13,22 @@ layout(std430, binding = 3) readonly buffer Coef { vec4 coef[]; };
 layout(std430, binding = 4) writeonly buffer DX { ELEM dx[]; };
 layout(push_constant) uniform Push { uint count, dy_off, x_off, dx_off, mean_off, base, inner, channels; } pc;
 void main() {
+#ifdef GROUP_CHANNEL
+  // As apply.comp's GROUP_CHANNEL: four vec4s a lane, 256 apart, of the group's channel.
+  const uint g = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, i0 = g * 1024u + gl_LocalInvocationID.x;
+  if (i0 >= pc.count) return;
+  const uint c = ((pc.base + g * 1024u * LANES) / pc.inner) % pc.channels;
+  const vec4 k = coef[c];
+  const float m = mean[pc.mean_off + c];
+  [[unroll]] for (uint r = 0u; r < 4u; ++r) {
+    const uint i = i0 + 256u * r;
+    dx[pc.dx_off + i] = k.x * (dy[pc.dy_off + i] - k.y - (x[pc.x_off + i] - m) * k.z);
+  }
+#else
   uint i = hn_global_index();
   if (i >= pc.count) return;
   uint c = ((pc.base + i * LANES) / pc.inner) % pc.channels;
   vec4 k = coef[c];
   dx[pc.dx_off + i] = k.x * (dy[pc.dy_off + i] - k.y - (x[pc.x_off + i] - mean[pc.mean_off + c]) * k.z);
+#endif
 }

@@ -2,6 +2,9 @@
 // centred sum of squares, which stays accurate when |mean| >> std), then one elementwise pass.
 #include "heatnet/ops/batchnorm.hpp"
 
+#include <cstdlib>
+#include <string>
+
 #include "heatnet/gpu/kernel.hpp"
 #include "heatnet/gpu/stream.hpp"
 #include "heatnet/ops/elementwise.hpp"
@@ -30,6 +33,18 @@ struct BackApplyPush {
   uint32_t count, dy_off, x_off, dx_off, mean_off, base, inner, channels;
 };
 
+// The *_group apply kernels take each workgroup's channel (one for all its 256 lanes of four
+// vec4s: the same formula, the parameters loaded once for four vec4s, no per-lane division)
+// when every group lies inside one channel: planes and chunks that are multiples of 4096
+// floats. HEATNET_BN_LEGACY=1 keeps a lane a vec4 (benchmarks).
+bool group_channel(uint64_t inner, uint64_t chunk) {
+  static const bool legacy = [] {
+    const char* v = std::getenv("HEATNET_BN_LEGACY");
+    return v && *v && std::string(v) != "0";
+  }();
+  return !legacy && inner % 4096 == 0 && chunk % 4096 == 0;
+}
+
 // weight/bias default to 1/0 when undefined (affine=false).
 Tensor param_or(const Tensor& x, const Tensor& p, uint64_t c, float value, const char* op, const char* name) {
   if (p.defined()) {
@@ -46,7 +61,8 @@ Tensor apply(const Tensor& x, const Tensor& mean, const Tensor& scale_c, const T
   gpu::Device& dev = device_of(x);
   Tensor y(dev, x.shape());
   const uint32_t lanes = vec4_ready({&x, &y}, d.inner) ? 4 : 1;
-  gpu::Kernel& k = dev.kernels().get(lanes == 4 ? "batchnorm/apply_vec4" : "batchnorm/apply");
+  const bool group = lanes == 4 && group_channel(d.inner, chunk_elements(dev));
+  gpu::Kernel& k = dev.kernels().get(group ? "batchnorm/apply_vec4_group" : lanes == 4 ? "batchnorm/apply_vec4" : "batchnorm/apply");
   gpu::Stream& s = dev.stream();
   Window wm = window(mean), wb = window(bias);
   for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
@@ -54,7 +70,7 @@ Tensor apply(const Tensor& x, const Tensor& mean, const Tensor& scale_c, const T
     const uint32_t n = uint32_t(count / lanes);
     ApplyPush p{n, wx.offset / lanes, wy.offset / lanes, wm.offset, wb.offset, uint32_t(first), uint32_t(d.inner),
                 uint32_t(d.c)};
-    s.dispatch(k, {wx.span, wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, n));
+    s.dispatch(k, {wx.span, wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, group ? n / 4 : n));
   });
   return y;
 }
@@ -152,14 +168,17 @@ BatchNormGrads batch_norm_backward(const Tensor& grad_out, const Tensor& x, cons
              s.groups_for(fk, d.c));
   Tensor dx(dev, x.shape());
   const uint32_t lanes = vec4_ready({&grad_out, &x, &dx}, d.inner) ? 4 : 1;
-  gpu::Kernel& k = dev.kernels().get(lanes == 4 ? "batchnorm/backward_apply_vec4" : "batchnorm/backward_apply");
+  const bool group = lanes == 4 && group_channel(d.inner, chunk_elements(dev));
+  gpu::Kernel& k = dev.kernels().get(group       ? "batchnorm/backward_apply_vec4_group"
+                                     : lanes == 4 ? "batchnorm/backward_apply_vec4"
+                                                  : "batchnorm/backward_apply");
   Window wm = window(saved_mean);
   for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t len) {
     Window wdy = window(grad_out, first, len), wx = window(x, first, len), wdx = window(dx, first, len);
     const uint32_t n = uint32_t(len / lanes);
     BackApplyPush p{n, wdy.offset / lanes, wx.offset / lanes, wdx.offset / lanes, wm.offset, uint32_t(first),
                     uint32_t(d.inner), uint32_t(d.c)};
-    s.dispatch(k, {wdy.span, wx.span, wm.span, coef.span(), wdx.span}, p, s.groups_for(k, n));
+    s.dispatch(k, {wdy.span, wx.span, wm.span, coef.span(), wdx.span}, p, s.groups_for(k, group ? n / 4 : n));
   });
   return {dx, dw, db};
 }

@@ -68,6 +68,8 @@ TEST_CASE("batch_norm_train matches the reference and updates running statistics
   check_train({3, 2}, 0.0f, 4);       // [N, C]: BatchNorm1d layout
   check_train({2, 4, 6, 5}, 0.0f, 5, false);  // affine=false
   check_train({2, 3, 4, 6}, 0.0f, 6);         // inner 24: the VEC4 kernels
+  check_train({2, 3, 64, 64}, 2.0f, 7);       // inner 4096: a group's channel (the _group kernels)
+  check_train({1, 2, 32, 256}, 0.0f, 8);
 }
 
 TEST_CASE("batch_norm_train without running statistics leaves nothing to update") {
@@ -100,6 +102,7 @@ TEST_CASE("batch_norm_backward matches the reference") {
   check_backward({1, 4, 13, 9}, 23);
   check_backward({6, 3}, 24);
   check_backward({2, 3, 4, 6}, 25);  // VEC4
+  check_backward({2, 3, 64, 64}, 26);  // the _group kernel
 }
 
 TEST_CASE("batch norm runs in sample chunks and element chunks") {
@@ -108,6 +111,12 @@ TEST_CASE("batch norm runs in sample chunks and element chunks") {
   check_backward({7, 3, 9, 11}, 32);
   check_train({6, 2, 8, 8}, 0.0f, 33);
   check_backward({6, 2, 8, 8}, 34);
+}
+
+TEST_CASE("batch norm's group-channel kernels run in element chunks") {
+  SmallChunks small(4096);  // chunks of 4096 elements: one 64 x 64 plane each
+  check_train({3, 2, 64, 64}, 0.5f, 35);
+  check_backward({3, 2, 64, 64}, 36);
 }
 
 TEST_CASE("the batch norm reference gradients agree with finite differences") {
