@@ -43,7 +43,10 @@ void main() {
       continue;
     }
     if (pc.mode == 0u) {
-      if (i % pc.chunk != 0u) continue;
+      if (i % pc.chunk != 0u) {  // inside a chunk that starts before this invocation: on to the next
+        e = begin + min((i / pc.chunk + 1u) * pc.chunk, len) - 1u;
+        continue;
+      }
       uint end = begin + min(i + pc.chunk, len);
       for (uint j = e + 1u; j < end; ++j) {
         uint key = keys[j];
@@ -54,6 +57,7 @@ void main() {
         }
         keys[m] = key;
       }
+      e = end - 1u;  // the chunk is sorted: on to the next one (a loop trip a chunk, not a key)
     } else {
       uint r = i % (2u * pc.d);
       if (r >= pc.d) continue;
