@@ -18,21 +18,28 @@ layout(local_size_x = 8, local_size_y = 8) in;  // a vector: 8 consecutive block
 layout(std430, binding = 0) readonly buffer Src { vec4 src[]; };
 layout(std430, binding = 1) readonly buffer Taps { vec4 kq[]; };
 layout(std430, binding = 2) writeonly buffer Dst { vec4 dst[]; };
-#ifdef BORDER
-layout(std430, binding = 3) readonly buffer SrcF { float srcf[]; };  // binding 0 as floats
-#endif
 // Blocks b0 + x < b1 of WT vec4s; rows: planes x H flattened; A: vec4s left of a block its taps reach.
 layout(push_constant) uniform Push { uint W4; uint rows; int A; int S; uint border; uint b0; uint b1; } pc;
 
 #ifdef BORDER
 #include "border_map.glsl"
-vec4 fetch(uint base, int qv) {  // past the row's ends four scalar loads, each from where it folds to
-  if (qv >= 0 && qv < int(pc.W4)) return src[base + uint(qv)];
+// Element j (0..7) of the pair a, b.
+float pick(vec4 a, vec4 b, int j) {
+  const vec4 v = j < 4 ? a : b;
+  const int e = j & 3;
+  return e == 0 ? v.x : (e == 1 ? v.y : (e == 2 ? v.z : v.w));
+}
+// Vec4 qv of the row as the border extends it. The four columns fold to four consecutive ones
+// (or one, replicated, or none, zero) within two neighbouring vec4s, so two vec4 loads and
+// selects serve every case without a branch: llvmpipe would run both sides of one.
+vec4 fetch(uint base, int qv) {
+  const int W = 4 * int(pc.W4);
+  ivec4 m;
+  [[unroll]] for (int e = 0; e < 4; ++e) m[e] = border_map(4 * qv + e, W);
+  const int a = max(min(m.x, m.w), 0) / 4, b = min(a + 1, int(pc.W4) - 1);
+  const vec4 va = src[base + uint(a)], vb = src[base + uint(b)];
   vec4 v;
-  [[unroll]] for (int e = 0; e < 4; ++e) {
-    const int x = border_map(4 * qv + e, 4 * int(pc.W4));
-    v[e] = x < 0 ? 0.0 : srcf[4u * base + uint(x)];
-  }
+  [[unroll]] for (int e = 0; e < 4; ++e) v[e] = m[e] < 0 ? 0.0 : pick(va, vb, m[e] - 4 * a);
   return v;
 }
 #else

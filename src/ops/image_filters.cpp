@@ -128,7 +128,7 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
         if (to <= from) return;
         const uint64_t b0 = from / kQuadBlock, b1 = (to + kQuadBlock - 1) / kQuadBlock;
         XPush push{uint32_t(W4), nr, int32_t(A), int32_t(S), uint32_t(border), uint32_t(b0), uint32_t(b1)};
-        dev.stream().dispatch(edge, {xs.span(), k.span(), os.span(), xs.span()}, push, {uint32_t(b1 - b0), (nr + 63) / 64, 1});
+        dev.stream().dispatch(edge, {xs.span(), k.span(), os.span()}, push, {uint32_t(b1 - b0), (nr + 63) / 64, 1});
       };
       border_cols(0, c0);
       if (in.hi > in.lo) {
