@@ -152,8 +152,6 @@ void add_calib_experiment_command(CLI::App& app) {
   auto edge_scale = std::make_shared<std::string>("fixed");
   cmd->add_option("--edge-scale", *edge_scale, "fixed (default, the paper's), matched or centred: how the thermal edges are scaled (calib/loss.hpp)")
       ->check(CLI::IsMember({"matched", "fixed", "centred"}));
-  auto destripe = std::make_shared<bool>(false);
-  cmd->add_flag("--destripe", *destripe, "Take each drive's thermal column pattern off its images first (calib/drive.hpp)");
   auto occlusion = std::make_shared<bool>(false);
   cmd->add_flag("--occlusion", *occlusion, "Leave out the RGB pixels the thermal camera cannot see (re-found at every stage)");
   cmd->add_flag("--probe", *probe, "Only print the loss between the truth and the initial guess, per pyramid level");
@@ -248,7 +246,7 @@ void add_calib_experiment_command(CLI::App& app) {
     const auto t_load = std::chrono::steady_clock::now();
     std::vector<std::string> keys;
     const std::vector<fs::path> dirs(data->begin(), data->end());
-    const auto lp = calib::load_pairs(dirs, rf, ds, *pairs, *seed, &keys, *destripe);
+    const auto lp = calib::load_pairs(dirs, rf, ds, *pairs, *seed, &keys);
     const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
     // The metric uses the true depth of the same frames, whatever depth the calibration had.
     std::vector<calib::FrameData> eval;
@@ -335,13 +333,13 @@ void add_calib_experiment_command(CLI::App& app) {
       }
     char line[2048];
     std::snprintf(line, sizeof line,
-                  "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"edge_scale\": \"%s\", \"occlusion\": %s, \"destripe\": %s, \"pairs\": %zu, \"rgb\": [%d, %d], \"thermal\": [%d, %d], "
+                  "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"edge_scale\": \"%s\", \"occlusion\": %s, \"pairs\": %zu, \"rgb\": [%d, %d], \"thermal\": [%d, %d], "
                   "\"iterations\": %lld, \"seconds\": %.2f, \"ms_per_iteration\": %.2f, \"load_seconds\": %.2f, "
                   "\"before\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
                   "\"after\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
                   "\"dist\": [%.5f, %.5f, %.6f, %.6f], \"dist_true\": [%.5f, %.5f, %.6f, %.6f], \"final_loss\": %.6g}",
                   (unsigned long long)*seed, depth->c_str(), schedule->c_str(), edge_scale->c_str(),
-                  *occlusion ? "true" : "false", *destripe ? "true" : "false", lp.size(), lp[0].width, lp[0].height,
+                  *occlusion ? "true" : "false", lp.size(), lp[0].width, lp[0].height,
                   lp[0].thermal_width, lp[0].thermal_height, r.iterations, r.seconds,
                   1e3 * r.seconds / double(std::max(1LL, r.iterations)), load_s, before.reproj_px, before.rot_deg,
                   before.trans_cm, before.focal_pct, before.pp_px, after.reproj_px, after.rot_deg, after.trans_cm,

@@ -17,7 +17,7 @@ namespace {
 
 struct CalibrateArgs {
   std::string data, rig, out, depth = "stereo", schedule = "paper", edge_scale = "fixed";
-  bool occlusion = false, destripe = false;
+  bool occlusion = false;
   int iterations = 0, batch = 10, pairs = 600;
   uint64_t seed = 1;
   bool small_angle = false, quiet = false;
@@ -40,7 +40,7 @@ void run(const CalibrateArgs& a) {
   calib::CalibOptions o;
   o.stages = calib::named_schedule(a.schedule, a.iterations);  // a bad schedule stops before the loading
   std::vector<std::string> keys;
-  const std::vector<calib::LossPair> pairs = calib::load_pairs({a.data}, rig, depth, a.pairs, a.seed, &keys, a.destripe);
+  const std::vector<calib::LossPair> pairs = calib::load_pairs({a.data}, rig, depth, a.pairs, a.seed, &keys);
   o.batch = a.batch;
   o.seed = a.seed;
   o.loss.K_rgb = rig.K_rgb;
@@ -96,7 +96,6 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--schedule", a->schedule, "paper (default), pyramid, pyramid-fine, pyramid-lbfgs, pyramid2, or a stage list (below)");
   cmd->add_option("--edge-scale", a->edge_scale, "fixed (default, the paper's), matched or centred (calib/loss.hpp)")
       ->check(CLI::IsMember({"fixed", "matched", "centred"}));
-  cmd->add_flag("--destripe", a->destripe, "Take the drive's thermal column pattern off its images first");
   cmd->add_flag("--occlusion", a->occlusion, "Leave out the RGB pixels the thermal camera cannot see (re-found at every stage)");
   cmd->add_option("--iterations", a->iterations, "Total iterations (default: the schedule's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", a->batch, "Pairs per iteration (default 10)")->check(CLI::PositiveNumber);

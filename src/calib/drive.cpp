@@ -201,31 +201,8 @@ std::vector<fs::path> find_drives(const std::vector<fs::path>& dirs) {
   return out;
 }
 
-std::vector<float> thermal_column_pattern(const std::vector<std::vector<float>>& images, int W, int H) {
-  std::vector<double> mean(static_cast<size_t>(W), 0.0);
-  for (const auto& im : images) {
-    if (im.size() != size_t(W) * H) throw Error("thermal_column_pattern: image size differs");
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x) mean[size_t(x)] += im[size_t(y) * W + x];
-  }
-  for (double& m : mean) m /= double(std::max<size_t>(1, images.size())) * H;
-  std::vector<float> out(static_cast<size_t>(W));
-  const double sigma = 4;
-  const int r = int(3 * sigma);
-  for (int x = 0; x < W; ++x) {
-    double s = 0, w = 0;  // the smooth profile, renormalised at the image's sides
-    for (int k = std::max(0, x - r); k <= std::min(W - 1, x + r); ++k) {
-      const double g = std::exp(-0.5 * (k - x) * (k - x) / (sigma * sigma));
-      s += g * mean[size_t(k)];
-      w += g;
-    }
-    out[size_t(x)] = float(mean[size_t(x)] - s / w);
-  }
-  return out;
-}
-
 std::vector<LossPair> load_pairs(const std::vector<fs::path>& dirs, const RigFile& rig, DepthSource depth, int max_pairs,
-                                 uint64_t seed, std::vector<std::string>* keys, bool destripe) {
+                                 uint64_t seed, std::vector<std::string>* keys) {
   std::vector<DriveFrame> frames;
   for (const fs::path& d : find_drives(dirs))
     for (DriveFrame f : list_drive(d, depth)) {
@@ -239,31 +216,12 @@ std::vector<LossPair> load_pairs(const std::vector<fs::path>& dirs, const RigFil
     std::sort(frames.begin(), frames.end(), [](const DriveFrame& a, const DriveFrame& b) { return a.key < b.key; });
   }
   const double ratio = rig.K_rgb.fx / rig.initial.fx;
-  // Per drive (the folder of a key), its column pattern, from the thermal images alone.
-  std::map<std::string, std::vector<float>> pattern;
-  if (destripe) {
-    std::map<std::string, std::vector<std::vector<float>>> images;
-    for (const DriveFrame& f : frames) {
-      const io::Image t = io::read_image(f.thermal);
-      if (t.width != rig.thermal_width || t.height != rig.thermal_height || t.channels != 1)
-        throw InputError(f.thermal.string() + ": thermal image is " + std::to_string(t.width) + "x" + std::to_string(t.height) +
-                         "x" + std::to_string(t.channels) + ", the rig says " + std::to_string(rig.thermal_width) + "x" +
-                         std::to_string(rig.thermal_height) + "x1");
-      images[fs::path(f.key).parent_path().string()].emplace_back(t.u16.begin(), t.u16.end());
-    }
-    for (const auto& [drive, im] : images) pattern[drive] = thermal_column_pattern(im, rig.thermal_width, rig.thermal_height);
-  }
   std::vector<LossPair> out;
   for (const DriveFrame& f : frames) {
     FrameData d = load_frame(f, rig, depth);
     if (!out.empty() && (d.width != out[0].width || d.height != out[0].height))
       throw InputError(f.rgb_left.string() + ": RGB image size differs from the drive's first frame");
     fill_depth_rows(d.depth, d.width, d.height);  // the loss wants depth where the RGB has no texture too
-    if (destripe) {
-      const std::vector<float>& c = pattern.at(fs::path(f.key).parent_path().string());
-      for (int y = 0; y < d.thermal_height; ++y)
-        for (int x = 0; x < d.thermal_width; ++x) d.thermal[size_t(y) * d.thermal_width + x] -= c[size_t(x)];
-    }
     out.push_back(make_loss_pair(d.grey, d.depth, d.width, d.height, d.thermal, d.thermal_width, d.thermal_height, ratio));
     if (keys) keys->push_back(f.key);
   }

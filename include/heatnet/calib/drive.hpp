@@ -71,17 +71,8 @@ std::vector<std::filesystem::path> find_drives(const std::vector<std::filesystem
 // Up to `max_pairs` frames of the drives under `dirs` (a seeded random choice when there are
 // more), loaded, their depth filled (fill_depth_rows) and prepared for the loss (focal ratio
 // from rig.K_rgb and rig.initial).
-// `keys` gets the chosen frames' keys (drive path / key). With `destripe`, each drive's
-// column pattern (thermal_column_pattern over its chosen frames) is taken off its thermal
-// images first.
+// `keys` gets the chosen frames' keys (drive path / key).
 std::vector<LossPair> load_pairs(const std::vector<std::filesystem::path>& dirs, const RigFile& rig, DepthSource depth, int max_pairs,
-                                 uint64_t seed, std::vector<std::string>* keys = nullptr, bool destripe = false);
-
-// The fixed pattern of a microbolometer's column amplifiers: per column, the mean over the
-// images and rows less that profile smoothed over columns (Gaussian, sigma 4 columns). It is
-// the same in every image of a drive, so unlike noise it does not average out over the
-// pairs: its column-to-column steps are thermal edges fixed to the sensor, which the loss
-// would try to align with RGB structure. Width of the images.
-std::vector<float> thermal_column_pattern(const std::vector<std::vector<float>>& images, int width, int height);
+                                 uint64_t seed, std::vector<std::string>* keys = nullptr);
 
 }  // namespace heatnet::calib
