@@ -153,7 +153,7 @@ TEST_CASE("calibrate: bad input stops with one line naming the file or key, exit
   }
 }
 
-TEST_CASE("calibrate: a stage-list schedule (Adam, then L-BFGS) with occlusion masking; a bad list stops in one line") {
+TEST_CASE("calibrate: a stage-list schedule (Adam, then L-BFGS) with occlusion masking, and a bad list stopping in one line") {
   World& w = world();
   const fs::path out = w.tmp.path / "stages.json";
   auto r = test::run_command(cli() + " calibrate --data " + w.drive.string() + " --rig " + w.rig.string() + " --out " +
