@@ -3,9 +3,12 @@
 #   tools/calib_experiment.sh BUILD_DIR WORK_DIR SCHEDULE DEPTH [ITERATIONS] [SEEDS...]
 # renders the small synthetic world per seed (its rig's rotation differs per seed), then runs
 # `heatnet calib-experiment` on its day drives and appends one JSON line per seed to
-# WORK_DIR/results.jsonl. EDGE_SCALE=fixed|matched|centred picks the loss's edge scale.
+# WORK_DIR/results.jsonl. EDGE_SCALE=fixed|matched|centred picks the loss's edge scale,
+# OCCLUSION=1 masks the pixels hidden from the thermal camera.
 set -eu
 edge=${EDGE_SCALE:-fixed}
+occlusion=""; tag=""
+[ "${OCCLUSION:-0}" = 1 ] && occlusion="--occlusion" && tag="_occ"
 build=$1; work=$2; schedule=$3; depth=$4; iterations=${5:-0}
 shift 4; [ $# -gt 0 ] && shift
 seeds=${*:-"1 2 3"}
@@ -15,6 +18,6 @@ for s in $seeds; do
   [ -f "$world/calibration.json" ] || "$build/heatnet" synth --preset small --seed "$s" --out "$world"
   "$build/heatnet" calib-experiment --data "$world/freiburg/train/seq_00_day" --data "$world/freiburg/train/seq_01_day" \
     --truth "$world/calibration.json" --schedule "$schedule" --depth "$depth" --iterations "$iterations" --seed "$s" \
-    --edge-scale "$edge" --json "$work/result_${schedule}_${depth}_${edge}_$s.json"
-  cat "$work/result_${schedule}_${depth}_${edge}_$s.json" >> "$work/results.jsonl"
+    --edge-scale "$edge" $occlusion --json "$work/result_${schedule}_${depth}_${edge}${tag}_$s.json"
+  cat "$work/result_${schedule}_${depth}_${edge}${tag}_$s.json" >> "$work/results.jsonl"
 done
