@@ -168,6 +168,7 @@ void add_calib_experiment_command(CLI::App& app) {
   cmd->add_option("--time-only", *bench, "Only time loss + gradient for a batch of --batch images of W H (RGB = thermal size)")
       ->expected(2);
   cmd->callback([=] {
+    calib::named_schedule(*schedule, *iterations);  // a bad schedule stops before any loading
     if (!bench->empty()) {
       const int W = (*bench)[0], H = (*bench)[1];
       calib::LossConfig cfg;
