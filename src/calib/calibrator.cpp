@@ -56,6 +56,11 @@ std::vector<Stage> parse_stage_list(const std::string& text) {
   return s;
 }
 
+// d/d(full-resolution f, c) = s * d/d(level f, c) for a level scaled by s.
+void to_full_resolution(ParamVec& g, double s) {
+  for (int k = 6; k < 10; ++k) g[size_t(k)] *= s;
+}
+
 // The loss over all of `lp` (means of the batches' losses weighted by their sizes) and its
 // gradient with respect to the full-resolution parameters.
 double full_loss(GpuLoss& loss, const std::vector<LossPair>& lp, const ThermalParams& level_params, double s, int batch,
@@ -69,7 +74,8 @@ double full_loss(GpuLoss& loss, const std::vector<LossPair>& lp, const ThermalPa
     ParamVec g;
     const double w = double(b.size()) / double(lp.size());
     total += w * loss.evaluate(level_params, &g);
-    for (int k = 0; k < kNumParams; ++k) grad[size_t(k)] += w * g[size_t(k)] * (k >= 6 && k < 10 ? s : 1.0);
+    to_full_resolution(g, s);
+    for (int k = 0; k < kNumParams; ++k) grad[size_t(k)] += w * g[size_t(k)];
   }
   return total;
 }
@@ -217,8 +223,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
       ParamVec g;
       const ThermalParams level_params = scale_params(ThermalParams::from_vector(theta, init.form), s);
       const double L = loss.evaluate(level_params, &g);
-      // d/d(full-resolution f, c) = s * d/d(level f, c).
-      for (int k = 6; k < 10; ++k) g[size_t(k)] *= s;
+      to_full_resolution(g, s);
       ++t;
       const double lr_t = st.lr_scale * std::ldexp(1.0, -(it / st.halve_every));
       for (int k = 0; k < kNumParams; ++k) {

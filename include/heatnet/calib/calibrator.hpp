@@ -63,7 +63,10 @@ std::vector<Stage> named_schedule(const std::string& name, int iterations = 0);
 
 struct CalibRun {
   ThermalParams params;
-  double final_loss = 0;       // mean batch loss of the last 10 iterations
+  // Mean loss of the last 10 iterations: of their batches, or over all pairs after L-BFGS.
+  double final_loss = 0;
+  // Iterations of the schedule: an L-BFGS stage that stops early (no step lowers the loss)
+  // counts all its steps, its last loss repeated in the curve.
   long long iterations = 0;
   std::vector<double> loss_curve;  // per iteration
   double seconds = 0;
