@@ -43,14 +43,8 @@ std::vector<double> full_loss(const std::vector<calib::LossPair>& pairs, const c
   cfg.K_rgb = calib::scale_pinhole(K, sc);
   const int nb = std::min<int>(10, int(lp.size()));
   calib::GpuLoss gl(gpu::Device::global(), lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, nb, cfg);
-  std::vector<double> out(params.size(), 0.0);
-  for (size_t i = 0; i < lp.size(); i += size_t(nb)) {
-    std::vector<const calib::LossPair*> b;
-    for (size_t j = i; j < std::min(lp.size(), i + size_t(nb)); ++j) b.push_back(&lp[j]);
-    gl.set_batch(b);
-    for (size_t k = 0; k < params.size(); ++k)
-      out[k] += gl.evaluate(calib::scale_params(params[k], sc)) * double(b.size()) / double(lp.size());
-  }
+  std::vector<double> out;
+  for (const calib::ThermalParams& p : params) out.push_back(calib::loss_over_pairs(gl, lp, nb, calib::scale_params(p, sc)));
   return out;
 }
 
@@ -168,7 +162,7 @@ void add_calib_experiment_command(CLI::App& app) {
   cmd->add_option("--time-only", *bench, "Only time loss + gradient for a batch of --batch images of W H (RGB = thermal size)")
       ->expected(2);
   cmd->callback([=] {
-    calib::named_schedule(*schedule, *iterations);  // a bad schedule stops before any loading
+    const std::vector<calib::Stage> stages = calib::named_schedule(*schedule, *iterations);  // before any loading
     if (!bench->empty()) {
       const int W = (*bench)[0], H = (*bench)[1];
       calib::LossConfig cfg;
@@ -256,7 +250,7 @@ void add_calib_experiment_command(CLI::App& app) {
         if (std::find(keys.begin(), keys.end(), (d / f.key).string()) != keys.end())
           eval.push_back(calib::load_frame(f, rf, calib::DepthSource::Files));
     calib::CalibOptions o;
-    o.stages = calib::named_schedule(*schedule, *iterations);
+    o.stages = stages;
     o.batch = *batch;
     o.seed = *seed;
     o.loss.K_rgb = rf.K_rgb;
@@ -332,31 +326,32 @@ void add_calib_experiment_command(CLI::App& app) {
         const auto L = full_loss(lp, o.loss, l, {init, truth, r.params});
         std::fprintf(stderr, "level %d: loss over all pairs: start %.6f truth %.6f found %.6f\n", l, L[0], L[1], L[2]);
       }
-    char line[2048];
-    std::snprintf(line, sizeof line,
-                  "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"edge_scale\": \"%s\", \"occlusion\": %s, \"pairs\": %zu, \"rgb\": [%d, %d], \"thermal\": [%d, %d], "
-                  "\"iterations\": %lld, \"seconds\": %.2f, \"ms_per_iteration\": %.2f, \"load_seconds\": %.2f, "
-                  "\"before\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
-                  "\"after\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
-                  "\"dist\": [%.5f, %.5f, %.6f, %.6f], \"dist_true\": [%.5f, %.5f, %.6f, %.6f], \"final_loss\": %.6g}",
-                  (unsigned long long)*seed, depth->c_str(), schedule->c_str(), edge_scale->c_str(),
-                  *occlusion ? "true" : "false", lp.size(), lp[0].width, lp[0].height,
-                  lp[0].thermal_width, lp[0].thermal_height, r.iterations, r.seconds,
-                  1e3 * r.seconds / double(std::max(1LL, r.iterations)), load_s, before.reproj_px, before.rot_deg,
-                  before.trans_cm, before.focal_pct, before.pp_px, after.reproj_px, after.rot_deg, after.trans_cm,
-                  after.focal_pct, after.pp_px, r.params.dist[0], r.params.dist[1], r.params.dist[2], r.params.dist[3],
-                  truth.dist[0], truth.dist[1], truth.dist[2], truth.dist[3], r.final_loss);
-    std::string out = line;
-    char axes[512];
-    std::snprintf(axes, sizeof axes,
-                  ", \"after_axes\": {\"rot_deg\": [%.4f, %.4f, %.4f], \"trans_cm\": [%.3f, %.3f, %.3f], "
-                  "\"focal_pct\": [%.3f, %.3f], \"pp_px\": [%.3f, %.3f]}}",
-                  after.rot_axes_deg.x, after.rot_axes_deg.y, after.rot_axes_deg.z, after.trans_axes_cm.x,
-                  after.trans_axes_cm.y, after.trans_axes_cm.z, after.focal_axes_pct.x, after.focal_axes_pct.y,
-                  after.pp_axes_px.x, after.pp_axes_px.y);
-    out.pop_back();  // the closing brace: the axes go inside the object
-    out += axes;
-    std::snprintf(line, sizeof line, "%s", out.c_str());
+    // One JSON object; sized first, since a stage list makes the schedule arbitrarily long.
+    const auto format = [&](char* buf, size_t size) {
+      return std::snprintf(
+          buf, size,
+          "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"edge_scale\": \"%s\", \"occlusion\": %s, \"pairs\": %zu, "
+          "\"rgb\": [%d, %d], \"thermal\": [%d, %d], "
+          "\"iterations\": %lld, \"seconds\": %.2f, \"ms_per_iteration\": %.2f, \"load_seconds\": %.2f, "
+          "\"before\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
+          "\"after\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
+          "\"dist\": [%.5f, %.5f, %.6f, %.6f], \"dist_true\": [%.5f, %.5f, %.6f, %.6f], \"final_loss\": %.6g, "
+          "\"after_axes\": {\"rot_deg\": [%.4f, %.4f, %.4f], \"trans_cm\": [%.3f, %.3f, %.3f], "
+          "\"focal_pct\": [%.3f, %.3f], \"pp_px\": [%.3f, %.3f]}}",
+          (unsigned long long)*seed, depth->c_str(), schedule->c_str(), edge_scale->c_str(),
+          *occlusion ? "true" : "false", lp.size(), lp[0].width, lp[0].height, lp[0].thermal_width,
+          lp[0].thermal_height, r.iterations, r.seconds, 1e3 * r.seconds / double(std::max(1LL, r.iterations)), load_s,
+          before.reproj_px, before.rot_deg, before.trans_cm, before.focal_pct, before.pp_px, after.reproj_px,
+          after.rot_deg, after.trans_cm, after.focal_pct, after.pp_px, r.params.dist[0], r.params.dist[1],
+          r.params.dist[2], r.params.dist[3], truth.dist[0], truth.dist[1], truth.dist[2], truth.dist[3], r.final_loss,
+          after.rot_axes_deg.x, after.rot_axes_deg.y, after.rot_axes_deg.z, after.trans_axes_cm.x,
+          after.trans_axes_cm.y, after.trans_axes_cm.z, after.focal_axes_pct.x, after.focal_axes_pct.y,
+          after.pp_axes_px.x, after.pp_axes_px.y);
+    };
+    std::string text(size_t(std::max(0, format(nullptr, 0))) + 1, '\0');
+    format(text.data(), text.size());
+    text.pop_back();
+    const char* line = text.c_str();
     std::printf("%s\n", line);
     if (!json_out->empty()) io::write_atomic(*json_out, std::string(line) + "\n");
   });

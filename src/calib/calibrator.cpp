@@ -61,35 +61,16 @@ void to_full_resolution(ParamVec& g, double s) {
   for (int k = 6; k < 10; ++k) g[size_t(k)] *= s;
 }
 
-// The loss over all of `lp` (means of the batches' losses weighted by their sizes) and its
-// gradient with respect to the full-resolution parameters.
-double full_loss(GpuLoss& loss, const std::vector<LossPair>& lp, const ThermalParams& level_params, double s, int batch,
-                 ParamVec& grad) {
-  double total = 0;
-  grad.fill(0);
-  for (size_t i = 0; i < lp.size(); i += size_t(batch)) {
-    std::vector<const LossPair*> b;
-    for (size_t j = i; j < std::min(lp.size(), i + size_t(batch)); ++j) b.push_back(&lp[j]);
-    loss.set_batch(b);
-    ParamVec g;
-    const double w = double(b.size()) / double(lp.size());
-    total += w * loss.evaluate(level_params, &g);
-    to_full_resolution(g, s);
-    for (int k = 0; k < kNumParams; ++k) grad[size_t(k)] += w * g[size_t(k)];
-  }
-  return total;
-}
-
 // An L-BFGS stage in the variables theta / base_lr, so that a unit in each is one Adam step.
-ParamVec lbfgs_stage(GpuLoss& loss, const std::vector<LossPair>& lp, const ThermalParams& init, double s,
-                     const Stage& st, int batch, const double* base_lr, const ParamVec& theta,
-                     const std::function<void(double)>& on_step) {
+ParamVec lbfgs_stage(GpuLoss& loss, const std::vector<LossPair>& lp, ExpForm form, double s, const Stage& st,
+                     int batch, const double* base_lr, const ParamVec& theta, const std::function<void(double)>& on_step) {
   ParamVec z0;
   for (int k = 0; k < kNumParams; ++k) z0[size_t(k)] = theta[size_t(k)] / base_lr[k];
   const Objective f = [&](const ParamVec& z, ParamVec& gz) {
     ParamVec th;
     for (int k = 0; k < kNumParams; ++k) th[size_t(k)] = z[size_t(k)] * base_lr[k];
-    const double L = full_loss(loss, lp, scale_params(ThermalParams::from_vector(th, init.form), s), s, batch, gz);
+    const double L = loss_over_pairs(loss, lp, batch, scale_params(ThermalParams::from_vector(th, form), s), &gz);
+    to_full_resolution(gz, s);
     for (int k = 0; k < kNumParams; ++k) gz[size_t(k)] *= base_lr[k];
     return L;
   };
@@ -151,12 +132,12 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     max_level = std::max(max_level, st.level);
     total += st.iterations;
   }
-  // The pyramid: levels[l][i] is pair i halved l times (rebuilt at each stage when the
-  // occluded pixels are masked, since they follow the estimate).
+  // The pyramid: levels[l][i] is pair i halved l times (with the occluded pixels masked,
+  // rebuilt up to each stage's level at its start, since they follow the estimate).
   const double focal_ratio = o.loss.K_rgb.fx / init.fx;
   std::vector<std::vector<LossPair>> levels(size_t(max_level) + 1);
-  const auto build_levels = [&](const ThermalParams& at) {
-    for (auto& level : levels) level.assign(pairs.size(), LossPair{});
+  const auto build_levels = [&](const ThermalParams& at, int top) {
+    for (int l = 0; l <= top; ++l) levels[size_t(l)].assign(pairs.size(), LossPair{});
     // Pairs are independent: one thread per core (the occlusion search is the costly part).
     const size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, pairs.size());
     std::vector<std::thread> pool;
@@ -166,7 +147,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
         try {
           for (size_t i = k; i < pairs.size(); i += threads) {
             levels[0][i] = o.mask_occlusion ? without_occluded(pairs[i], o.loss.K_rgb, at) : pairs[i];
-            for (int l = 1; l <= max_level; ++l) levels[size_t(l)][i] = downsample(levels[size_t(l) - 1][i], focal_ratio);
+            for (int l = 1; l <= top; ++l) levels[size_t(l)][i] = downsample(levels[size_t(l) - 1][i], focal_ratio);
           }
         } catch (...) {
           failed[k] = std::current_exception();
@@ -176,7 +157,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     for (const auto& e : failed)
       if (e) std::rethrow_exception(e);
   };
-  if (!o.mask_occlusion) build_levels(init);
+  if (!o.mask_occlusion) build_levels(init, max_level);
 
   const double px = pairs[0].thermal_width / 640.0;
   const double base_lr[kNumParams] = {2e-4, 2e-4, 2e-4, 5e-4, 5e-4, 5e-4, 0.5 * px, 0.5 * px, 0.5 * px, 0.5 * px,
@@ -189,7 +170,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
   const int batch = std::min<int>(o.batch, int(pairs.size()));
   for (const Stage& st : o.stages) {
     if (st.iterations == 0) continue;
-    if (o.mask_occlusion) build_levels(ThermalParams::from_vector(theta, init.form));
+    if (o.mask_occlusion) build_levels(ThermalParams::from_vector(theta, init.form), st.level);
     const double s = std::ldexp(1.0, -st.level);
     const auto& lp = levels[size_t(st.level)];
     LossConfig cfg = o.loss;
@@ -201,7 +182,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
       const uint64_t per_pair = uint64_t(lp[0].width) * lp[0].height * 16 * sizeof(float);
       const int chunk = int(std::clamp<uint64_t>((uint64_t(1) << 30) / per_pair, uint64_t(batch), lp.size()));
       GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, chunk, cfg);
-      theta = lbfgs_stage(loss, lp, init, s, st, chunk, base_lr, theta, [&](double L) {
+      theta = lbfgs_stage(loss, lp, init.form, s, st, chunk, base_lr, theta, [&](double L) {
         ++t;
         run.loss_curve.push_back(L);
         if (o.progress) o.progress(int(t), total, L);

@@ -305,4 +305,22 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
   return L;
 }
 
+double loss_over_pairs(GpuLoss& loss, const std::vector<LossPair>& pairs, int max_batch, const ThermalParams& params,
+                       ParamVec* grad) {
+  if (pairs.empty() || max_batch < 1) throw Error("loss_over_pairs: no pairs or an empty batch");
+  double total = 0;
+  if (grad) grad->fill(0);
+  for (size_t i = 0; i < pairs.size(); i += size_t(max_batch)) {
+    std::vector<const LossPair*> b;
+    for (size_t j = i; j < std::min(pairs.size(), i + size_t(max_batch)); ++j) b.push_back(&pairs[j]);
+    loss.set_batch(b);
+    ParamVec g;
+    const double w = double(b.size()) / double(pairs.size());
+    total += w * loss.evaluate(params, grad ? &g : nullptr);
+    if (grad)
+      for (int k = 0; k < kNumParams; ++k) (*grad)[size_t(k)] += w * g[size_t(k)];
+  }
+  return total;
+}
+
 }  // namespace heatnet::calib

@@ -110,4 +110,10 @@ class GpuLoss {
   std::unique_ptr<Impl> impl_;
 };
 
+// The loss over all of `pairs` (each batch of up to loss's max_batch weighted by its size) and,
+// if grad is given, its gradient: for checks of the whole objective and L-BFGS stages. With
+// all pairs in one batch, repeated calls upload nothing.
+double loss_over_pairs(GpuLoss& loss, const std::vector<LossPair>& pairs, int max_batch, const ThermalParams& params,
+                       ParamVec* grad = nullptr);
+
 }  // namespace heatnet::calib
