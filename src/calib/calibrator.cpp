@@ -8,17 +8,24 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <thread>
 
 #include "heatnet/calib/lbfgs.hpp"
 #include "heatnet/calib/occlusion.hpp"
+#include "heatnet/calib/view_support.hpp"
 #include "heatnet/error.hpp"
 
 namespace heatnet::calib {
 
 namespace {
+
+// How far inside the thermal image's border a pixel must land to be in the fixed support, in
+// the stage's thermal pixels: the loss wants its four neighbours sampled too, and the estimate
+// moves a little before the support is rebuilt.
+constexpr double kSupportMargin = 2.0;
 
 // Stages separated by commas: "level:iterations:halve_every:lr_scale[:sigma:taps]" (Adam) or
 // "lbfgs:level:steps[:sigma:taps]".
@@ -132,9 +139,11 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     max_level = std::max(max_level, st.level);
     total += st.iterations;
   }
-  // The pyramid: levels[l][i] is pair i halved l times (with the occluded pixels masked,
-  // rebuilt up to each stage's level at its start, since they follow the estimate).
+  // The pyramid: levels[l][i] is pair i halved l times. The occluded pixels and the fixed
+  // support follow the estimate: with either, the levels up to a stage's are rebuilt at its
+  // start (and, with the support, at every halving of its step).
   const double focal_ratio = o.loss.K_rgb.fx / init.fx;
+  const bool follows_estimate = o.mask_occlusion || o.fixed_support;
   std::vector<std::vector<LossPair>> levels(size_t(max_level) + 1);
   const auto build_levels = [&](const ThermalParams& at, int top) {
     for (int l = 0; l <= top; ++l) levels[size_t(l)].assign(pairs.size(), LossPair{});
@@ -148,6 +157,12 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
           for (size_t i = k; i < pairs.size(); i += threads) {
             levels[0][i] = o.mask_occlusion ? without_occluded(pairs[i], o.loss.K_rgb, at) : pairs[i];
             for (int l = 1; l <= top; ++l) levels[size_t(l)][i] = downsample(levels[size_t(l) - 1][i], focal_ratio);
+            if (o.fixed_support) {
+              // The margin is in the stage's own thermal pixels.
+              const double s = std::ldexp(1.0, -top);
+              LossPair& p = levels[size_t(top)][i];
+              p = within_view(p, scale_pinhole(o.loss.K_rgb, s), scale_params(at, s), kSupportMargin);
+            }
           }
         } catch (...) {
           failed[k] = std::current_exception();
@@ -157,7 +172,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     for (const auto& e : failed)
       if (e) std::rethrow_exception(e);
   };
-  if (!o.mask_occlusion) build_levels(init, max_level);
+  if (!follows_estimate) build_levels(init, max_level);
 
   const double px = pairs[0].thermal_width / 640.0;
   const double base_lr[kNumParams] = {2e-4, 2e-4, 2e-4, 5e-4, 5e-4, 5e-4, 0.5 * px, 0.5 * px, 0.5 * px, 0.5 * px,
@@ -170,7 +185,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
   const int batch = std::min<int>(o.batch, int(pairs.size()));
   for (const Stage& st : o.stages) {
     if (st.iterations == 0) continue;
-    if (o.mask_occlusion) build_levels(ThermalParams::from_vector(theta, init.form), st.level);
+    if (follows_estimate) build_levels(ThermalParams::from_vector(theta, init.form), st.level);
     const double s = std::ldexp(1.0, -st.level);
     const auto& lp = levels[size_t(st.level)];
     LossConfig cfg = o.loss;
@@ -189,9 +204,17 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
       });
       continue;
     }
-    GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, batch, cfg);
+    auto loss = std::make_unique<GpuLoss>(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height,
+                                          batch, cfg);
     std::vector<size_t> order(lp.size());
     for (int it = 0; it < st.iterations; ++it) {
+      if (o.fixed_support && it > 0 && it % st.halve_every == 0) {
+        // The pairs change in place: a fresh GpuLoss, since it caches uploads by address.
+        loss.reset();
+        build_levels(ThermalParams::from_vector(theta, init.form), st.level);
+        loss = std::make_unique<GpuLoss>(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height,
+                                         batch, cfg);
+      }
       // A batch without repeats: the first `batch` of a fresh partial shuffle.
       for (size_t i = 0; i < order.size(); ++i) order[i] = i;
       std::vector<const LossPair*> b;
@@ -200,10 +223,10 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
         std::swap(order[size_t(k)], order[pick(rng)]);
         b.push_back(&lp[order[size_t(k)]]);
       }
-      loss.set_batch(b);
+      loss->set_batch(b);
       ParamVec g;
       const ThermalParams level_params = scale_params(ThermalParams::from_vector(theta, init.form), s);
-      const double L = loss.evaluate(level_params, &g);
+      const double L = loss->evaluate(level_params, &g);
       to_full_resolution(g, s);
       ++t;
       const double lr_t = st.lr_scale * std::ldexp(1.0, -(it / st.halve_every));

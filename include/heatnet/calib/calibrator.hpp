@@ -43,6 +43,10 @@ struct CalibOptions {
   // At every stage's start, leave out the RGB pixels the thermal camera cannot see at the
   // current estimate (calib/occlusion.hpp).
   bool mask_occlusion = false;
+  // Sum the loss over a fixed set of pixels, those landing inside the thermal image at the
+  // estimate of the stage's start, renewed at every halving of its step
+  // (calib/view_support.hpp): removes the pull towards shorter focal lengths.
+  bool fixed_support = false;
   // Called after every iteration: (iteration done, total, loss of the batch).
   std::function<void(int, int, double)> progress;
 };
