@@ -17,7 +17,7 @@ namespace {
 
 struct CalibrateArgs {
   std::string data, rig, out, depth = "stereo", schedule = "paper", edge_scale = "fixed";
-  bool occlusion = false;
+  bool occlusion = false, fixed_support = false;
   int iterations = 0, batch = 10, pairs = 600;
   uint64_t seed = 1;
   bool small_angle = false, quiet = false;
@@ -46,6 +46,7 @@ void run(const CalibrateArgs& a) {
   o.loss.K_rgb = rig.K_rgb;
   o.loss.edge_scale = calib::parse_edge_scale(a.edge_scale);
   o.mask_occlusion = a.occlusion;
+  o.fixed_support = a.fixed_support;
   if (!a.quiet) o.progress = progress_bar;
   calib::CalibRun r = calib::calibrate(gpu::Device::global(), pairs, init, o);
   calib::CalibResult res;
@@ -97,6 +98,8 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--edge-scale", a->edge_scale, "fixed (default, the paper's), matched or centred (calib/loss.hpp)")
       ->check(CLI::IsMember({"fixed", "matched", "centred"}));
   cmd->add_flag("--occlusion", a->occlusion, "Leave out the RGB pixels the thermal camera cannot see (re-found at every stage)");
+  cmd->add_flag("--fixed-support", a->fixed_support,
+                "Sum the loss over the pixels landing inside the thermal image at each stage's start (renewed at every halving)");
   cmd->add_option("--iterations", a->iterations, "Total iterations (default: the schedule's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", a->batch, "Pairs per iteration (default 10)")->check(CLI::PositiveNumber);
   cmd->add_option("--pairs", a->pairs, "Random pairs drawn from the drive (default 600)")->check(CLI::PositiveNumber);
