@@ -169,6 +169,88 @@ Tensor forward1d(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
   return q.defined() ? q : run(x, taps, axis, border, false, op);
 }
 
+bool legacy_fused() {  // HEATNET_FUSED_LEGACY=1: separable filters as two vec4 passes (benchmarks)
+  static const bool on = [] {
+    const char* v = std::getenv("HEATNET_FUSED_LEGACY");
+    return v && *v && std::string(v) != "0";
+  }();
+  return on;
+}
+
+// filter_fused.comp's -DWT and -DM: output vec4s along x and rows a lane (M: KY's multiple from 16 up).
+constexpr uint32_t kFusedBlock = 4;
+uint64_t fused_rows(uint64_t ky) { return (16 + ky - 1) / ky * ky; }
+
+struct FusedPush {
+  uint32_t W4, H, border, xb, edge, b0, b1, eb1, t0, t1;
+  float kx[9], ky[9];
+};
+
+// kx along x, then ky along y in one pass (filter_fused.comp) for the tap counts it is built
+// for, where the vec4 passes would apply and each border folds at most once; an undefined
+// tensor otherwise. Each sum adds its taps in the order of the two passes.
+Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vector<float>& ky, Border border,
+                 const char* op) {
+  if (legacy_filters() || legacy_fused() || x.rank() != 4 || x.dtype() != DType::F32 || x.dim(3) % 4 != 0 ||
+      x.numel() == 0)
+    return {};
+  const std::string variant = std::to_string(kx.size()) + "x" + std::to_string(ky.size());
+  if (variant != "3x1" && variant != "3x3" && variant != "5x5") return {};
+  if ((x.storage()->offset() + x.offset()) % 16 != 0) return {};
+  gpu::Device& dev = detail::device_of(x);
+  const uint64_t W = uint64_t(x.dim(3)), H = uint64_t(x.dim(2)), W4 = W / 4, rx = kx.size() / 2, ry = ky.size() / 2;
+  if (border == Border::Reflect101 && ((W > 1 && rx > W - 1) || (H > 1 && ry > H - 1))) return {};
+  const int64_t rows = detail::batch_rows(op, {&x});
+  const uint64_t planes = uint64_t(std::min(rows, x.dim(0)) * x.dim(1));
+  const uint64_t M = fused_rows(ky.size()), tiles = (H + M - 1) / M, blocks = (W4 + kFusedBlock - 1) / kFusedBlock;
+  const auto& maxg = dev.profile().max_workgroup_count;
+  if (planes > maxg[2] || (blocks * tiles + 63) / 64 > maxg[0] || (2 * tiles + 63) / 64 > maxg[0]) return {};
+  // Interior tiles read rows t M - ry .. t M + M - 1 + ry; interior blocks vec4s b WT - 1 .. b WT + WT.
+  const Split ty = interior(int64_t(ry), int64_t(H) - int64_t(M + ry), int64_t(M), tiles);
+  const Split bx = interior(1, int64_t(W4) - 1 - int64_t(kFusedBlock), kFusedBlock, blocks);
+  // The x border is only the first and last block when the interior blocks are all the rest.
+  const bool split_x = bx.lo == 1 && bx.hi + 1 == blocks && blocks >= 3;
+  gpu::Kernel& inner = dev.kernels().get("image_filters/filter_fused_" + variant);
+  gpu::Kernel& edge = dev.kernels().get("image_filters/filter_fused_" + variant + "_border");
+  FusedPush push{};
+  push.W4 = uint32_t(W4), push.H = uint32_t(H), push.border = uint32_t(border), push.eb1 = uint32_t(blocks - 1);
+  std::copy(kx.begin(), kx.end(), push.kx);
+  std::copy(ky.begin(), ky.end(), push.ky);
+  Tensor out(dev, x.shape());
+  detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
+    Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
+    const uint32_t np = detail::u32((e - b) * x.dim(1));
+    auto go = [&](gpu::Kernel& k, bool xb, uint64_t b0, uint64_t b1, uint64_t t0, uint64_t t1) {
+      if (b1 <= b0 || t1 <= t0) return;
+      FusedPush p = push;
+      p.xb = xb, p.edge = 0, p.b0 = uint32_t(b0), p.b1 = uint32_t(b1), p.t0 = uint32_t(t0), p.t1 = uint32_t(t1);
+      dev.stream().dispatch(k, {xs.span(), os.span()}, p, {uint32_t(((b1 - b0) * (t1 - t0) + 63) / 64), 1, np});
+    };
+    if (!split_x) {  // narrow images: every lane folds x
+      go(edge, true, 0, blocks, 0, tiles);
+      return;
+    }
+    go(inner, false, bx.lo, bx.hi, ty.lo, ty.hi);
+    go(edge, false, bx.lo, bx.hi, 0, ty.lo);
+    go(edge, false, bx.lo, bx.hi, ty.hi, tiles);
+    // The first and last block of every tile, two lanes a tile.
+    FusedPush p = push;
+    p.xb = 1, p.edge = 1, p.t0 = 0, p.t1 = uint32_t(tiles);
+    dev.stream().dispatch(edge, {xs.span(), os.span()}, p, {uint32_t((2 * tiles + 63) / 64), 1, np});
+  });
+  return out;
+}
+
+// kx along x then ky along y: one fused pass where it applies, else two 1-D passes (one when
+// ky is the identity {1}).
+Tensor separable2d(const Tensor& x, const std::vector<float>& kx, const std::vector<float>& ky, Border border,
+                   const char* op) {
+  Tensor f = run_fused(x, kx, ky, border, op);
+  if (f.defined()) return f;
+  Tensor t = forward1d(x, kx, Axis::X, border, op);
+  return ky.size() == 1 && ky[0] == 1.0f ? t : forward1d(t, ky, Axis::Y, border, op);
+}
+
 std::vector<float> to_float(const std::vector<double>& v) { return {v.begin(), v.end()}; }
 Axis other(Axis a) { return a == Axis::X ? Axis::Y : Axis::X; }
 
@@ -204,7 +286,7 @@ std::vector<double> gaussian_kernel(int ksize, double sigma) {
 
 Tensor gaussian_blur(const Tensor& x, int ksize, double sigma, Border border) {
   auto k = to_float(gaussian_kernel(ksize, sigma));
-  return forward1d(forward1d(x, k, Axis::X, border, "gaussian_blur"), k, Axis::Y, border, "gaussian_blur");
+  return separable2d(x, k, k, border, "gaussian_blur");
 }
 Tensor gaussian_blur_backward(const Tensor& g, int ksize, double sigma, Border border) {
   auto k = to_float(gaussian_kernel(ksize, sigma));
@@ -212,6 +294,10 @@ Tensor gaussian_blur_backward(const Tensor& g, int ksize, double sigma, Border b
 }
 
 Tensor sobel(const Tensor& x, Axis axis, Border border) {
+  // Fused: x first, then y; the two 1-D passes smooth first (their rounding differs slightly).
+  Tensor f = axis == Axis::X ? run_fused(x, kSobelDeriv, kSobelSmooth, border, "sobel")
+                             : run_fused(x, kSobelSmooth, kSobelDeriv, border, "sobel");
+  if (f.defined()) return f;
   return forward1d(forward1d(x, kSobelSmooth, other(axis), border, "sobel"), kSobelDeriv, axis, border, "sobel");
 }
 Tensor sobel_backward(const Tensor& g, Axis axis, Border border) {
@@ -219,7 +305,8 @@ Tensor sobel_backward(const Tensor& g, Axis axis, Border border) {
 }
 
 Tensor central_difference(const Tensor& x, Axis axis, Border border) {
-  return forward1d(x, kCentral, axis, border, "central_difference");
+  return axis == Axis::X ? separable2d(x, kCentral, {1.0f}, border, "central_difference")
+                         : forward1d(x, kCentral, axis, border, "central_difference");
 }
 Tensor central_difference_backward(const Tensor& g, Axis axis, Border border) {
   return filter1d_adjoint(g, kCentral, axis, border);

@@ -96,8 +96,12 @@ TEST_CASE("filter1d refuses a filter beyond llvmpipe's loop limit") {
 
 TEST_CASE("the vec4 filter kernels (widths a multiple of 4) match the reference at every border") {
   // Heights not a multiple of the 16-row tiles, widths past and below the 32-column blocks,
-  // filters wider than the image (folded borders), one-row and one-column-block images.
-  const Shape shapes[] = {{1, 2, 9, 12}, {2, 1, 37, 68}, {1, 1, 1, 4}, {1, 3, 20, 4}, {1, 1, 70, 132}};
+  // filters wider than the image (folded borders), one-row and one-column-block images. The
+  // fused 3x1, 3x3 and 5x5 pass (Sobel, central difference x, blur 3 and 5): images two rows
+  // high (shorter than the 5 taps), two vec4s wide (no interior blocks), one row past a tile,
+  // and interior tiles between border ones.
+  const Shape shapes[] = {{1, 2, 9, 12}, {2, 1, 37, 68}, {1, 1, 1, 4}, {1, 3, 20, 4}, {1, 1, 70, 132},
+                          {1, 1, 2, 8}, {1, 2, 50, 20}, {1, 1, 33, 16}, {1, 1, 3, 12}};
   struct Case { int ksize; double sigma; };
   uint32_t seed = 700;
   for (const Shape& s : shapes)

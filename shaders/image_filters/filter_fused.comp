@@ -1,0 +1,100 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+// A separable KX x KY correlation in one pass (widths a multiple of 4, KX in 3..9, KY odd):
+// x along rows first, then y, as two filter1d passes would, without the intermediate image
+// (two passes move twice the bytes). A lane owns a block of WT output vec4s and M rows: for
+// each input row it loads the block and one vec4 on each side, makes the row's x result in
+// registers, and keeps the last KY of them as the window of the y taps, so every input vec4
+// is read by about (WT + 2) / WT lanes and every output written once. Neighbouring lanes own
+// neighbouring blocks, so a vector's loads are one contiguous span (as in the copy kernel).
+// Each sum adds its taps in increasing order from 0, as filter1d.comp. Without -DBORDER the
+// lane's rows and columns must lie inside the plane; the host dispatches the border row tiles
+// (-DBORDER, y folded) and the first and last block (-DBORDER with xb: x folded) apart, so the
+// interior runs no border code.
+layout(local_size_x = 64) in;  // a vector: 8 neighbouring blocks of a row tile (or of two)
+layout(std430, binding = 0) readonly buffer Src { vec4 src[]; };
+layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
+// Normal: blocks b0 .. b1 - 1 of row tiles t0 .. t1 - 1. edge != 0: (tile t0 + x / 2, block 0
+// or eb1), tiles below t1. M is a multiple of KY. xb: fold x (the first and last block, or narrow images).
+layout(push_constant) uniform Push {
+  uint W4; uint H; uint border; uint xb; uint edge; uint b0; uint b1; uint eb1; uint t0; uint t1;
+  float kx[9]; float ky[9];
+} pc;
+
+#define RX (KX / 2)
+#define RY (KY / 2)
+
+#ifdef BORDER
+#include "border_map.glsl"
+// border_map kept in the line (-1: a zero border): indices past one fold only occur for
+// outputs the lane does not store, and must not read outside the binding.
+int inside(int j, int L) { return clamp(border_map(j, L), -1, L - 1); }
+vec4 fetch(uint row, int qv) {
+  if (pc.xb == 0u) return src[row + uint(qv)];
+  const int W = 4 * int(pc.W4);
+  vec4 v;
+  [[unroll]] for (int e = 0; e < 4; ++e) {
+    const int m = inside(4 * qv + e, W);
+    v[e] = m < 0 ? 0.0 : src[row + uint(m >> 2)][m & 3];
+  }
+  return v;
+}
+#else
+vec4 fetch(uint row, int qv) { return src[row + uint(qv)]; }
+#endif
+
+// The x pass of row y for the lane's WT vec4s from vec4 c0 on.
+void xrow(uint plane, int y, int c0, out vec4 h[WT]) {
+#ifdef BORDER
+  const int yr = inside(y, int(pc.H));
+  const uint row = plane + uint(max(yr, 0)) * pc.W4;
+#else
+  const uint row = plane + uint(y) * pc.W4;
+#endif
+  vec4 v[WT + 2];
+  [[unroll]] for (int j = 0; j < WT + 2; ++j) v[j] = fetch(row, c0 - 1 + j);
+  [[unroll]] for (int w = 0; w < WT; ++w)
+    [[unroll]] for (int c = 0; c < 4; ++c) {
+      float a = 0.0;
+      [[unroll]] for (int t = 0; t < KX; ++t) {
+        const int e = 4 + 4 * w + c + t - RX;
+        a += pc.kx[t] * v[e >> 2][e & 3];
+      }
+      h[w][c] = a;
+    }
+#ifdef BORDER
+  [[unroll]] for (int w = 0; w < WT; ++w) h[w] = yr < 0 ? vec4(0.0) : h[w];
+#endif
+}
+
+void main() {
+  const uint i = gl_GlobalInvocationID.x;
+  const bool edge = pc.edge != 0u;
+  // Normal: (block, tile) flattened, blocks fastest (one division a lane, for 4 WT M outputs).
+  const uint nb = pc.b1 - pc.b0;
+  const uint b = edge ? ((i & 1u) != 0u ? pc.eb1 : 0u) : pc.b0 + i % nb;
+  const uint tile = pc.t0 + (edge ? i >> 1 : i / nb);
+  if (tile >= pc.t1) return;
+  const uint plane = gl_GlobalInvocationID.z * pc.H * pc.W4;
+  const int y0 = int(tile) * M, c0 = int(b) * WT;
+  // The last KY x rows in a ring whose slots are renamed at compile time: KY rows a trip.
+  vec4 win[KY][WT];
+  [[unroll]] for (int j = 0; j < KY - 1; ++j) xrow(plane, y0 - RY + j, c0, win[j]);
+  for (int g = 0; g < M / KY; ++g) {
+    [[unroll]] for (int j = 0; j < KY; ++j) {
+      const int y = y0 + g * KY + j;
+      xrow(plane, y + RY, c0, win[(KY - 1 + j) % KY]);
+      const uint row = plane + uint(y) * pc.W4 + uint(c0);
+      [[unroll]] for (int w = 0; w < WT; ++w) {
+        vec4 acc = vec4(0.0);
+        [[unroll]] for (int t = 0; t < KY; ++t) acc += pc.ky[t] * win[(j + t) % KY][w];
+#ifdef BORDER
+        if (y < int(pc.H) && c0 + w < int(pc.W4)) dst[row + uint(w)] = acc;
+#else
+        dst[row + uint(w)] = acc;
+#endif
+      }
+    }
+  }
+}
