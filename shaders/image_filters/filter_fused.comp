@@ -24,6 +24,17 @@ layout(push_constant) uniform Push {
 
 #define RX (KX / 2)
 #define RY (KY / 2)
+// XT, YT: the taps of the axis, 0 from the push constants, else fixed (three taps): 1 {-1, 0, 1},
+// 2 {1, 2, 1}, 3 {-0.5, 0, 0.5}. The fixed forms skip the zero and unit products and give the
+// bits of filter1d.comp's sum for finite inputs (its adds of -a, +-0 and c, exact scalings by 2
+// and 0.5).
+#ifndef XT
+#define XT 0
+#endif
+#ifndef YT
+#define YT 0
+#endif
+#define TAPS3(T, a, b, c) (T == 1 ? (c) - (a) : (T == 2 ? ((a) + 2.0 * (b)) + (c) : 0.5 * ((c) - (a))))
 
 #ifdef BORDER
 #include "border_map.glsl"
@@ -45,7 +56,7 @@ vec4 fetch(uint row, int qv) { return src[row + uint(qv)]; }
 #endif
 
 // The x pass of row y for the lane's WT vec4s from vec4 c0 on.
-void xrow(uint plane, int y, int c0, out vec4 h[WT]) {
+void xrow(uint plane, int y, int c0, const float kx[KX], out vec4 h[WT]) {
 #ifdef BORDER
   const int yr = inside(y, int(pc.H));
   const uint row = plane + uint(max(yr, 0)) * pc.W4;
@@ -56,12 +67,14 @@ void xrow(uint plane, int y, int c0, out vec4 h[WT]) {
   [[unroll]] for (int j = 0; j < WT + 2; ++j) v[j] = fetch(row, c0 - 1 + j);
   [[unroll]] for (int w = 0; w < WT; ++w)
     [[unroll]] for (int c = 0; c < 4; ++c) {
+      const int e0 = 4 + 4 * w + c - RX;
+#if XT == 0
       float a = 0.0;
-      [[unroll]] for (int t = 0; t < KX; ++t) {
-        const int e = 4 + 4 * w + c + t - RX;
-        a += pc.kx[t] * v[e >> 2][e & 3];
-      }
+      [[unroll]] for (int t = 0; t < KX; ++t) a += kx[t] * v[(e0 + t) >> 2][(e0 + t) & 3];
       h[w][c] = a;
+#else
+      h[w][c] = TAPS3(XT, v[e0 >> 2][e0 & 3], v[(e0 + 1) >> 2][(e0 + 1) & 3], v[(e0 + 2) >> 2][(e0 + 2) & 3]);
+#endif
     }
 #ifdef BORDER
   [[unroll]] for (int w = 0; w < WT; ++w) h[w] = yr < 0 ? vec4(0.0) : h[w];
@@ -78,17 +91,31 @@ void main() {
   if (tile >= pc.t1) return;
   const uint plane = gl_GlobalInvocationID.z * pc.H * pc.W4;
   const int y0 = int(tile) * M, c0 = int(b) * WT;
+  // The taps in registers: loads from the push constants would be repeated after every store,
+  // which may alias them as far as the compiler knows.
+  float kx[KX], ky[KY];
+  [[unroll]] for (int t = 0; t < KX; ++t) kx[t] = pc.kx[t];
+  [[unroll]] for (int t = 0; t < KY; ++t) ky[t] = pc.ky[t];
   // The last KY x rows in a ring whose slots are renamed at compile time: KY rows a trip.
   vec4 win[KY][WT];
-  [[unroll]] for (int j = 0; j < KY - 1; ++j) xrow(plane, y0 - RY + j, c0, win[j]);
-  for (int g = 0; g < M / KY; ++g) {
+  [[unroll]] for (int j = 0; j < KY - 1; ++j) xrow(plane, y0 - RY + j, c0, kx, win[j]);
+#ifdef BORDER
+  const int trips = (min(M, int(pc.H) - y0) + KY - 1) / KY;  // the last tile stops at the plane's end
+#else
+  const int trips = M / KY;
+#endif
+  for (int g = 0; g < trips; ++g) {
     [[unroll]] for (int j = 0; j < KY; ++j) {
       const int y = y0 + g * KY + j;
-      xrow(plane, y + RY, c0, win[(KY - 1 + j) % KY]);
+      xrow(plane, y + RY, c0, kx, win[(KY - 1 + j) % KY]);
       const uint row = plane + uint(y) * pc.W4 + uint(c0);
       [[unroll]] for (int w = 0; w < WT; ++w) {
+#if YT == 0
         vec4 acc = vec4(0.0);
-        [[unroll]] for (int t = 0; t < KY; ++t) acc += pc.ky[t] * win[(j + t) % KY][w];
+        [[unroll]] for (int t = 0; t < KY; ++t) acc += ky[t] * win[(j + t) % KY][w];
+#else
+        const vec4 acc = TAPS3(YT, win[j % KY][w], win[(j + 1) % KY][w], win[(j + 2) % KY][w]);
+#endif
 #ifdef BORDER
         if (y < int(pc.H) && c0 + w < int(pc.W4)) dst[row + uint(w)] = acc;
 #else

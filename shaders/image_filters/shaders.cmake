@@ -11,11 +11,21 @@ heatnet_shader(NAME image_filters/filter_y_quads_border SOURCE filter_y_quads.co
 # Fused separable filters in one pass (filter_fused.comp; image_filters.cpp): KX x KY taps,
 # WT output vec4s and M rows a lane; the interior without border code, border tiles and the
 # first and last block with -DBORDER.
-foreach(kxy "3;1;16" "3;3;18" "5;5;20")
-  list(GET kxy 0 kx)
-  list(GET kxy 1 ky)
-  list(GET kxy 2 m)
-  set(d KX=${kx} KY=${ky} WT=4 M=${m})
-  heatnet_shader(NAME image_filters/filter_fused_${kx}x${ky} SOURCE filter_fused.comp DEFINES ${d})
-  heatnet_shader(NAME image_filters/filter_fused_${kx}x${ky}_border SOURCE filter_fused.comp DEFINES ${d} BORDER)
+# Named variants: name;KX;KY;M;XT;YT (XT, YT: fixed taps, 0 from the push constants). WT and M
+# must match image_filters.cpp's fused_block and fused_rows.
+foreach(v "3x1;3;1;16;0;0" "3x3;3;3;18;0;0" "5x5;5;5;20;0;0" "sobel_x;3;3;18;1;2" "sobel_y;3;3;18;2;1"
+          "central_x;3;1;16;3;0")
+  list(GET v 0 name)
+  list(GET v 1 kx)
+  list(GET v 2 ky)
+  list(GET v 3 m)
+  list(GET v 4 xt)
+  list(GET v 5 yt)
+  set(wt 4)
+  if(ky GREATER 1)
+    set(wt 2)  # y windows of KY rows of 4 vec4s spill (measured slower)
+  endif()
+  set(d KX=${kx} KY=${ky} WT=${wt} M=${m} XT=${xt} YT=${yt})
+  heatnet_shader(NAME image_filters/filter_fused_${name} SOURCE filter_fused.comp DEFINES ${d})
+  heatnet_shader(NAME image_filters/filter_fused_${name}_border SOURCE filter_fused.comp DEFINES ${d} BORDER)
 endforeach()

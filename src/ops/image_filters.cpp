@@ -177,8 +177,9 @@ bool legacy_fused() {  // HEATNET_FUSED_LEGACY=1: separable filters as two vec4 
   return on;
 }
 
-// filter_fused.comp's -DWT and -DM: output vec4s along x and rows a lane (M: KY's multiple from 16 up).
-constexpr uint32_t kFusedBlock = 4;
+// filter_fused.comp's -DWT and -DM: output vec4s along x and rows a lane (M: KY's multiple from
+// 16 up). A y window of KY rows of 4 vec4s spills: 2 vec4s a lane when there is one.
+uint64_t fused_block(uint64_t ky) { return ky > 1 ? 2 : 4; }
 uint64_t fused_rows(uint64_t ky) { return (16 + ky - 1) / ky * ky; }
 
 struct FusedPush {
@@ -194,20 +195,26 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
   if (legacy_filters() || legacy_fused() || x.rank() != 4 || x.dtype() != DType::F32 || x.dim(3) % 4 != 0 ||
       x.numel() == 0)
     return {};
-  const std::string variant = std::to_string(kx.size()) + "x" + std::to_string(ky.size());
+  std::string variant = std::to_string(kx.size()) + "x" + std::to_string(ky.size());
   if (variant != "3x1" && variant != "3x3" && variant != "5x5") return {};
+  // Fixed taps (Sobel, central difference x) skip the zero and unit products.
+  const std::vector<float> deriv{-1, 0, 1}, smooth{1, 2, 1}, central{-0.5f, 0, 0.5f};
+  if (kx == deriv && ky == smooth) variant = "sobel_x";
+  if (kx == smooth && ky == deriv) variant = "sobel_y";
+  if (kx == central && ky == std::vector<float>{1.0f}) variant = "central_x";
   if ((x.storage()->offset() + x.offset()) % 16 != 0) return {};
   gpu::Device& dev = detail::device_of(x);
   const uint64_t W = uint64_t(x.dim(3)), H = uint64_t(x.dim(2)), W4 = W / 4, rx = kx.size() / 2, ry = ky.size() / 2;
   if (border == Border::Reflect101 && ((W > 1 && rx > W - 1) || (H > 1 && ry > H - 1))) return {};
   const int64_t rows = detail::batch_rows(op, {&x});
   const uint64_t planes = uint64_t(std::min(rows, x.dim(0)) * x.dim(1));
-  const uint64_t M = fused_rows(ky.size()), tiles = (H + M - 1) / M, blocks = (W4 + kFusedBlock - 1) / kFusedBlock;
+  const uint64_t M = fused_rows(ky.size()), tiles = (H + M - 1) / M, WT = fused_block(ky.size()),
+                 blocks = (W4 + WT - 1) / WT;
   const auto& maxg = dev.profile().max_workgroup_count;
   if (planes > maxg[2] || (blocks * tiles + 63) / 64 > maxg[0] || (2 * tiles + 63) / 64 > maxg[0]) return {};
   // Interior tiles read rows t M - ry .. t M + M - 1 + ry; interior blocks vec4s b WT - 1 .. b WT + WT.
   const Split ty = interior(int64_t(ry), int64_t(H) - int64_t(M + ry), int64_t(M), tiles);
-  const Split bx = interior(1, int64_t(W4) - 1 - int64_t(kFusedBlock), kFusedBlock, blocks);
+  const Split bx = interior(1, int64_t(W4) - 1 - int64_t(WT), int64_t(WT), blocks);
   // The x border is only the first and last block when the interior blocks are all the rest.
   const bool split_x = bx.lo == 1 && bx.hi + 1 == blocks && blocks >= 3;
   gpu::Kernel& inner = dev.kernels().get("image_filters/filter_fused_" + variant);
