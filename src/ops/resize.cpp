@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "heatnet/gpu/kernel.hpp"
@@ -17,6 +18,9 @@ namespace heatnet::ops {
 using namespace detail;
 
 namespace {
+
+// bilinear_forward_fused.comp's -DR: output rows a lane.
+constexpr uint64_t kFusedRows = 16;
 
 struct ResizePush {
   uint32_t count, in_off, out_off, H, W, OH, OW, align_corners;
@@ -51,6 +55,28 @@ Tensor forward(const Tensor& x, int64_t oh, int64_t ow, bool align, double sh, d
   const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
   const auto& limits = dev.profile().max_workgroup_count;
   if (g.OH > limits[1]) fail(op, "output height " + std::to_string(g.OH) + " exceeds the device's workgroup count");
+  // Upsampling both axes with vec4 rows: one pass (bilinear_forward_fused.comp), the bits of the
+  // two passes below. HEATNET_RESIZE_LEGACY=1 keeps the two passes (benchmarks, tests; read
+  // on every call so a test can compare both).
+  const char* legacy = std::getenv("HEATNET_RESIZE_LEGACY");
+  const bool fused = g.OH >= g.H && g.OW >= g.W && g.OW % 4 == 0 && g.W % 4 == 0 &&
+                     (x.storage()->offset() + x.offset()) % 16 == 0 && !(legacy && *legacy && std::string(legacy) != "0");
+  if (fused) {
+    gpu::Kernel& kf = dev.kernels().get("resize/bilinear_forward_fused");
+    const uint64_t lanes = uint64_t(g.OW / 4) * ((g.OH + kFusedRows - 1) / kFusedRows);
+    if ((lanes + 63) / 64 > limits[0]) fail(op, "output " + std::to_string(g.OH) + "x" + std::to_string(g.OW) + " exceeds the device's workgroup count");
+    for_each_plane_chunk(dev, uint64_t(x.dim(0) * x.dim(1)), std::max(in_plane, out_plane), op, [&](uint64_t p0, uint64_t np) {
+      for_each_chunk(np, limits[2], [&](uint64_t q0, uint64_t nq) {
+        Window wx = window(x, (p0 + q0) * in_plane, nq * in_plane), wy = window(y, (p0 + q0) * out_plane, nq * out_plane);
+        if (wx.offset % 4 != 0 || wy.offset % 4 != 0) fail(op, "internal: unaligned resize window");
+        ResizePush push = g;
+        push.count = uint32_t(nq);  // planes
+        push.in_off = wx.offset, push.out_off = wy.offset;
+        s.dispatch(kf, {wx.span, wy.span}, push, {uint32_t((lanes + 63) / 64), 1, uint32_t(nq)});
+      });
+    });
+    return y;
+  }
   if (g.OH >= g.H) {
     // Upsampling rows: two separable passes (bilinear_forward_cols/rows.comp) through the row
     // terms of every input row at the output width, four output columns a lane. Downsampling

@@ -3,6 +3,9 @@
 // finite differences.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+#include <cstring>
+
 #include "heatnet/error.hpp"
 #include "heatnet/ops/resize.hpp"
 #include "small_chunks.hpp"
@@ -55,6 +58,33 @@ TEST_CASE("bilinear resize by a scale factor uses 1/scale as PyTorch does") {
   check({1, 2, 5, 7}, 8, 11, false, 22, 1.7);  // 1/1.7, not 5/8
   check({1, 2, 9, 8}, 4, 4, false, 23, 0.5);
   check({1, 2, 5, 7}, 8, 11, true, 24, 1.7);   // align_corners ignores the factor
+}
+
+TEST_CASE("the one-pass upsampling gives the two-pass kernels' bits") {
+  // Vec4 widths upsampled on both axes take bilinear_forward_fused.comp unless
+  // HEATNET_RESIZE_LEGACY=1: several 16-row bands, a last partial band, equal widths or heights,
+  // one-row inputs, both corner modes and a scale factor.
+  struct Case { Shape in; int oh, ow; bool align; double scale; };
+  const Case cases[] = {{{2, 3, 6, 8}, 12, 16, false, 0}, {{1, 2, 17, 12}, 40, 36, false, 0},
+                        {{1, 2, 5, 4}, 11, 4, true, 0},   {{1, 1, 1, 4}, 3, 8, false, 0},
+                        {{1, 2, 9, 8}, 9, 20, true, 0},   {{1, 2, 5, 8}, 12, 20, false, 2.5},
+                        {{2, 2, 33, 16}, 66, 32, true, 0}};
+  uint32_t seed = 41;
+  for (const Case& c : cases) {
+    INFO("shape " << shape_string(c.in) << " -> " << c.oh << "x" << c.ow << " align_corners " << c.align);
+    check(c.in, c.oh, c.ow, c.align, seed, c.scale);
+    Tensor x = Tensor::from(c.in, random_floats(size_t(shape_numel(c.in)), seed++));
+    auto run = [&] {
+      return (c.scale > 0 ? ops::resize_bilinear_scale(x, c.scale, c.scale, c.align)
+                          : ops::resize_bilinear(x, c.oh, c.ow, c.align)).to_vector<float>();
+    };
+    setenv("HEATNET_RESIZE_LEGACY", "1", 1);
+    const auto two_pass = run();
+    unsetenv("HEATNET_RESIZE_LEGACY");
+    const auto fused = run();
+    REQUIRE(fused.size() == two_pass.size());
+    CHECK(std::memcmp(fused.data(), two_pass.data(), fused.size() * sizeof(float)) == 0);
+  }
 }
 
 TEST_CASE("bilinear resize runs in plane chunks") {
