@@ -7,4 +7,4 @@ heatnet_shader(NAME resize/bilinear_forward_cols SOURCE bilinear_forward_cols.co
 heatnet_shader(NAME resize/bilinear_forward_rows SOURCE bilinear_forward_rows.comp)
 heatnet_shader(NAME resize/bilinear_forward_rows_vec4 SOURCE bilinear_forward_rows.comp DEFINES VEC4)
 # Upsampling both axes in one pass (resize.cpp: kFusedRows output rows a lane).
-heatnet_shader(NAME resize/bilinear_forward_fused SOURCE bilinear_forward_fused.comp DEFINES R=16u)
+heatnet_shader(NAME resize/bilinear_forward_fused SOURCE bilinear_forward_fused.comp DEFINES R=32u)

@@ -4,3 +4,8 @@ heatnet_shader(NAME softmax/softmax_backward SOURCE softmax_backward.comp)
 heatnet_shader(NAME softmax/log_softmax_backward SOURCE softmax_backward.comp DEFINES LOG)
 heatnet_shader(NAME softmax/softmax_quad SOURCE softmax.comp DEFINES QUAD)
 heatnet_shader(NAME softmax/log_softmax_quad SOURCE softmax.comp DEFINES LOG QUAD)
+# Up to 12 or 16 channels kept in registers between the channel passes (softmax.cpp).
+heatnet_shader(NAME softmax/softmax_quad_c12 SOURCE softmax.comp DEFINES QUAD CMAX=12)
+heatnet_shader(NAME softmax/softmax_quad_c16 SOURCE softmax.comp DEFINES QUAD CMAX=16)
+heatnet_shader(NAME softmax/log_softmax_quad_c12 SOURCE softmax.comp DEFINES LOG QUAD CMAX=12)
+heatnet_shader(NAME softmax/log_softmax_quad_c16 SOURCE softmax.comp DEFINES LOG QUAD CMAX=16)

@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 // softmax (or with -DLOG log-softmax) over channels, one invocation per pixel; with -DQUAD
 // (inner % 4 == 0) four consecutive pixels a lane as vec4s on an (inner / 4, N) grid: a
 // quarter of the per-lane loads (llvmpipe pays about the same for a vec4 load as for a
@@ -25,6 +26,33 @@ void main() {
   uint base = hn_pixel_base(pix, pc.C, pc.inner);
 #endif
   HN_REAL m, s;
+#ifdef CMAX
+  // -DCMAX (QUAD, C <= CMAX): the inputs are read once and kept (registers: the loops unroll),
+  // softmax keeps their exps too instead of computing them again; the same operations in the
+  // same order, so the same bits.
+  vec4 xc[CMAX];
+  [[unroll]] for (uint c = 0; c < CMAX; ++c) xc[c] = c < pc.C ? x[base + c * stride] : vec4(0.0);
+  m = xc[0];
+  [[unroll]] for (uint c = 1; c < CMAX; ++c)
+    if (c < pc.C) m = max(m, xc[c]);
+  s = vec4(0.0);
+#ifdef LOG
+  [[unroll]] for (uint c = 0; c < CMAX; ++c)
+    if (c < pc.C) s += exp(xc[c] - m);
+  const vec4 shift = m + log(s);
+  [[unroll]] for (uint c = 0; c < CMAX; ++c)
+    if (c < pc.C) y[base + c * stride] = xc[c] - shift;
+#else
+  [[unroll]] for (uint c = 0; c < CMAX; ++c)
+    if (c < pc.C) {
+      xc[c] = exp(xc[c] - m);
+      s += xc[c];
+    }
+  const vec4 inv = 1.0 / s;
+  [[unroll]] for (uint c = 0; c < CMAX; ++c)
+    if (c < pc.C) y[base + c * stride] = xc[c] * inv;
+#endif
+#else
   hn_channel_max(x, base, pc.C, stride, m);
   hn_channel_expsum(x, base, pc.C, stride, m, s);
 #ifdef LOG
@@ -33,5 +61,6 @@ void main() {
 #else
   HN_REAL inv = 1.0 / s;
   for (uint c = 0; c < pc.C; ++c) y[base + c * stride] = exp(x[base + c * stride] - m) * inv;
+#endif
 #endif
 }

@@ -20,7 +20,7 @@ using namespace detail;
 namespace {
 
 // bilinear_forward_fused.comp's -DR: output rows a lane.
-constexpr uint64_t kFusedRows = 16;
+constexpr uint64_t kFusedRows = 32;
 
 struct ResizePush {
   uint32_t count, in_off, out_off, H, W, OH, OW, align_corners;

@@ -1,9 +1,22 @@
 #include "heatnet/ops/softmax.hpp"
 
+#include <cstdlib>
+#include <string>
+
 #include "launch.hpp"
 
 namespace heatnet::ops {
 namespace {
+
+// Up to 16 channels the quad kernels keep the inputs (softmax: their exps) in registers between
+// their channel passes (-DCMAX variants, the same bits): the variant's suffix, "" for the kernels
+// that read them again. HEATNET_SOFTMAX_LEGACY=1 keeps the rereads (benchmarks, tests; read on
+// every call so a test can compare both).
+std::string cached_channels(uint32_t C) {
+  const char* v = std::getenv("HEATNET_SOFTMAX_LEGACY");
+  const bool legacy = v && *v && std::string(v) != "0";
+  return legacy || C > 16 ? "" : C <= 12 ? "_c12" : "_c16";
+}
 
 // `shader` and its QUAD variant `quad` (four pixels a lane; the same bits).
 Tensor forward(const Tensor& x, const char* shader, const char* quad, const char* op) {
@@ -14,7 +27,7 @@ Tensor forward(const Tensor& x, const char* shader, const char* quad, const char
     Tensor xs = x.slice_rows(b, e), ys = y.slice_rows(b, e);
     auto lay = detail::channel_layout(xs, op, "input");
     if (lay.C && detail::quad_pixels(lay))
-      detail::launch_quads(x, quad, {xs.span(), ys.span()}, lay, lay);
+      detail::launch_quads(x, (quad + cached_channels(lay.C)).c_str(), {xs.span(), ys.span()}, lay, lay);
     else if (lay.C)
       detail::launch(x, shader, {xs.span(), ys.span()}, lay, lay.pixels);
   });

@@ -1,6 +1,9 @@
 // softmax / log-softmax over channels and their gradients against the double reference.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+#include <cstring>
+
 #include "heatnet/ops/softmax.hpp"
 #include "support/op_check.hpp"
 #include "support/reference_losses.hpp"
@@ -11,7 +14,8 @@ using namespace heatnet::test;
 
 TEST_CASE("softmax and log_softmax match the reference, forward and backward") {
   const Shape shapes[] = {{2, 5, 3, 7}, {1, 13, 9, 11}, {3, 1, 4, 5}, {2, 4, 1, 1}, {2, 3, 5}, {1, 40, 3, 3}, {2, 100, 2, 3},
-                          {2, 5, 4, 6}, {1, 9, 8, 12}};  // the last two: four pixels a lane
+                          {2, 5, 4, 6}, {1, 9, 8, 12}, {1, 13, 2, 2}, {2, 16, 1, 4}, {1, 17, 2, 2}};
+  // From {2, 5, 4, 6}: four pixels a lane, up to 12 or 16 channels kept in registers, 17 not.
   uint32_t seed = 1;
   for (const Shape& s : shapes) {
     size_t N = size_t(s[0]), C = size_t(s[1]), inner = size_t(shape_numel(s)) / (N * C);
@@ -27,6 +31,23 @@ TEST_CASE("softmax and log_softmax match the reference, forward and backward") {
       CHECK(rel_l2(gx.to_vector<float>(), ref::softmax_backward(to_double(gv), to_double(xv), N, C, inner, log)) <= 1e-5);
     }
   }
+}
+
+TEST_CASE("softmax with channels kept in registers gives the rereading kernels' bits") {
+  // HEATNET_SOFTMAX_LEGACY=1 (read on every call) runs the kernels that read the channels again.
+  uint32_t seed = 90;
+  for (const Shape& s : {Shape{2, 9, 4, 8}, Shape{1, 12, 3, 4}, Shape{1, 13, 4, 4}, Shape{2, 16, 1, 8}, Shape{1, 3, 2, 4}})
+    for (bool log : {false, true}) {
+      INFO("shape " << shape_string(s) << " log " << log);
+      Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++, -12, 12));
+      auto run = [&] { return (log ? ops::log_softmax(x) : ops::softmax(x)).to_vector<float>(); };
+      setenv("HEATNET_SOFTMAX_LEGACY", "1", 1);
+      const auto reread = run();
+      unsetenv("HEATNET_SOFTMAX_LEGACY");
+      const auto cached = run();
+      REQUIRE(cached.size() == reread.size());
+      CHECK(std::memcmp(cached.data(), reread.data(), cached.size() * sizeof(float)) == 0);
+    }
 }
 
 TEST_CASE("softmax reference gradients agree with finite differences") {
