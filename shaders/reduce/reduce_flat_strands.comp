@@ -30,6 +30,21 @@ void main() {
       acc += pc.square != 0u ? v * v : v;
     }
   }
+  part[i] = acc;
+#elif defined(GROUPS)
+  // -DGROUPS: a lane makes strand `lane` of GROUPS consecutive groups (fewer invocations for
+  // the same loads; each strand's sum and order unchanged).
+  for (uint j = 0u; j < GROUPS; ++j) {
+    const uint gj = g * GROUPS + j;
+    if (gj < pc.count / 2048u) {
+      float acc = 0.0;
+      for (uint k = 0u; k < 8u; ++k) {
+        float v = src[gj * 2048u + k * 256u + lane];
+        acc += pc.square != 0u ? v * v : v;
+      }
+      part[gj * 256u + lane] = acc;
+    }
+  }
 #else
   if (g >= pc.count / 2048u) return;
   float acc = 0.0;
@@ -37,6 +52,6 @@ void main() {
     float v = src[g * 2048u + k * 256u + lane];
     acc += pc.square != 0u ? v * v : v;
   }
-#endif
   part[i] = acc;
+#endif
 }

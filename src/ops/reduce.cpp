@@ -2,7 +2,9 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <string>
 
 #include "launch.hpp"
 
@@ -10,6 +12,7 @@ namespace heatnet::ops {
 namespace {
 
 constexpr uint64_t kFlatPerGroup = 256 * 8;  // elements a group folds (reduce_flat_strands.comp)
+constexpr uint64_t kStrandGroups = 4;         // groups a lane's strand covers (its -DGROUPS)
 
 struct FlatPush {
   uint32_t count, square;
@@ -51,6 +54,9 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
     stream_of(x).fill(out.span(), std::bit_cast<uint32_t>(float(0.0 * scale)));
     return out;
   }
+  // HEATNET_REDUCE_LEGACY=1: a group's strands a workgroup (benchmarks, tests; read on every call).
+  const char* lv = std::getenv("HEATNET_REDUCE_LEGACY");
+  const bool legacy = lv && *lv && std::string(lv) != "0";
   Tensor cur = x;
   bool first = true;
   for (;;) {
@@ -64,7 +70,10 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
       FlatPush push{u32(e - b), first && square, last ? float(scale) : 1.0f};
       gpu::BufferSpan src = flat_range(cur, b, e).span(), strands = part.slice_rows(g0 * 256, g1 * 256).span();
       const uint64_t full = uint64_t(e - b) / kFlatPerGroup;  // whole groups; at most one partial after them
-      if (full) launch(x, "reduce/flat_strands", {src, strands}, push, full * 256);
+      if (full && legacy)
+        launch(x, "reduce/flat_strands", {src, strands}, push, full * 256);
+      else if (full)
+        launch(x, "reduce/flat_strands_g4", {src, strands}, push, (full + kStrandGroups - 1) / kStrandGroups * 256);
       if (uint64_t(e - b) % kFlatPerGroup)
         launch(x, "reduce/flat_strands_tail", {src, part.slice_rows((g0 + int64_t(full)) * 256, g1 * 256).span()}, push, 256);
       push.count = u32(g1 - g0);

@@ -40,7 +40,7 @@ float tree_sum(std::vector<float> v) {
 }  // namespace
 
 TEST_CASE("the flat sum keeps its fixed tree order to the bit") {
-  for (int64_t n : {5, 2048, 4101, 300001}) {
+  for (int64_t n : {5, 2048, 4101, 6149, 16384, 300001}) {  // 0, 1, 2, 3, 8, 146 whole groups (4 a lane)
     INFO("n " << n);
     auto v = random_floats(size_t(n), uint32_t(n) + 3, -1, 2);
     float got = ops::sum(Tensor::from<float>({n}, v)).to_vector<float>()[0];
