@@ -118,3 +118,19 @@ TEST_CASE("calibrator: an L-BFGS stage on all pairs recovers the smooth scene's 
   // Every accepted step lowers the full loss: the curve never rises.
   for (size_t i = 1; i < r.loss_curve.size(); ++i) CHECK(r.loss_curve[i] <= r.loss_curve[i - 1]);
 }
+
+TEST_CASE("calibrator: with a fixed support, renewed at every halving, Adam still recovers the smooth scene") {
+  const SmoothScene sc = smooth_scene();
+  CalibOptions o;
+  o.stages = {Stage{0, 240, 80, 4.0}};  // the support is rebuilt twice, at iterations 80 and 160
+  o.batch = 3;
+  o.loss.K_rgb = sc.K;
+  o.loss.blur_taps = 21;
+  o.fixed_support = true;
+  const CalibRun r = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
+  const double before = mean_reprojection(sc.init, sc.truth, sc.K, sc.pairs);
+  const double after = mean_reprojection(r.params, sc.truth, sc.K, sc.pairs);
+  WARN("smooth scene, fixed support: reprojection " << before << " px -> " << after << " px");
+  CHECK(r.iterations == 240);
+  CHECK(after < 0.3 * before);
+}

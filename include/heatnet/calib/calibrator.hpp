@@ -45,7 +45,8 @@ struct CalibOptions {
   bool mask_occlusion = false;
   // Sum the loss over a fixed set of pixels, those landing inside the thermal image at the
   // estimate of the stage's start, renewed at every halving of its step
-  // (calib/view_support.hpp): removes the pull towards shorter focal lengths.
+  // (calib/view_support.hpp): removes coverage's pull towards shorter focal lengths (not the
+  // bias that dominates on the synthetic world; off by default).
   bool fixed_support = false;
   // Called after every iteration: (iteration done, total, loss of the batch).
   std::function<void(int, int, double)> progress;
