@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
-#include <memory>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -204,16 +203,12 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
       });
       continue;
     }
-    auto loss = std::make_unique<GpuLoss>(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height,
-                                          batch, cfg);
+    GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, batch, cfg);
     std::vector<size_t> order(lp.size());
     for (int it = 0; it < st.iterations; ++it) {
       if (o.fixed_support && it > 0 && it % st.halve_every == 0) {
-        // The pairs change in place: a fresh GpuLoss, since it caches uploads by address.
-        loss.reset();
         build_levels(ThermalParams::from_vector(theta, init.form), st.level);
-        loss = std::make_unique<GpuLoss>(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height,
-                                         batch, cfg);
+        loss.forget_uploads();  // the pairs changed in place, at the same addresses
       }
       // A batch without repeats: the first `batch` of a fresh partial shuffle.
       for (size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -223,10 +218,10 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
         std::swap(order[size_t(k)], order[pick(rng)]);
         b.push_back(&lp[order[size_t(k)]]);
       }
-      loss->set_batch(b);
+      loss.set_batch(b);
       ParamVec g;
       const ThermalParams level_params = scale_params(ThermalParams::from_vector(theta, init.form), s);
-      const double L = loss->evaluate(level_params, &g);
+      const double L = loss.evaluate(level_params, &g);
       to_full_resolution(g, s);
       ++t;
       const double lr_t = st.lr_scale * std::ldexp(1.0, -(it / st.halve_every));

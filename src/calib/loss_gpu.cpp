@@ -152,6 +152,13 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
 
 GpuLoss::~GpuLoss() = default;
 
+void GpuLoss::forget_uploads() {
+  for (Impl::Chunk& ch : impl_->chunks) {
+    std::fill(ch.held.begin(), ch.held.end(), nullptr);
+    ch.cleared = false;  // a slot left unused next time must be zeroed again
+  }
+}
+
 void GpuLoss::set_batch(const std::vector<const LossPair*>& pairs) {
   Impl& m = *impl_;
   if (pairs.empty() || int(pairs.size()) > m.max_batch)

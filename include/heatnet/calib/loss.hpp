@@ -102,6 +102,9 @@ class GpuLoss {
   // is the same object (by address) as last time is not uploaded again: a pair must not be
   // changed in place between calls, nor another pair built at a freed one's address.
   void set_batch(const std::vector<const LossPair*>& pairs);
+  // Forgets which pairs the slots hold, so the next set_batch uploads every pair again: for
+  // pairs rebuilt in place (the fixed support's renewals).
+  void forget_uploads();
   // Loss of the current batch and, if grad is given, its 14 gradients.
   double evaluate(const ThermalParams& params, ParamVec* grad = nullptr);
 
