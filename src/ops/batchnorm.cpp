@@ -11,6 +11,7 @@
 #include "ops/channel_reduce.hpp"
 #include "ops/chunked_dispatch.hpp"
 #include "ops/op_checks.hpp"
+#include "env_switch.hpp"
 
 namespace heatnet::ops {
 
@@ -38,10 +39,7 @@ struct BackApplyPush {
 // when every group lies inside one channel: planes and chunks that are multiples of 4096
 // floats. HEATNET_BN_LEGACY=1 keeps a lane a vec4 (benchmarks).
 bool group_channel(uint64_t inner, uint64_t chunk) {
-  static const bool legacy = [] {
-    const char* v = std::getenv("HEATNET_BN_LEGACY");
-    return v && *v && std::string(v) != "0";
-  }();
+  static const bool legacy = detail::env_switch("HEATNET_BN_LEGACY");
   return !legacy && inner % 4096 == 0 && chunk % 4096 == 0;
 }
 

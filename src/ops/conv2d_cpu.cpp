@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "env_switch.hpp"
 #include "ops/conv2d_internal.hpp"
 
 namespace heatnet::ops::conv {
@@ -13,10 +14,7 @@ namespace {
 // HEATNET_CONV_LEGACY=1 runs only the older kernels below (cpu_tile, cpu_wgrad), so a
 // benchmark can show both in one session.
 bool legacy() {
-  static const bool on = [] {
-    const char* v = std::getenv("HEATNET_CONV_LEGACY");
-    return v && *v && std::string(v) != "0";
-  }();
+  static const bool on = detail::env_switch("HEATNET_CONV_LEGACY");
   return on;
 }
 

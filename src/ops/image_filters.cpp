@@ -8,6 +8,7 @@
 
 #include "launch.hpp"
 #include "ops/op_checks.hpp"
+#include "env_switch.hpp"
 
 namespace heatnet::ops {
 namespace {
@@ -66,10 +67,7 @@ struct YPush {
 };
 
 bool legacy_filters() {  // HEATNET_FILTER_LEGACY=1: filter1d.comp's scalar passes only (benchmarks)
-  static const bool on = [] {
-    const char* v = std::getenv("HEATNET_FILTER_LEGACY");
-    return v && *v && std::string(v) != "0";
-  }();
+  static const bool on = detail::env_switch("HEATNET_FILTER_LEGACY");
   return on;
 }
 
@@ -170,10 +168,7 @@ Tensor forward1d(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
 }
 
 bool legacy_fused() {  // HEATNET_FUSED_LEGACY=1: separable filters as two vec4 passes (benchmarks)
-  static const bool on = [] {
-    const char* v = std::getenv("HEATNET_FUSED_LEGACY");
-    return v && *v && std::string(v) != "0";
-  }();
+  static const bool on = detail::env_switch("HEATNET_FUSED_LEGACY");
   return on;
 }
 

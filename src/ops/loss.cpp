@@ -6,6 +6,7 @@
 
 #include "heatnet/ops/reduce.hpp"
 #include "launch.hpp"
+#include "env_switch.hpp"
 
 namespace heatnet::ops {
 namespace {
@@ -44,10 +45,7 @@ CePush check_hard(const Tensor& logits, const Tensor& labels, const CrossEntropy
 // passes (-DCMAX variants, the same bits): the variant's suffix, "" for the kernels that read
 // them again. HEATNET_CE_LEGACY=1 keeps the rereads (benchmarks).
 std::string cached_channels(uint32_t C) {
-  static const bool legacy = [] {
-    const char* v = std::getenv("HEATNET_CE_LEGACY");
-    return v && *v && std::string(v) != "0";
-  }();
+  static const bool legacy = detail::env_switch("HEATNET_CE_LEGACY");
   return legacy || C > 16 ? "" : C <= 12 ? "_c12" : "_c16";
 }
 

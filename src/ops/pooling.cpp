@@ -12,6 +12,7 @@
 #include "heatnet/gpu/stream.hpp"
 #include "ops/chunked_dispatch.hpp"
 #include "ops/op_checks.hpp"
+#include "env_switch.hpp"
 
 namespace heatnet::ops {
 
@@ -155,10 +156,7 @@ Tensor adaptive_avg_pool2d(const Tensor& x, int64_t out_h, int64_t out_w) {
   gpu::Kernel& k = dev.kernels().get("pooling/adaptive_avg_forward");
   // Widths that are multiples of 4: rows of a bin as vec4s (adaptive_avg_forward_quads.comp, the
   // same bits); HEATNET_POOL_LEGACY=1 keeps the scalar kernel (benchmarks).
-  static const bool legacy = [] {
-    const char* v = std::getenv("HEATNET_POOL_LEGACY");
-    return v && *v && std::string(v) != "0";
-  }();
+  static const bool legacy = detail::env_switch("HEATNET_POOL_LEGACY");
   gpu::Kernel* quads = x.dim(3) % 4 == 0 && !legacy ? &dev.kernels().get("pooling/adaptive_avg_forward_quads") : nullptr;
   gpu::Stream& s = dev.stream();
   PoolPush g{0, 0, 0, 0, uint32_t(x.dim(2)), uint32_t(x.dim(3)), uint32_t(out_h), uint32_t(out_w)};

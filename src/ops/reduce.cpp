@@ -2,11 +2,11 @@
 
 #include <bit>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <string>
 
 #include "launch.hpp"
+#include "env_switch.hpp"
 
 namespace heatnet::ops {
 namespace {
@@ -55,8 +55,7 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
     return out;
   }
   // HEATNET_REDUCE_LEGACY=1: a group's strands a workgroup (benchmarks, tests; read on every call).
-  const char* lv = std::getenv("HEATNET_REDUCE_LEGACY");
-  const bool legacy = lv && *lv && std::string(lv) != "0";
+  const bool legacy = detail::env_switch("HEATNET_REDUCE_LEGACY");
   Tensor cur = x;
   bool first = true;
   for (;;) {

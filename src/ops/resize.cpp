@@ -5,13 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <string>
 
 #include "heatnet/gpu/kernel.hpp"
 #include "heatnet/gpu/stream.hpp"
 #include "ops/chunked_dispatch.hpp"
 #include "ops/op_checks.hpp"
+#include "env_switch.hpp"
 
 namespace heatnet::ops {
 
@@ -58,9 +58,8 @@ Tensor forward(const Tensor& x, int64_t oh, int64_t ow, bool align, double sh, d
   // Upsampling both axes with vec4 rows: one pass (bilinear_forward_fused.comp), the bits of the
   // two passes below. HEATNET_RESIZE_LEGACY=1 keeps the two passes (benchmarks, tests; read
   // on every call so a test can compare both).
-  const char* legacy = std::getenv("HEATNET_RESIZE_LEGACY");
   const bool fused = g.OH >= g.H && g.OW >= g.W && g.OW % 4 == 0 && g.W % 4 == 0 &&
-                     (x.storage()->offset() + x.offset()) % 16 == 0 && !(legacy && *legacy && std::string(legacy) != "0");
+                     (x.storage()->offset() + x.offset()) % 16 == 0 && !detail::env_switch("HEATNET_RESIZE_LEGACY");
   if (fused) {
     gpu::Kernel& kf = dev.kernels().get("resize/bilinear_forward_fused");
     const uint64_t lanes = uint64_t(g.OW / 4) * ((g.OH + kFusedRows - 1) / kFusedRows);

@@ -1,9 +1,9 @@
 #include "heatnet/ops/softmax.hpp"
 
-#include <cstdlib>
 #include <string>
 
 #include "launch.hpp"
+#include "env_switch.hpp"
 
 namespace heatnet::ops {
 namespace {
@@ -13,9 +13,7 @@ namespace {
 // that read them again. HEATNET_SOFTMAX_LEGACY=1 keeps the rereads (benchmarks, tests; read on
 // every call so a test can compare both).
 std::string cached_channels(uint32_t C) {
-  const char* v = std::getenv("HEATNET_SOFTMAX_LEGACY");
-  const bool legacy = v && *v && std::string(v) != "0";
-  return legacy || C > 16 ? "" : C <= 12 ? "_c12" : "_c16";
+  return detail::env_switch("HEATNET_SOFTMAX_LEGACY") || C > 16 ? "" : C <= 12 ? "_c12" : "_c16";
 }
 
 // `shader` and its QUAD variant `quad` (four pixels a lane; the same bits).

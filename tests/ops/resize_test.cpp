@@ -3,12 +3,10 @@
 // finite differences.
 #include <catch2/catch.hpp>
 
-#include <cstdlib>
-#include <cstring>
-
 #include "heatnet/error.hpp"
 #include "heatnet/ops/resize.hpp"
 #include "small_chunks.hpp"
+#include "support/test_helpers.hpp"
 #include "support/op_check.hpp"
 #include "support/reference_nn.hpp"
 
@@ -78,12 +76,7 @@ TEST_CASE("the one-pass upsampling gives the two-pass kernels' bits") {
       return (c.scale > 0 ? ops::resize_bilinear_scale(x, c.scale, c.scale, c.align)
                           : ops::resize_bilinear(x, c.oh, c.ow, c.align)).to_vector<float>();
     };
-    setenv("HEATNET_RESIZE_LEGACY", "1", 1);
-    const auto two_pass = run();
-    unsetenv("HEATNET_RESIZE_LEGACY");
-    const auto fused = run();
-    REQUIRE(fused.size() == two_pass.size());
-    CHECK(std::memcmp(fused.data(), two_pass.data(), fused.size() * sizeof(float)) == 0);
+    CHECK(same_bits_as_legacy("HEATNET_RESIZE_LEGACY", run));
   }
 }
 

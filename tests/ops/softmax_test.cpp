@@ -1,9 +1,6 @@
 // softmax / log-softmax over channels and their gradients against the double reference.
 #include <catch2/catch.hpp>
 
-#include <cstdlib>
-#include <cstring>
-
 #include "heatnet/ops/softmax.hpp"
 #include "support/op_check.hpp"
 #include "support/reference_losses.hpp"
@@ -41,12 +38,7 @@ TEST_CASE("softmax with channels kept in registers gives the rereading kernels' 
       INFO("shape " << shape_string(s) << " log " << log);
       Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++, -12, 12));
       auto run = [&] { return (log ? ops::log_softmax(x) : ops::softmax(x)).to_vector<float>(); };
-      setenv("HEATNET_SOFTMAX_LEGACY", "1", 1);
-      const auto reread = run();
-      unsetenv("HEATNET_SOFTMAX_LEGACY");
-      const auto cached = run();
-      REQUIRE(cached.size() == reread.size());
-      CHECK(std::memcmp(cached.data(), reread.data(), cached.size() * sizeof(float)) == 0);
+      CHECK(same_bits_as_legacy("HEATNET_SOFTMAX_LEGACY", run));
     }
 }
 

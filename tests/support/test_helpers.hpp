@@ -2,6 +2,8 @@
 // Small helpers shared by the test executables.
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <vector>
 
 namespace heatnet::test {
@@ -27,6 +29,17 @@ long long first_mismatch(const std::vector<T>& a, const std::vector<T>& b) {
   for (size_t i = 0; i < a.size(); ++i)
     if (a[i] != b[i]) return static_cast<long long>(i);
   return -1;
+}
+
+// Whether run() gives the same bits with the legacy switch `env` (a HEATNET_*_LEGACY read on
+// every call) set and unset: a new kernel against the one it replaces.
+template <class Run>
+bool same_bits_as_legacy(const char* env, Run run) {
+  setenv(env, "1", 1);
+  const std::vector<float> legacy = run();
+  unsetenv(env);
+  const std::vector<float> now = run();
+  return now.size() == legacy.size() && std::memcmp(now.data(), legacy.data(), now.size() * sizeof(float)) == 0;
 }
 
 }  // namespace heatnet::test
