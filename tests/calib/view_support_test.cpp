@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "heatnet/calib/view_support.hpp"
+#include "heatnet/gpu/device.hpp"
 
 using namespace heatnet;
 using namespace heatnet::calib;
@@ -144,4 +145,30 @@ TEST_CASE("view support: with the support fixed, the loss's minimum along the fo
   // Measured: -3.2% free, +0.17% fixed (what is left is the bilinear sampling of the field).
   CHECK(free_support < -0.015);  // the pull: pixels drawn into the thermal view lower the loss
   CHECK(std::abs(fixed_support) < 0.0025);
+}
+
+TEST_CASE("view support: pairs rebuilt in place are uploaded again after forget_uploads") {
+  const Pinhole Kr{86, 86, 47.5, 35.5};
+  ThermalParams truth;
+  truth.fx = truth.fy = 80;
+  truth.cx = 39.5;
+  truth.cy = 31.5;
+  std::vector<LossPair> pairs = narrow_thermal_pairs(Kr, truth);
+  LossConfig cfg;
+  cfg.K_rgb = Kr;
+  cfg.blur_taps = 21;
+  ThermalParams off = truth;
+  off.fx *= 1.01;
+  GpuLoss loss(gpu::Device::global(), pairs[0].width, pairs[0].height, pairs[0].thermal_width, pairs[0].thermal_height,
+               int(pairs.size()), cfg);
+  const double before = loss_over_pairs(loss, pairs, int(pairs.size()), off);
+  for (LossPair& p : pairs) p = within_view(p, Kr, truth, 6.0);  // in place: the same addresses
+  GpuLoss fresh(gpu::Device::global(), pairs[0].width, pairs[0].height, pairs[0].thermal_width, pairs[0].thermal_height,
+                int(pairs.size()), cfg);
+  const double expected = loss_over_pairs(fresh, pairs, int(pairs.size()), off);
+  // Without forgetting, the cache by address keeps the old images.
+  CHECK(loss_over_pairs(loss, pairs, int(pairs.size()), off) == before);
+  loss.forget_uploads();
+  CHECK(loss_over_pairs(loss, pairs, int(pairs.size()), off) == expected);
+  CHECK(expected != before);
 }

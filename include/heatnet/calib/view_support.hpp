@@ -5,10 +5,11 @@
 // bare RGB edge where it lands outside (calib/loss.hpp: else pushing pixels out would lower
 // it). That makes coverage itself part of the objective: a shorter focal length draws more of
 // the RGB view into the thermal image, and each pixel drawn in trades its bare edge for a
-// (smaller) difference. The minimum then sits at a focal length short of the truth, the more so
-// the wider the blur (measured at the truth with sigma 3: 1.1-1.2% short on the small rig,
-// 0.25% at 640x512). Fixing the set of pixels for a while, to those landing well inside at the
-// current estimate, leaves the loss only the alignment to work on.
+// (smaller) difference, so the minimum sits at a shorter focal length than the truth
+// (tests/calib/view_support_test.cpp: -3.2% free, +0.17% fixed). Fixing the set of pixels for a
+// while, to those landing well inside at the current estimate, leaves the loss only the
+// alignment to work on. The synthetic world's own focal bias at sigma 3 (0.25% short at
+// 640x512) is not this one: it stays with the support fixed.
 #include "heatnet/calib/camera_model.hpp"
 #include "heatnet/calib/loss.hpp"
 
