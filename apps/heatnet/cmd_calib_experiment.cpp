@@ -151,6 +151,9 @@ void add_calib_experiment_command(CLI::App& app) {
   auto fixed_support = std::make_shared<bool>(false);
   cmd->add_flag("--fixed-support", *fixed_support,
                 "Sum the loss over the pixels landing inside the thermal image at each stage's start (renewed at every halving)");
+  auto axis = std::make_shared<bool>(false);
+  cmd->add_flag("--axis-coordinates", *axis,
+                "Optimise cx, cy as where the RGB optical axis lands (calib/axis_coordinates.hpp): the rotation-principal point valley becomes one coordinate");
   cmd->add_flag("--probe", *probe, "Only print the loss between the truth and the initial guess, per pyramid level");
   cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
   cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
@@ -260,6 +263,7 @@ void add_calib_experiment_command(CLI::App& app) {
     o.loss.edge_scale = calib::parse_edge_scale(*edge_scale);
     o.mask_occlusion = *occlusion;
     o.fixed_support = *fixed_support;
+    o.axis_coordinates = *axis;
     o.loss.blur_sigma = *sigma;
     o.loss.blur_taps = *taps;
     o.progress = [](int it, int total, double loss) {
@@ -334,19 +338,21 @@ void add_calib_experiment_command(CLI::App& app) {
     const auto format = [&](char* buf, size_t size) {
       return std::snprintf(
           buf, size,
-          "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"edge_scale\": \"%s\", \"occlusion\": %s, \"fixed_support\": %s, \"pairs\": %zu, "
+          "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"edge_scale\": \"%s\", \"occlusion\": %s, \"fixed_support\": %s, \"axis_coordinates\": %s, \"pairs\": %zu, "
           "\"rgb\": [%d, %d], \"thermal\": [%d, %d], "
           "\"iterations\": %lld, \"seconds\": %.2f, \"ms_per_iteration\": %.2f, \"load_seconds\": %.2f, "
           "\"before\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
           "\"after\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
+          "\"xi\": [%.7f, %.7f, %.7f, %.7f, %.7f, %.7f], \"K\": [%.4f, %.4f, %.4f, %.4f], "
           "\"dist\": [%.5f, %.5f, %.6f, %.6f], \"dist_true\": [%.5f, %.5f, %.6f, %.6f], \"final_loss\": %.6g, "
           "\"after_axes\": {\"rot_deg\": [%.4f, %.4f, %.4f], \"trans_cm\": [%.3f, %.3f, %.3f], "
           "\"focal_pct\": [%.3f, %.3f], \"pp_px\": [%.3f, %.3f]}}",
           (unsigned long long)*seed, depth->c_str(), schedule->c_str(), edge_scale->c_str(),
-          *occlusion ? "true" : "false", *fixed_support ? "true" : "false", lp.size(), lp[0].width, lp[0].height, lp[0].thermal_width,
+          *occlusion ? "true" : "false", *fixed_support ? "true" : "false", *axis ? "true" : "false", lp.size(), lp[0].width, lp[0].height, lp[0].thermal_width,
           lp[0].thermal_height, r.iterations, r.seconds, 1e3 * r.seconds / double(std::max(1LL, r.iterations)), load_s,
           before.reproj_px, before.rot_deg, before.trans_cm, before.focal_pct, before.pp_px, after.reproj_px,
-          after.rot_deg, after.trans_cm, after.focal_pct, after.pp_px, r.params.dist[0], r.params.dist[1],
+          after.rot_deg, after.trans_cm, after.focal_pct, after.pp_px, r.params.xi[0], r.params.xi[1], r.params.xi[2],
+          r.params.xi[3], r.params.xi[4], r.params.xi[5], r.params.fx, r.params.fy, r.params.cx, r.params.cy, r.params.dist[0], r.params.dist[1],
           r.params.dist[2], r.params.dist[3], truth.dist[0], truth.dist[1], truth.dist[2], truth.dist[3], r.final_loss,
           after.rot_axes_deg.x, after.rot_axes_deg.y, after.rot_axes_deg.z, after.trans_axes_cm.x,
           after.trans_axes_cm.y, after.trans_axes_cm.z, after.focal_axes_pct.x, after.focal_axes_pct.y,

@@ -17,7 +17,7 @@ namespace {
 
 struct CalibrateArgs {
   std::string data, rig, out, depth = "stereo", schedule = "paper", edge_scale = "fixed";
-  bool occlusion = false, fixed_support = false;
+  bool occlusion = false, fixed_support = false, axis_coordinates = false;
   int iterations = 0, batch = 10, pairs = 600;
   uint64_t seed = 1;
   bool small_angle = false, quiet = false;
@@ -47,6 +47,7 @@ void run(const CalibrateArgs& a) {
   o.loss.edge_scale = calib::parse_edge_scale(a.edge_scale);
   o.mask_occlusion = a.occlusion;
   o.fixed_support = a.fixed_support;
+  o.axis_coordinates = a.axis_coordinates;
   if (!a.quiet) o.progress = progress_bar;
   calib::CalibRun r = calib::calibrate(gpu::Device::global(), pairs, init, o);
   calib::CalibResult res;
@@ -100,6 +101,8 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_flag("--occlusion", a->occlusion, "Leave out the RGB pixels the thermal camera cannot see (re-found at every stage)");
   cmd->add_flag("--fixed-support", a->fixed_support,
                 "Sum the loss over the pixels landing inside the thermal image at each stage's start (renewed at every halving)");
+  cmd->add_flag("--axis-coordinates", a->axis_coordinates,
+                "Optimise cx, cy as where the RGB optical axis lands: the rotation-principal point valley becomes one coordinate");
   cmd->add_option("--iterations", a->iterations, "Total iterations (default: the schedule's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", a->batch, "Pairs per iteration (default 10)")->check(CLI::PositiveNumber);
   cmd->add_option("--pairs", a->pairs, "Random pairs drawn from the drive (default 600)")->check(CLI::PositiveNumber);

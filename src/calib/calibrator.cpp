@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "heatnet/calib/axis_coordinates.hpp"
 #include "heatnet/calib/lbfgs.hpp"
 #include "heatnet/calib/occlusion.hpp"
 #include "heatnet/calib/view_support.hpp"
@@ -67,16 +68,20 @@ void to_full_resolution(ParamVec& g, double s) {
   for (int k = 6; k < 10; ++k) g[size_t(k)] *= s;
 }
 
-// An L-BFGS stage in the variables theta / base_lr, so that a unit in each is one Adam step.
+// An L-BFGS stage in the variables x / base_lr (x: the search coordinates), so that a unit in
+// each is one Adam step.
 ParamVec lbfgs_stage(GpuLoss& loss, const std::vector<LossPair>& lp, ExpForm form, double s, const Stage& st,
-                     int batch, const double* base_lr, const ParamVec& theta, const std::function<void(double)>& on_step) {
+                     int batch, const double* base_lr, const AxisCoordinates& ax, const ParamVec& x,
+                     const std::function<void(double)>& on_step) {
   ParamVec z0;
-  for (int k = 0; k < kNumParams; ++k) z0[size_t(k)] = theta[size_t(k)] / base_lr[k];
+  for (int k = 0; k < kNumParams; ++k) z0[size_t(k)] = x[size_t(k)] / base_lr[k];
   const Objective f = [&](const ParamVec& z, ParamVec& gz) {
-    ParamVec th;
-    for (int k = 0; k < kNumParams; ++k) th[size_t(k)] = z[size_t(k)] * base_lr[k];
-    const double L = loss_over_pairs(loss, lp, batch, scale_params(ThermalParams::from_vector(th, form), s), &gz);
+    ParamVec xz;
+    for (int k = 0; k < kNumParams; ++k) xz[size_t(k)] = z[size_t(k)] * base_lr[k];
+    const ThermalParams th = ThermalParams::from_vector(ax.to_params(xz), form);
+    const double L = loss_over_pairs(loss, lp, batch, scale_params(th, s), &gz);
     to_full_resolution(gz, s);
+    gz = ax.gradient_to_search(gz);
     for (int k = 0; k < kNumParams; ++k) gz[size_t(k)] *= base_lr[k];
     return L;
   };
@@ -176,7 +181,11 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
   const double px = pairs[0].thermal_width / 640.0;
   const double base_lr[kNumParams] = {2e-4, 2e-4, 2e-4, 5e-4, 5e-4, 5e-4, 0.5 * px, 0.5 * px, 0.5 * px, 0.5 * px,
                                       2e-3, 1e-3, 1e-4, 1e-4};
-  ParamVec theta = init.to_vector(), m{}, v{};
+  // The optimiser's variables x: the parameters, or the axis coordinates
+  // (calib/axis_coordinates.hpp).
+  const AxisCoordinates ax{o.axis_coordinates, init.fx, init.fy};
+  ParamVec x = ax.to_search(init.to_vector()), m{}, v{};
+  const auto estimate = [&] { return ThermalParams::from_vector(ax.to_params(x), init.form); };
   const double b1 = 0.9, b2 = 0.999, eps = 1e-12;
   long long t = 0;
   std::mt19937_64 rng(o.seed);
@@ -184,7 +193,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
   const int batch = std::min<int>(o.batch, int(pairs.size()));
   for (const Stage& st : o.stages) {
     if (st.iterations == 0) continue;
-    if (follows_estimate) build_levels(ThermalParams::from_vector(theta, init.form), st.level);
+    if (follows_estimate) build_levels(estimate(), st.level);
     const double s = std::ldexp(1.0, -st.level);
     const auto& lp = levels[size_t(st.level)];
     LossConfig cfg = o.loss;
@@ -196,7 +205,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
       const uint64_t per_pair = uint64_t(lp[0].width) * lp[0].height * 16 * sizeof(float);
       const int chunk = int(std::clamp<uint64_t>((uint64_t(1) << 30) / per_pair, uint64_t(batch), lp.size()));
       GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, chunk, cfg);
-      theta = lbfgs_stage(loss, lp, init.form, s, st, chunk, base_lr, theta, [&](double L) {
+      x = lbfgs_stage(loss, lp, init.form, s, st, chunk, base_lr, ax, x, [&](double L) {
         ++t;
         run.loss_curve.push_back(L);
         if (o.progress) o.progress(int(t), total, L);
@@ -207,7 +216,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     std::vector<size_t> order(lp.size());
     for (int it = 0; it < st.iterations; ++it) {
       if (o.fixed_support && it > 0 && it % st.halve_every == 0) {
-        build_levels(ThermalParams::from_vector(theta, init.form), st.level);
+        build_levels(estimate(), st.level);
         loss.forget_uploads();  // the pairs changed in place, at the same addresses
       }
       // A batch without repeats: the first `batch` of a fresh partial shuffle.
@@ -220,9 +229,9 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
       }
       loss.set_batch(b);
       ParamVec g;
-      const ThermalParams level_params = scale_params(ThermalParams::from_vector(theta, init.form), s);
-      const double L = loss.evaluate(level_params, &g);
+      const double L = loss.evaluate(scale_params(estimate(), s), &g);
       to_full_resolution(g, s);
+      g = ax.gradient_to_search(g);
       ++t;
       const double lr_t = st.lr_scale * std::ldexp(1.0, -(it / st.halve_every));
       for (int k = 0; k < kNumParams; ++k) {
@@ -230,13 +239,13 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
         m[K] = b1 * m[K] + (1 - b1) * g[K];
         v[K] = b2 * v[K] + (1 - b2) * g[K] * g[K];
         const double mh = m[K] / (1 - std::pow(b1, double(t))), vh = v[K] / (1 - std::pow(b2, double(t)));
-        theta[K] -= lr_t * base_lr[k] * mh / (std::sqrt(vh) + eps);
+        x[K] -= lr_t * base_lr[k] * mh / (std::sqrt(vh) + eps);
       }
       run.loss_curve.push_back(L);
       if (o.progress) o.progress(int(t), total, L);
     }
   }
-  run.params = ThermalParams::from_vector(theta, init.form);
+  run.params = estimate();
   run.iterations = t;
   const size_t tail = std::min<size_t>(10, run.loss_curve.size());
   for (size_t i = run.loss_curve.size() - tail; i < run.loss_curve.size(); ++i) run.final_loss += run.loss_curve[i] / double(tail);

@@ -48,6 +48,10 @@ struct CalibOptions {
   // (calib/view_support.hpp): removes coverage's pull towards shorter focal lengths (not the
   // bias that dominates on the synthetic world; off by default).
   bool fixed_support = false;
+  // Optimise in the optical-axis coordinates (calib/axis_coordinates.hpp): cx, cy replaced by
+  // where the RGB optical axis lands, so that the rotation-principal point valley is one
+  // coordinate.
+  bool axis_coordinates = false;
   // Called after every iteration: (iteration done, total, loss of the batch).
   std::function<void(int, int, double)> progress;
 };
