@@ -86,7 +86,8 @@ void add_calibrate_command(CLI::App& app) {
       "resolution, 1250 iterations), pyramid-fine (pyramid, then 1000 at full resolution with a sigma-1 blur),\n"
       "pyramid-lbfgs (pyramid, 500 at sigma 1, then 40 L-BFGS steps on all pairs at sigma 0.5), pyramid2 (1/2,\n"
       "1/1, 900 iterations), or a stage list: comma-separated L:ITERS:HALVE:LR[:SIGMA:TAPS] (Adam at pyramid\n"
-      "level L, step halved every HALVE, from LR times the base step) or lbfgs:L:STEPS[:SIGMA:TAPS];\n"
+      "level L, step halved every HALVE, from LR times the base step), lbfgs:L:STEPS[:SIGMA:TAPS] (L-BFGS on\n"
+      "all pairs) or newton:L:STEPS[:SIGMA:TAPS] (the same in variables scaled by the Hessian measured first);\n"
       "--iterations rescales any. Most accurate on the synthetic rig: --schedule pyramid-lbfgs --edge-scale\n"
       "centred --occlusion.");
   auto a = std::make_shared<CalibrateArgs>();

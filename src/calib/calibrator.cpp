@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "heatnet/calib/axis_coordinates.hpp"
+#include "heatnet/calib/curvature.hpp"
 #include "heatnet/calib/lbfgs.hpp"
 #include "heatnet/calib/occlusion.hpp"
 #include "heatnet/calib/view_support.hpp"
@@ -27,8 +28,8 @@ namespace {
 // moves a little before the support is rebuilt.
 constexpr double kSupportMargin = 2.0;
 
-// Stages separated by commas: "level:iterations:halve_every:lr_scale[:sigma:taps]" (Adam) or
-// "lbfgs:level:steps[:sigma:taps]".
+// Stages separated by commas: "level:iterations:halve_every:lr_scale[:sigma:taps]" (Adam),
+// "lbfgs:level:steps[:sigma:taps]" or "newton:level:steps[:sigma:taps]".
 std::vector<Stage> parse_stage_list(const std::string& text) {
   std::vector<Stage> s;
   std::stringstream list(text);
@@ -37,21 +38,24 @@ std::vector<Stage> parse_stage_list(const std::string& text) {
     std::vector<double> f;
     std::stringstream fields(item);
     std::string field;
-    const bool lbfgs = item.rfind("lbfgs:", 0) == 0;
-    if (lbfgs) std::getline(fields, field, ':');  // the "lbfgs" tag
+    const bool newton = item.rfind("newton:", 0) == 0;
+    const bool lbfgs = newton || item.rfind("lbfgs:", 0) == 0;
+    if (lbfgs) std::getline(fields, field, ':');  // the "lbfgs" or "newton" tag
     while (std::getline(fields, field, ':')) {
       char* end = nullptr;
       f.push_back(std::strtod(field.c_str(), &end));
       if (field.empty() || *end != '\0') throw UsageError("schedule stage '" + item + "': '" + field + "' is not a number");
     }
     if (lbfgs) {
-      if (f.size() != 2 && f.size() != 4) throw UsageError("schedule stage '" + item + "': want lbfgs:level:steps[:sigma:taps]");
+      if (f.size() != 2 && f.size() != 4)
+        throw UsageError("schedule stage '" + item + "': want " + (newton ? "newton" : "lbfgs") + ":level:steps[:sigma:taps]");
       f.insert(f.begin() + 2, {1.0, 1.0});  // halving and lr unused
     }
     if (f.size() != 4 && f.size() != 6)
       throw UsageError("schedule stage '" + item + "': want level:iterations:halve_every:lr_scale[:sigma:taps]");
     Stage st{int(f[0]), int(f[1]), int(f[2]), f[3]};
     st.lbfgs = lbfgs;
+    st.newton = newton;
     if (f.size() == 6) st.blur_sigma = f[4], st.blur_taps = int(f[5]);
     if (st.level < 0 || st.level > 4 || st.iterations < 1 || st.halve_every < 1 || !(st.lr_scale > 0) ||
         (f.size() == 6 && (!(st.blur_sigma > 0) || st.blur_taps < 1 || st.blur_taps % 2 == 0)))
@@ -92,7 +96,8 @@ ParamVec lbfgs_stage(GpuLoss& loss, const std::vector<LossPair>& lp, ExpForm for
     ++done;
     on_step(L);
   };
-  const LbfgsResult r = minimise_lbfgs(f, z0, lo);
+  // The Hessian's difference step: one Adam step in every variable.
+  const LbfgsResult r = st.newton ? minimise_newton_scaled(f, z0, 1.0, lo) : minimise_lbfgs(f, z0, lo);
   for (; done < st.iterations; ++done) on_step(r.value);  // stopped early: the curve still has every step
   ParamVec out;
   for (int k = 0; k < kNumParams; ++k) out[size_t(k)] = r.x[size_t(k)] * base_lr[k];

@@ -60,7 +60,7 @@ LbfgsResult minimise_lbfgs(const Objective& f, const ParamVec& x0, const LbfgsOp
       if (!(slope < 0)) break;
     }
     double step = 1;
-    if (mem.empty()) {  // first step (or a restart): unit length in the largest coordinate
+    if (mem.empty() && !o.newton_scaled) {  // first step (or a restart): unit length in the largest coordinate
       double big = 0;
       for (double v : d) big = std::max(big, std::abs(v));
       step = big > 0 ? 1 / big : 0;

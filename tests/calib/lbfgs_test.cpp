@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "heatnet/calib/curvature.hpp"
 #include "heatnet/calib/lbfgs.hpp"
 #include "heatnet/calib/calibrator.hpp"
 #include "heatnet/error.hpp"
@@ -99,4 +100,51 @@ TEST_CASE("calibrator: schedules as stage lists, L-BFGS stages among them, and b
   for (const char* bad : {"2:600:200", "2:600:x:1", "2:600:200:1:1", "0:10:5:1:1:6", "lbfgs:0", "lbfgs:0:0", "-1:5:5:1",
                           "0:10:5:0", "fast"})
     CHECK_THROWS_AS(named_schedule(bad), UsageError);
+}
+
+TEST_CASE("Newton-scaled L-BFGS crosses a narrow valley in a few steps where plain L-BFGS crawls") {
+  // A quadratic whose valley runs diagonally between two coordinates, curvature 1e-6 along it
+  // and 1 across, plus 12 mildly scaled coordinates: the rotation-principal point valley's shape.
+  const double along = 1e-6;
+  const Objective f = [&](const ParamVec& x, ParamVec& g) {
+    const double u = (x[0] + x[1]) / std::sqrt(2.0), v = (x[0] - x[1]) / std::sqrt(2.0);
+    double L = 0.5 * (along * u * u + v * v);
+    const double du = along * u, dv = v;
+    g[0] = (du + dv) / std::sqrt(2.0);
+    g[1] = (du - dv) / std::sqrt(2.0);
+    for (size_t k = 2; k < g.size(); ++k) {
+      const double c = 1 + 0.1 * double(k);
+      L += 0.5 * c * x[k] * x[k];
+      g[k] = c * x[k];
+    }
+    return L;
+  };
+  ParamVec x0{};
+  x0[0] = 1000, x0[1] = 1000;  // far down the valley: u = 1414, v = 0
+  for (size_t k = 2; k < x0.size(); ++k) x0[k] = 1;
+  ParamVec g{};
+  const double start = f(x0, g);
+  LbfgsOptions o;
+  o.iterations = 5;
+  const LbfgsResult plain = minimise_lbfgs(f, x0, o);
+  const LbfgsResult scaled = minimise_newton_scaled(f, x0, 1.0, o);
+  ParamVec gs{};
+  CHECK(scaled.value < 1e-9 * start);
+  CHECK(std::abs(scaled.x[0]) < 1e-3);
+  CHECK(scaled.evaluations > kNumParams);  // the Hessian's evaluations are counted
+  CHECK(plain.value > 1e3 * scaled.value);  // what the scaling buys
+  CHECK(f(scaled.x, gs) == Approx(scaled.value));
+}
+
+TEST_CASE("newton stages parse like lbfgs stages") {
+  const auto s = named_schedule("newton:1:20:0.5:5,lbfgs:0:4");
+  REQUIRE(s.size() == 2);
+  CHECK(s[0].lbfgs);
+  CHECK(s[0].newton);
+  CHECK(s[0].level == 1);
+  CHECK(s[0].iterations == 20);
+  CHECK(s[0].blur_taps == 5);
+  CHECK(s[1].lbfgs);
+  CHECK_FALSE(s[1].newton);
+  CHECK_THROWS_AS(named_schedule("newton:1"), UsageError);
 }

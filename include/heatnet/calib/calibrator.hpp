@@ -33,6 +33,10 @@ struct Stage {
   // valleys, which batch noise hides from Adam; each step costs all pairs (about 1.3
   // evaluations of them on average).
   bool lbfgs = false;
+  // With lbfgs: first measure the 14x14 Hessian by differences of the gradient at the stage's
+  // start and run L-BFGS in Newton-scaled variables (calib/curvature.hpp; 15 more
+  // evaluations), so that its first steps follow the objective's valleys.
+  bool newton = false;
 };
 
 struct CalibOptions {
@@ -65,8 +69,8 @@ struct CalibOptions {
 // step: the wide blur's minimum is pulled by unrelated edges nearby, see calib/loss.hpp),
 // "pyramid-lbfgs" (pyramid, 500 iterations at sigma 1, then 40 L-BFGS steps on all pairs at
 // sigma 0.5, 5 taps: the batch noise hides the objective's valleys from Adam). A name with
-// ':' is a stage list: "L:ITERS:HALVE:LR[:SIGMA:TAPS]" (Adam) or "lbfgs:L:STEPS[:SIGMA:TAPS]",
-// comma-separated; a bad one is a UsageError naming the stage. `iterations`
+// ':' is a stage list: "L:ITERS:HALVE:LR[:SIGMA:TAPS]" (Adam), "lbfgs:L:STEPS[:SIGMA:TAPS]" or
+// "newton:L:STEPS[:SIGMA:TAPS]" (L-BFGS in Newton-scaled variables), comma-separated; a bad one is a UsageError naming the stage. `iterations`
 // > 0 rescales the iteration counts (and halving periods) to that total.
 std::vector<Stage> named_schedule(const std::string& name, int iterations = 0);
 

@@ -18,6 +18,9 @@ struct LbfgsOptions {
   int memory = 8;           // (s, y) pairs kept
   int max_backtracks = 12;  // halvings of a step before giving up
   double armijo = 1e-4;     // sufficient-decrease constant
+  // The variables are Newton-scaled (calib/curvature.hpp): a first step (or a restart) tries
+  // the whole -gradient, the Newton step, instead of unit length in the largest coordinate.
+  bool newton_scaled = false;
   // Called after each accepted step with (step, objective).
   std::function<void(int, double)> progress;
 };
