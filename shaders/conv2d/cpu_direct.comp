@@ -52,8 +52,20 @@ void main() {
   const int plane = int(pc.Hp * pc.Q4v), chan = int(pc.S) * plane;
   // 4 channels at a time through all R x S taps: their rows stay in cache across the taps.
   const int img = int(pc.off0 / 4u) + int(n * pc.Cp) * chan + int(p * uint(pc.sh) * pc.Q4v);
+#ifdef FLAT_TAPS
+  // One loop over (4 channels, r, s), the tap and channel moves made by selects: nested tap
+  // loops measured about half as fast on llvmpipe as this.
+  const int rstep = int(uint(pc.dh) * pc.Q4v);
+  const int steps = c4n * int(pc.R * pc.S), S = int(pc.S), R = int(pc.R);
+  int xi = img, s = 0, r = 0;
+  for (int step = 0; step < steps; ++step) {
+    {
+      {
+#else
   for (int c4 = 0; c4 < c4n; ++c4) {
-#ifdef ONE_TAP
+#endif
+#if defined(FLAT_TAPS)
+#elif defined(ONE_TAP)
     // 1x1: no tap loops (llvmpipe pays for entering a loop, measured ~2x on 1x1 layers).
     {
       {
@@ -62,10 +74,28 @@ void main() {
     for (uint r = 0; r < pc.R; ++r) {
       for (uint s = 0; s < pc.S; ++s) {
 #endif
+#ifndef FLAT_TAPS
         const int xi = img + 4 * c4 * chan + int(s) * plane + int(r * uint(pc.dh) * pc.Q4v);
+#endif
         vec4 b[TN][4];
         [[unroll]] for (int u = 0; u < TN; u++)
           [[unroll]] for (int j = 0; j < 4; j++) b[u][j] = imageLoad(xs, xi + j * chan + qofs[u]);
+#ifdef ACC_MAJOR
+        // All operands first, then each accumulator takes its four channels' products in
+        // one run (the same adds in the same order as below, so the same bits).
+        vec4 wv[TM4][4];
+        [[unroll]] for (int t = 0; t < TM4; t++)
+          [[unroll]] for (int j = 0; j < 4; j++) wv[t][j] = imageLoad(wpk, wi + j * wstep + t);
+        [[unroll]] for (int t = 0; t < TM4; t++) {
+          [[unroll]] for (int e = 0; e < 4; e++) {
+            [[unroll]] for (int u = 0; u < TN; u++) {
+              vec4 a = acc[u][4 * t + e];
+              [[unroll]] for (int j = 0; j < 4; j++) a += b[u][j] * wv[t][j][e];
+              acc[u][4 * t + e] = a;
+            }
+          }
+        }
+#else
         [[unroll]] for (int t = 0; t < TM4; t++) {
           [[unroll]] for (int j = 0; j < 4; j++) {
             vec4 wv = imageLoad(wpk, wi + j * wstep + t);
@@ -77,7 +107,20 @@ void main() {
             }
           }
         }
+#endif
         wi += 4 * wstep;
+#ifdef FLAT_TAPS
+        // next s; past the last, the next r; past the last r, the next 4 channels
+        ++s;
+        xi += plane;
+        const bool ws = s == S;
+        xi += ws ? rstep - S * plane : 0;
+        s = ws ? 0 : s;
+        r = ws ? r + 1 : r;
+        const bool wr = r == R;
+        xi += wr ? 4 * chan - R * rstep : 0;
+        r = wr ? 0 : r;
+#endif
       }
     }
   }

@@ -41,17 +41,49 @@ void main() {
   [[unroll]] for (int t = 0; t < TK; t++)
     [[unroll]] for (int j = 0; j < TC; j++) acc[t][j] = vec4(0.0);
   const uint row_end = min((gl_WorkGroupID.z + 1u) * pc.split_rows, pc.N * pc.P);
+#ifdef FLAT_ROWS
+  // One loop over (row, q4), the row moves made by selects: the nested row and column loops
+  // measured slower on llvmpipe (as cpu_direct's tap loops).
+  const uint row0 = gl_WorkGroupID.z * pc.split_rows;
+  const int q4n = int(pc.Q4v), steps = row0 < row_end ? int(row_end - row0) * q4n : 0;
+  uint n = row0 / pc.P, p = row0 % pc.P;
+  int ximg = int(n * pc.Cp) * chan, xrow = int(p * uint(pc.sh) * pc.Q4v);  // image, row in it
+  int dyrow = int(pc.off0 / 4u) + int(n * pc.K) * kplane + int(p * pc.Q4v);
+  const int xstep = int(uint(pc.sh) * pc.Q4v), P = int(pc.P);
+  int q4 = 0, pi = int(p);
+  for (int step = 0; step < steps; ++step) {
+    {
+#else
   for (uint row = gl_WorkGroupID.z * pc.split_rows; row < row_end; ++row) {
     const uint n = row / pc.P, p = row % pc.P;
     const int xrow = int(n * pc.Cp) * chan + int(p * uint(pc.sh) * pc.Q4v);
     const int dyrow = int(pc.off0 / 4u) + int(n * pc.K) * kplane + int(p * pc.Q4v);
     for (int q4 = 0; q4 < int(pc.Q4v); ++q4) {
+#endif
       vec4 v[TC];
+#ifdef FLAT_ROWS
+      [[unroll]] for (int j = 0; j < TC; j++) v[j] = imageLoad(xs, cb[j] + ximg + xrow + q4);
+#else
       [[unroll]] for (int j = 0; j < TC; j++) v[j] = imageLoad(xs, cb[j] + xrow + q4);
+#endif
       [[unroll]] for (int t = 0; t < TK; t++) {
         vec4 g = imageLoad(dy, dyrow + kofs[t] + q4);
         [[unroll]] for (int j = 0; j < TC; j++) acc[t][j] += g * v[j];
       }
+#ifdef FLAT_ROWS
+      // next q4; past the row's end, the next row; past an image's last row, the next image
+      ++q4;
+      const bool wq = q4 == q4n;
+      q4 = wq ? 0 : q4;
+      dyrow += wq ? q4n : 0;
+      xrow += wq ? xstep : 0;
+      pi = wq ? pi + 1 : pi;
+      const bool wp = pi == P;
+      pi = wp ? 0 : pi;
+      xrow = wp ? 0 : xrow;
+      ximg += wp ? int(pc.Cp) * chan : 0;
+      dyrow += wp ? int(pc.K - 1u) * kplane : 0;
+#endif
     }
   }
   const uint base = pc.off2 + gl_WorkGroupID.z * pc.K * crs;

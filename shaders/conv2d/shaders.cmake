@@ -30,15 +30,21 @@ endforeach()
 # Shifted-pack kernels (tap_push.glsl): _mN / _kN_cM are register-tile sizes.
 heatnet_shader(NAME conv2d/pack_shift SOURCE pack_shift.comp)
 heatnet_shader(NAME conv2d/pack_taps SOURCE pack_taps.comp)
-# _1x1 variants drop the tap loops.
+# _1x1 variants drop the tap loops. a_ / f_ (the defaults): each accumulator takes a step's four
+# products in one run (ACC_MAJOR); f_ runs (channels, taps) as one flat loop. The plain names
+# are the older kernels (HEATNET_CONV_TAPS_LEGACY=1).
 foreach(tile "8;1" "8;2" "16;1" "16;2" "16;4" "32;1" "32;2")
   list(GET tile 0 tm)
   list(GET tile 1 tn)
   heatnet_shader(NAME conv2d/cpu_direct_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn})
   heatnet_shader(NAME conv2d/cpu_direct_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP)
+  heatnet_shader(NAME conv2d/cpu_direct_f_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ACC_MAJOR FLAT_TAPS)
+  heatnet_shader(NAME conv2d/cpu_direct_a_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR)
 endforeach()
+# f_ (the default): (row, column vec4) as one flat loop; cpu_wgrad_x_: the older nested loops.
 foreach(tile "8;4" "8;8" "16;4" "16;8")
   list(GET tile 0 tk)
   list(GET tile 1 tc)
   heatnet_shader(NAME conv2d/cpu_wgrad_x_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc})
+  heatnet_shader(NAME conv2d/cpu_wgrad_f_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS)
 endforeach()

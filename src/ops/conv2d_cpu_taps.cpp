@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "env_switch.hpp"
 #include "ops/conv2d_internal.hpp"
 
 namespace heatnet::ops::conv {
@@ -38,6 +39,11 @@ WgradTile wgrad_tile(int64_t K) {
   }
   return {K <= 8 ? 8 : 16, 8};  // measured best of the four on the benchmark layers
 }
+
+// The kernels below before their loops were flattened (nested tap / row loops, cpu_direct's
+// channel-major step): HEATNET_CONV_TAPS_LEGACY=1, read on every call, for before/after
+// benchmarks and the bit comparison test (the same adds in the same order: the same bits).
+bool taps_legacy() { return detail::env_switch("HEATNET_CONV_TAPS_LEGACY"); }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
@@ -119,8 +125,10 @@ bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tenso
   // cpu_tile measured 1.6x faster there (fewer accumulators per lane, more lanes busy).
   if (pr.N * cells < 32 && pr.C * pr.R * pr.S >= 1024) return false;
   Tensor wp = pack_taps(g, pr, w, bias, dgrad, tile.tm);
+  const bool one_tap = pr.R == 1 && pr.S == 1;
   gpu::Kernel& k =
-      dev.kernels().get(std::string("conv2d/cpu_direct_") + (pr.R == 1 && pr.S == 1 ? "1x1_" : "") + "m" +
+      dev.kernels().get(std::string("conv2d/cpu_direct_") + (taps_legacy() ? "" : one_tap ? "a_" : "f_") +
+                        (one_tap ? "1x1_" : "") + "m" +
                         std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
   const int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, out_img});
   const int64_t chunk = batch_chunk(dev.profile(), pr.N, biggest, (cells + kLanes - 1) / kLanes + 1);
@@ -166,7 +174,7 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pr.pack_per_image()}), 1);
   const WgradTile tile = wgrad_tile(g.K);
-  gpu::Kernel& k = dev.kernels().get("conv2d/cpu_wgrad_x_k" + std::to_string(tile.tk) + "_c" + std::to_string(tile.tc));
+  gpu::Kernel& k = dev.kernels().get(std::string(taps_legacy() ? "conv2d/cpu_wgrad_x_k" : "conv2d/cpu_wgrad_f_k") + std::to_string(tile.tk) + "_c" + std::to_string(tile.tc));
   const uint32_t gx = ceil_div(ceil_div(g.crs(), tile.tc), kLanes), gy = ceil_div(g.K, tile.tk);
   // Enough workgroups for every core (and a few more for balance), at least 8 rows each.
   const int64_t rows = std::min(chunk, g.N) * g.P;

@@ -130,6 +130,31 @@ TEST_CASE("conv2d reference backward matches finite differences of the reference
 TEST_CASE("conv2d reference path matches the CPU reference") { check_path(ConvPath::Reference); }
 TEST_CASE("conv2d cpu-device path matches the CPU reference") { check_path(ConvPath::CpuDevice); }
 TEST_CASE("conv2d gpu path matches the CPU reference") { check_path(ConvPath::Gpu); }
+// The shifted-pack kernels before their loops were flattened stay the before/after kernels.
+TEST_CASE("conv2d cpu-device legacy shifted-pack kernels match the CPU reference") {
+  setenv("HEATNET_CONV_TAPS_LEGACY", "1", 1);
+  check_path(ConvPath::CpuDevice);
+  unsetenv("HEATNET_CONV_TAPS_LEGACY");
+}
+// The flat loops make the same adds in the same order as the nested ones: the same bits.
+TEST_CASE("conv2d cpu-device flat-loop kernels give the legacy kernels' bits") {
+  uint32_t seed = 500;
+  for (const ConvShape& s : kShapes) {
+    INFO(describe(s));
+    Data d = conv_data(s, seed += 10);
+    Tensor x = Tensor::from(x_shape(s), d.x), w = Tensor::from(w_shape(s), d.w), b = Tensor::from({s.K}, d.b);
+    Tensor dy = Tensor::from(y_shape(s), d.dy);
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPS_LEGACY", [&] {
+      return ops::conv2d(x, w, &b, params_of(s), ConvPath::CpuDevice).to_vector<float>();
+    }));
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPS_LEGACY", [&] {
+      return ops::conv2d_backward(dy, x, w, true, false, false, params_of(s), ConvPath::CpuDevice).grad_input.to_vector<float>();
+    }));
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPS_LEGACY", [&] {
+      return ops::conv2d_backward(dy, x, w, false, true, false, params_of(s), ConvPath::CpuDevice).grad_weight.to_vector<float>();
+    }));
+  }
+}
 TEST_CASE("conv2d auto path matches the CPU reference") {
   ConvPath chosen = ops::resolve_conv_path(ConvPath::Auto, gpu::Device::global());
   CHECK(chosen == (gpu::Device::global().profile().is_cpu ? ConvPath::CpuDevice : ConvPath::Gpu));
