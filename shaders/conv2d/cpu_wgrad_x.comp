@@ -37,15 +37,26 @@ void main() {
   const int kplane = int(pc.P * pc.Q4v);
   int kofs[TK];
   [[unroll]] for (int t = 0; t < TK; t++) kofs[t] = int(min(k0 + uint(t), pc.K - 1u)) * kplane;
+#ifdef PAIRS
+  float acc[TK][TC];  // one sum a column
+  [[unroll]] for (int t = 0; t < TK; t++)
+    [[unroll]] for (int j = 0; j < TC; j++) acc[t][j] = 0.0;
+#else
   vec4 acc[TK][TC];
   [[unroll]] for (int t = 0; t < TK; t++)
     [[unroll]] for (int j = 0; j < TC; j++) acc[t][j] = vec4(0.0);
+#endif
   const uint row_end = min((gl_WorkGroupID.z + 1u) * pc.split_rows, pc.N * pc.P);
 #ifdef FLAT_ROWS
   // One loop over (row, q4), the row moves made by selects: the nested row and column loops
   // measured slower on llvmpipe (as cpu_direct's tap loops).
   const uint row0 = gl_WorkGroupID.z * pc.split_rows;
-  const int q4n = int(pc.Q4v), steps = row0 < row_end ? int(row_end - row0) * q4n : 0;
+  const int q4n = int(pc.Q4v);
+#ifdef PAIRS
+  const int steps = row0 < row_end ? int(row_end - row0) * (q4n / 2) : 0;
+#else
+  const int steps = row0 < row_end ? int(row_end - row0) * q4n : 0;
+#endif
   uint n = row0 / pc.P, p = row0 % pc.P;
   int ximg = int(n * pc.Cp) * chan, xrow = int(p * uint(pc.sh) * pc.Q4v);  // image, row in it
   int dyrow = int(pc.off0 / 4u) + int(n * pc.K) * kplane + int(p * pc.Q4v);
@@ -60,6 +71,23 @@ void main() {
     const int dyrow = int(pc.off0 / 4u) + int(n * pc.K) * kplane + int(p * pc.Q4v);
     for (int q4 = 0; q4 < int(pc.Q4v); ++q4) {
 #endif
+#ifdef PAIRS
+      // Two column vec4s a trip (Q4v even), each column's eight products added in the lane
+      // before its accumulator: a float a column is read and written once for eight products
+      // (vec4 sums taking two products a trip measured 1.4-1.6x slower).
+      vec4 v0[TC], v1[TC];
+      [[unroll]] for (int j = 0; j < TC; j++) {
+        v0[j] = imageLoad(xs, cb[j] + ximg + xrow + q4);
+        v1[j] = imageLoad(xs, cb[j] + ximg + xrow + q4 + 1);
+      }
+      [[unroll]] for (int t = 0; t < TK; t++) {
+        vec4 g0 = imageLoad(dy, dyrow + kofs[t] + q4), g1 = imageLoad(dy, dyrow + kofs[t] + q4 + 1);
+        [[unroll]] for (int j = 0; j < TC; j++) {
+          acc[t][j] += dot(g0, v0[j]) + dot(g1, v1[j]);
+        }
+      }
+      ++q4;
+#else
       vec4 v[TC];
 #ifdef FLAT_ROWS
       [[unroll]] for (int j = 0; j < TC; j++) v[j] = imageLoad(xs, cb[j] + ximg + xrow + q4);
@@ -70,6 +98,7 @@ void main() {
         vec4 g = imageLoad(dy, dyrow + kofs[t] + q4);
         [[unroll]] for (int j = 0; j < TC; j++) acc[t][j] += g * v[j];
       }
+#endif
 #ifdef FLAT_ROWS
       // next q4; past the row's end, the next row; past an image's last row, the next image
       ++q4;
@@ -86,10 +115,15 @@ void main() {
 #endif
     }
   }
+#ifdef PAIRS
+#define HN_SUM(a) (a)
+#else
+#define HN_SUM(a) dot(a, vec4(1.0))
+#endif
   const uint base = pc.off2 + gl_WorkGroupID.z * pc.K * crs;
   [[unroll]] for (int t = 0; t < TK; t++) {
     if (k0 + uint(t) >= pc.K) break;
     [[unroll]] for (int j = 0; j < TC; j++)
-      if (col0 + uint(j) < crs) part[base + (k0 + uint(t)) * crs + col0 + uint(j)] = dot(acc[t][j], vec4(1.0));
+      if (col0 + uint(j) < crs) part[base + (k0 + uint(t)) * crs + col0 + uint(j)] = HN_SUM(acc[t][j]);
   }
 }

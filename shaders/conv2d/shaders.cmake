@@ -41,10 +41,12 @@ foreach(tile "8;1" "8;2" "16;1" "16;2" "16;4" "32;1" "32;2")
   heatnet_shader(NAME conv2d/cpu_direct_f_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ACC_MAJOR FLAT_TAPS)
   heatnet_shader(NAME conv2d/cpu_direct_a_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR)
 endforeach()
-# f_ (the default): (row, column vec4) as one flat loop; cpu_wgrad_x_: the older nested loops.
-foreach(tile "8;4" "8;8" "16;4" "16;8")
+# cpu_wgrad_x_: the older nested loops (HEATNET_CONV_TAPS_LEGACY=1); f_: (row, column vec4) as
+# one flat loop, the same bits; d_ (Q4v even): two column vec4s a trip, one float sum a column.
+foreach(tile "8;4" "8;8" "16;4" "16;8" "16;16")
   list(GET tile 0 tk)
   list(GET tile 1 tc)
   heatnet_shader(NAME conv2d/cpu_wgrad_x_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc})
   heatnet_shader(NAME conv2d/cpu_wgrad_f_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS)
+  heatnet_shader(NAME conv2d/cpu_wgrad_d_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS PAIRS)
 endforeach()

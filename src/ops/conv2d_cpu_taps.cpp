@@ -174,7 +174,11 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pr.pack_per_image()}), 1);
   const WgradTile tile = wgrad_tile(g.K);
-  gpu::Kernel& k = dev.kernels().get(std::string(taps_legacy() ? "conv2d/cpu_wgrad_x_k" : "conv2d/cpu_wgrad_f_k") + std::to_string(tile.tk) + "_c" + std::to_string(tile.tc));
+  // cpu_wgrad_d (even Q4v): two column vec4s a trip and one float sum a column, which changes
+  // the order of the adds; cpu_wgrad_f keeps the legacy kernel's order and bits.
+  const char* kind = taps_legacy() ? "x" : q4 % 2 == 0 ? "d" : "f";
+  gpu::Kernel& k = dev.kernels().get(std::string("conv2d/cpu_wgrad_") + kind + "_k" + std::to_string(tile.tk) + "_c" +
+                                     std::to_string(tile.tc));
   const uint32_t gx = ceil_div(ceil_div(g.crs(), tile.tc), kLanes), gy = ceil_div(g.K, tile.tk);
   // Enough workgroups for every core (and a few more for balance), at least 8 rows each.
   const int64_t rows = std::min(chunk, g.N) * g.P;

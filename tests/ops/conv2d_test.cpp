@@ -80,8 +80,7 @@ void check_path(ConvPath path) {
 }
 
 // Two runs of grad-weight and grad-bias give the same bits (fixed-order reductions).
-void check_deterministic(ConvPath path) {
-  ConvShape s{2, 8, 16, 20, 12, 3, 3, 1, 1, 1, 1, 1, 1};
+void check_deterministic(ConvPath path, const ConvShape& s) {
   Data d = conv_data(s, 7);
   Tensor x = Tensor::from(x_shape(s), d.x), w = Tensor::from(w_shape(s), d.w), dy = Tensor::from(y_shape(s), d.dy);
   auto a = ops::conv2d_backward(dy, x, w, false, true, true, params_of(s), path);
@@ -150,9 +149,11 @@ TEST_CASE("conv2d cpu-device flat-loop kernels give the legacy kernels' bits") {
     CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPS_LEGACY", [&] {
       return ops::conv2d_backward(dy, x, w, true, false, false, params_of(s), ConvPath::CpuDevice).grad_input.to_vector<float>();
     }));
-    CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPS_LEGACY", [&] {
-      return ops::conv2d_backward(dy, x, w, false, true, false, params_of(s), ConvPath::CpuDevice).grad_weight.to_vector<float>();
-    }));
+    // grad-weight with an even count of column vec4s takes cpu_wgrad_d, whose adds differ.
+    if (s.Q() % 4 != 0 || (s.Q() / 4) % 2 == 1)
+      CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPS_LEGACY", [&] {
+        return ops::conv2d_backward(dy, x, w, false, true, false, params_of(s), ConvPath::CpuDevice).grad_weight.to_vector<float>();
+      }));
   }
 }
 TEST_CASE("conv2d auto path matches the CPU reference") {
@@ -168,7 +169,8 @@ TEST_CASE("conv2d auto path matches the CPU reference") {
 TEST_CASE("conv2d grad-weight and grad-bias are bit-identical run to run") {
   for (ConvPath path : {ConvPath::Reference, ConvPath::CpuDevice, ConvPath::Gpu}) {
     INFO(ops::conv_path_name(path));
-    check_deterministic(path);
+    check_deterministic(path, {2, 8, 16, 20, 12, 3, 3, 1, 1, 1, 1, 1, 1});
+    check_deterministic(path, {2, 8, 16, 16, 12, 3, 3, 1, 1, 1, 1, 1, 1});  // cpu_wgrad_d: Q4v even
   }
 }
 
