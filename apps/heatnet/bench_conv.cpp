@@ -112,6 +112,11 @@ void add_bench_conv(CLI::App& bench) {
     }
     nlohmann::json results = nlohmann::json::array();
     run_conv_benchmarks(dev, peak, *paths, *batches, *only, *repeats, results);
+    if (!dev.stream().timings().empty()) {  // HEATNET_PROFILE=1: device time by kernel, all runs
+      std::printf("\ndevice time by kernel (HEATNET_PROFILE, every run above):\n");
+      for (const auto& [name, t] : dev.stream().timings())
+        std::printf("  %10.1f ms  x%-6lld %s\n", t.total_ms, static_cast<long long>(t.count), name.c_str());
+    }
     if (!json_path->empty()) {
       nlohmann::json j = {{"device", dev.profile().name}, {"driver", dev.profile().driver},
                           {"fma_peak_gflops", peak.gflops}, {"fma_peak_variant", peak.variant},

@@ -29,7 +29,9 @@ foreach(n 2 4)
 endforeach()
 # Shifted-pack kernels (tap_push.glsl): _mN / _kN_cM are register-tile sizes.
 heatnet_shader(NAME conv2d/pack_shift SOURCE pack_shift.comp)
+heatnet_shader(NAME conv2d/pack_shift_grid SOURCE pack_shift_grid.comp)
 heatnet_shader(NAME conv2d/pack_taps SOURCE pack_taps.comp)
+heatnet_shader(NAME conv2d/pack_taps_grid SOURCE pack_taps_grid.comp)
 # _1x1 variants drop the tap loops. a_ / f_ (the defaults): each accumulator takes a step's four
 # products in one run (ACC_MAJOR); f_ runs (channels, taps) as one flat loop. The plain names
 # are the older kernels (HEATNET_CONV_TAPS_LEGACY=1).

@@ -91,11 +91,19 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
   Packed out;
   out.keep = Tensor(dev, {nb * pr.pack_per_image()});
   out.b = bind(out.keep);
-  gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift");
   TapPush push = pr.push();
   push.N = u32(nb), push.off0 = sb.off;
-  dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
-                        dev.stream().groups_for(k, uint64_t(out.keep.numel() / 4)));
+  const int64_t planes = nb * pr.Cp() * pr.S;
+  // pack_shift_grid: no per-lane division (the same values); the pack starts its binding.
+  if (!taps_legacy() && out.b.off == 0 && planes <= 65535 && pr.Hp() <= 8 * kMaxLoopTrips) {
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift_grid");
+    dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
+                          {ceil_div(pr.Q4v(), 8), 1, u32(planes)});
+  } else {
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift");
+    dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
+                          dev.stream().groups_for(k, uint64_t(out.keep.numel() / 4)));
+  }
   return out;
 }
 
@@ -104,13 +112,20 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
   gpu::Device& dev = w.storage()->device();
   const int64_t blocks = (pr.K + tm - 1) / tm;
   Tensor packed(dev, {blocks * (pr.R * pr.S * pr.Cp() + 1) * tm});
-  gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps");
   Bound wb = bind(w), bb = bias ? bind(*bias) : wb, pb = bind(packed);
   TapPush push{};
   push.C = u32(g.C), push.K = u32(g.K), push.R = u32(g.R), push.S = u32(g.S), push.Cp = u32(pr.Cp());
   push.cols = u32(tm / 4), push.off0 = wb.off, push.off1 = bb.off, push.off2 = pb.off;
   push.flags = (bias ? 1u : 0u) | (dgrad ? 2u : 0u);
-  dev.stream().dispatch(k, {wb.span, bb.span, pb.span}, push, dev.stream().groups_for(k, uint64_t(packed.numel())));
+  // pack_taps_grid: a source channel a lane, no per-lane division (the same values).
+  if (!taps_legacy() && pb.off % 4 == 0 && blocks <= 65535) {
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_grid");
+    dev.stream().dispatch(k, {wb.span, bb.span, pb.span}, push,
+                          {ceil_div(pr.Cp(), kLanes), u32(pr.R * pr.S + 1), u32(blocks)});
+  } else {
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps");
+    dev.stream().dispatch(k, {wb.span, bb.span, pb.span}, push, dev.stream().groups_for(k, uint64_t(packed.numel())));
+  }
   return packed;
 }
 
