@@ -8,7 +8,8 @@
 // + c%4. Workgroup y == R*S makes the bias row (lane c == 0).
 #include "tap_push.glsl"
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer Wt { float w[]; };
+// imageLoad on a texel buffer: inlined by llvmpipe, cheaper than a storage-buffer load a lane.
+layout(r32f, binding = 0) readonly uniform imageBuffer w;
 layout(std430, binding = 1) readonly buffer B { float bias[]; };
 layout(std430, binding = 2) writeonly buffer Dst { vec4 dst[]; };
 void main() {
@@ -30,7 +31,7 @@ void main() {
           o[e] = (pc.flags & 1u) != 0u ? bias[pc.off1 + m] : 0.0;
         } else if (c < nsrc) {
           const uint k = dgrad ? c : m, ch = dgrad ? m : c;
-          o[e] = w[pc.off0 + (k * pc.C + ch) * rs + t];
+          o[e] = imageLoad(w, int(pc.off0 + (k * pc.C + ch) * rs + t)).x;
         }
       }
     }

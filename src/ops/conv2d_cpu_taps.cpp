@@ -120,7 +120,7 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
   // pack_taps_grid: a source channel a lane, no per-lane division (the same values).
   if (!taps_legacy() && pb.off % 4 == 0 && blocks <= 65535) {
     gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_grid");
-    dev.stream().dispatch(k, {wb.span, bb.span, pb.span}, push,
+    dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32_SFLOAT), bb.span, pb.span}, push,
                           {ceil_div(pr.Cp(), kLanes), u32(pr.R * pr.S + 1), u32(blocks)});
   } else {
     gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps");
@@ -137,8 +137,9 @@ bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tenso
   const DirectTile tile = direct_tile(pr.K, pr.Q4v());
   const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
   // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
-  // cpu_tile measured 1.6x faster there (fewer accumulators per lane, more lanes busy).
-  if (pr.N * cells < 32 && pr.C * pr.R * pr.S >= 1024) return false;
+  // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid
+  // cpu_direct is 1.6-1.9x faster than cpu_tile, so only the legacy kernels keep the rule.
+  if (taps_legacy() && pr.N * cells < 32 && pr.C * pr.R * pr.S >= 1024) return false;
   Tensor wp = pack_taps(g, pr, w, bias, dgrad, tile.tm);
   const bool one_tap = pr.R == 1 && pr.S == 1;
   gpu::Kernel& k =
