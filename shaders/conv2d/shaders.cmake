@@ -32,6 +32,7 @@ heatnet_shader(NAME conv2d/pack_shift SOURCE pack_shift.comp)
 heatnet_shader(NAME conv2d/pack_shift_grid SOURCE pack_shift_grid.comp)
 heatnet_shader(NAME conv2d/pack_taps SOURCE pack_taps.comp)
 heatnet_shader(NAME conv2d/pack_taps_grid SOURCE pack_taps_grid.comp)
+heatnet_shader(NAME conv2d/pack_taps_1x1 SOURCE pack_taps_1x1.comp)
 # _1x1 variants drop the tap loops. a_ / f_ (the defaults): each accumulator takes a step's four
 # products in one run (ACC_MAJOR); f_ runs (channels, taps) as one flat loop. The plain names
 # are the older kernels (HEATNET_CONV_TAPS_LEGACY=1).

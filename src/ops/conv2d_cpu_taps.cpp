@@ -117,8 +117,14 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
   push.C = u32(g.C), push.K = u32(g.K), push.R = u32(g.R), push.S = u32(g.S), push.Cp = u32(pr.Cp());
   push.cols = u32(tm / 4), push.off0 = wb.off, push.off1 = bb.off, push.off2 = pb.off;
   push.flags = (bias ? 1u : 0u) | (dgrad ? 2u : 0u);
-  // pack_taps_grid: a source channel a lane, no per-lane division (the same values).
-  if (!taps_legacy() && pb.off % 4 == 0 && blocks <= 65535) {
+  // pack_taps_grid: a source channel a lane, no per-lane division; pack_taps_1x1: vec4 loads
+  // where the channel counts allow (both the same values as pack_taps).
+  const bool vec1x1 = g.R == 1 && g.S == 1 && g.C % 4 == 0 && g.K % 4 == 0 && wb.off % 4 == 0;
+  if (!taps_legacy() && vec1x1 && pb.off % 4 == 0 && blocks <= 65535) {
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_1x1");
+    dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), bb.span, pb.span}, push,
+                          {ceil_div(pr.Cp() / 4, kLanes), 2, u32(blocks)});
+  } else if (!taps_legacy() && pb.off % 4 == 0 && blocks <= 65535) {
     gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_grid");
     dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32_SFLOAT), bb.span, pb.span}, push,
                           {ceil_div(pr.Cp(), kLanes), u32(pr.R * pr.S + 1), u32(blocks)});

@@ -36,6 +36,10 @@ const std::vector<ConvShape> kShapes = {
     // of column vec4s (the second of a lane's pair clamped), 16-channel grad-weight tiles.
     {1, 37, 9, 11, 36, 3, 3, 1, 1, 1, 1, 1, 1},
     {2, 7, 12, 12, 33, 3, 3, 1, 1, 2, 2, 2, 2},  // dilated, Q % 4 == 0: grad-weight by vec4s
+    // 1x1 weights packed by vec4s (channels % 4 == 0): unaligned rows (a pack), aligned rows
+    // (none) with a ragged second 32-channel block.
+    {2, 8, 6, 9, 12, 1, 1, 1, 1, 0, 0, 1, 1},
+    {1, 12, 4, 8, 40, 1, 1, 1, 1, 0, 0, 1, 1},
 };
 
 ops::Conv2dParams params_of(const ConvShape& s) { return {s.sh, s.sw, s.ph, s.pw, s.dh, s.dw}; }
