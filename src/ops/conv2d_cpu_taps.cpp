@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "env_switch.hpp"
 #include "ops/conv2d_internal.hpp"
 
 namespace heatnet::ops::conv {
@@ -38,6 +39,11 @@ WgradTile wgrad_tile(int64_t K) {
   }
   return {K <= 8 ? 8 : 16, 8};  // measured best of the four on the benchmark layers
 }
+
+// The kernels below before their loops were flattened (nested tap / row loops, cpu_direct's
+// channel-major step): HEATNET_CONV_TAPS_LEGACY=1, read on every call, for before/after
+// benchmarks and the bit comparison test (the same adds in the same order: the same bits).
+bool taps_legacy() { return detail::env_switch("HEATNET_CONV_TAPS_LEGACY"); }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
@@ -85,11 +91,19 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
   Packed out;
   out.keep = Tensor(dev, {nb * pr.pack_per_image()});
   out.b = bind(out.keep);
-  gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift");
   TapPush push = pr.push();
   push.N = u32(nb), push.off0 = sb.off;
-  dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
-                        dev.stream().groups_for(k, uint64_t(out.keep.numel() / 4)));
+  const int64_t planes = nb * pr.Cp() * pr.S;
+  // pack_shift_grid: no per-lane division (the same values); the pack starts its binding.
+  if (!taps_legacy() && out.b.off == 0 && planes <= 65535 && pr.Hp() <= 8 * kMaxLoopTrips) {
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift_grid");
+    dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
+                          {ceil_div(pr.Q4v(), 8), 1, u32(planes)});
+  } else {
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift");
+    dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
+                          dev.stream().groups_for(k, uint64_t(out.keep.numel() / 4)));
+  }
   return out;
 }
 
@@ -98,13 +112,26 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
   gpu::Device& dev = w.storage()->device();
   const int64_t blocks = (pr.K + tm - 1) / tm;
   Tensor packed(dev, {blocks * (pr.R * pr.S * pr.Cp() + 1) * tm});
-  gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps");
   Bound wb = bind(w), bb = bias ? bind(*bias) : wb, pb = bind(packed);
   TapPush push{};
   push.C = u32(g.C), push.K = u32(g.K), push.R = u32(g.R), push.S = u32(g.S), push.Cp = u32(pr.Cp());
   push.cols = u32(tm / 4), push.off0 = wb.off, push.off1 = bb.off, push.off2 = pb.off;
   push.flags = (bias ? 1u : 0u) | (dgrad ? 2u : 0u);
-  dev.stream().dispatch(k, {wb.span, bb.span, pb.span}, push, dev.stream().groups_for(k, uint64_t(packed.numel())));
+  // pack_taps_grid: a source channel a lane, no per-lane division; pack_taps_1x1: vec4 loads
+  // where the channel counts allow (both the same values as pack_taps).
+  const bool vec1x1 = g.R == 1 && g.S == 1 && g.C % 4 == 0 && g.K % 4 == 0 && wb.off % 4 == 0;
+  if (!taps_legacy() && vec1x1 && pb.off % 4 == 0 && blocks <= 65535) {
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_1x1");
+    dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), bb.span, pb.span}, push,
+                          {ceil_div(pr.Cp() / 4, kLanes), 2, u32(blocks)});
+  } else if (!taps_legacy() && pb.off % 4 == 0 && blocks <= 65535) {
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_grid");
+    dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32_SFLOAT), bb.span, pb.span}, push,
+                          {ceil_div(pr.Cp(), kLanes), u32(pr.R * pr.S + 1), u32(blocks)});
+  } else {
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps");
+    dev.stream().dispatch(k, {wb.span, bb.span, pb.span}, push, dev.stream().groups_for(k, uint64_t(packed.numel())));
+  }
   return packed;
 }
 
@@ -116,11 +143,14 @@ bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tenso
   const DirectTile tile = direct_tile(pr.K, pr.Q4v());
   const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
   // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
-  // cpu_tile measured 1.6x faster there (fewer accumulators per lane, more lanes busy).
-  if (pr.N * cells < 32 && pr.C * pr.R * pr.S >= 1024) return false;
+  // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid
+  // cpu_direct is 1.6-1.9x faster than cpu_tile, so only the legacy kernels keep the rule.
+  if (taps_legacy() && pr.N * cells < 32 && pr.C * pr.R * pr.S >= 1024) return false;
   Tensor wp = pack_taps(g, pr, w, bias, dgrad, tile.tm);
+  const bool one_tap = pr.R == 1 && pr.S == 1;
   gpu::Kernel& k =
-      dev.kernels().get(std::string("conv2d/cpu_direct_") + (pr.R == 1 && pr.S == 1 ? "1x1_" : "") + "m" +
+      dev.kernels().get(std::string("conv2d/cpu_direct_") + (taps_legacy() ? "" : one_tap ? "a_" : "f_") +
+                        (one_tap ? "1x1_" : "") + "m" +
                         std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
   const int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, out_img});
   const int64_t chunk = batch_chunk(dev.profile(), pr.N, biggest, (cells + kLanes - 1) / kLanes + 1);
@@ -166,7 +196,11 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pr.pack_per_image()}), 1);
   const WgradTile tile = wgrad_tile(g.K);
-  gpu::Kernel& k = dev.kernels().get("conv2d/cpu_wgrad_x_k" + std::to_string(tile.tk) + "_c" + std::to_string(tile.tc));
+  // cpu_wgrad_d (even Q4v): two column vec4s a trip and one float sum a column, which changes
+  // the order of the adds; cpu_wgrad_f keeps the legacy kernel's order and bits.
+  const char* kind = taps_legacy() ? "x" : q4 % 2 == 0 ? "d" : "f";
+  gpu::Kernel& k = dev.kernels().get(std::string("conv2d/cpu_wgrad_") + kind + "_k" + std::to_string(tile.tk) + "_c" +
+                                     std::to_string(tile.tc));
   const uint32_t gx = ceil_div(ceil_div(g.crs(), tile.tc), kLanes), gy = ceil_div(g.K, tile.tk);
   // Enough workgroups for every core (and a few more for balance), at least 8 rows each.
   const int64_t rows = std::min(chunk, g.N) * g.P;

@@ -36,6 +36,10 @@ const std::vector<ConvShape> kShapes = {
     // of column vec4s (the second of a lane's pair clamped), 16-channel grad-weight tiles.
     {1, 37, 9, 11, 36, 3, 3, 1, 1, 1, 1, 1, 1},
     {2, 7, 12, 12, 33, 3, 3, 1, 1, 2, 2, 2, 2},  // dilated, Q % 4 == 0: grad-weight by vec4s
+    // 1x1 weights packed by vec4s (channels % 4 == 0): unaligned rows (a pack), aligned rows
+    // (none) with a ragged second 32-channel block.
+    {2, 8, 6, 9, 12, 1, 1, 1, 1, 0, 0, 1, 1},
+    {1, 12, 4, 8, 40, 1, 1, 1, 1, 0, 0, 1, 1},
 };
 
 ops::Conv2dParams params_of(const ConvShape& s) { return {s.sh, s.sw, s.ph, s.pw, s.dh, s.dw}; }
@@ -80,8 +84,7 @@ void check_path(ConvPath path) {
 }
 
 // Two runs of grad-weight and grad-bias give the same bits (fixed-order reductions).
-void check_deterministic(ConvPath path) {
-  ConvShape s{2, 8, 16, 20, 12, 3, 3, 1, 1, 1, 1, 1, 1};
+void check_deterministic(ConvPath path, const ConvShape& s) {
   Data d = conv_data(s, 7);
   Tensor x = Tensor::from(x_shape(s), d.x), w = Tensor::from(w_shape(s), d.w), dy = Tensor::from(y_shape(s), d.dy);
   auto a = ops::conv2d_backward(dy, x, w, false, true, true, params_of(s), path);
@@ -130,6 +133,33 @@ TEST_CASE("conv2d reference backward matches finite differences of the reference
 TEST_CASE("conv2d reference path matches the CPU reference") { check_path(ConvPath::Reference); }
 TEST_CASE("conv2d cpu-device path matches the CPU reference") { check_path(ConvPath::CpuDevice); }
 TEST_CASE("conv2d gpu path matches the CPU reference") { check_path(ConvPath::Gpu); }
+// The shifted-pack kernels before their loops were flattened stay the before/after kernels.
+TEST_CASE("conv2d cpu-device legacy shifted-pack kernels match the CPU reference") {
+  setenv("HEATNET_CONV_TAPS_LEGACY", "1", 1);
+  check_path(ConvPath::CpuDevice);
+  unsetenv("HEATNET_CONV_TAPS_LEGACY");
+}
+// The flat loops make the same adds in the same order as the nested ones: the same bits.
+TEST_CASE("conv2d cpu-device flat-loop kernels give the legacy kernels' bits") {
+  uint32_t seed = 500;
+  for (const ConvShape& s : kShapes) {
+    INFO(describe(s));
+    Data d = conv_data(s, seed += 10);
+    Tensor x = Tensor::from(x_shape(s), d.x), w = Tensor::from(w_shape(s), d.w), b = Tensor::from({s.K}, d.b);
+    Tensor dy = Tensor::from(y_shape(s), d.dy);
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPS_LEGACY", [&] {
+      return ops::conv2d(x, w, &b, params_of(s), ConvPath::CpuDevice).to_vector<float>();
+    }));
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPS_LEGACY", [&] {
+      return ops::conv2d_backward(dy, x, w, true, false, false, params_of(s), ConvPath::CpuDevice).grad_input.to_vector<float>();
+    }));
+    // grad-weight with an even count of column vec4s takes cpu_wgrad_d, whose adds differ.
+    if (s.Q() % 4 != 0 || (s.Q() / 4) % 2 == 1)
+      CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPS_LEGACY", [&] {
+        return ops::conv2d_backward(dy, x, w, false, true, false, params_of(s), ConvPath::CpuDevice).grad_weight.to_vector<float>();
+      }));
+  }
+}
 TEST_CASE("conv2d auto path matches the CPU reference") {
   ConvPath chosen = ops::resolve_conv_path(ConvPath::Auto, gpu::Device::global());
   CHECK(chosen == (gpu::Device::global().profile().is_cpu ? ConvPath::CpuDevice : ConvPath::Gpu));
@@ -143,7 +173,8 @@ TEST_CASE("conv2d auto path matches the CPU reference") {
 TEST_CASE("conv2d grad-weight and grad-bias are bit-identical run to run") {
   for (ConvPath path : {ConvPath::Reference, ConvPath::CpuDevice, ConvPath::Gpu}) {
     INFO(ops::conv_path_name(path));
-    check_deterministic(path);
+    check_deterministic(path, {2, 8, 16, 20, 12, 3, 3, 1, 1, 1, 1, 1, 1});
+    check_deterministic(path, {2, 8, 16, 16, 12, 3, 3, 1, 1, 1, 1, 1, 1});  // cpu_wgrad_d: Q4v even
   }
 }
 
