@@ -158,7 +158,7 @@ void add_calib_experiment_command(CLI::App& app) {
   cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
   cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
   cmd->add_option("--depth", *depth, "stereo (default) or files")->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", *schedule, "paper (default), pyramid, pyramid-fine, pyramid-lbfgs, pyramid2, or a stage list (below)");
+  cmd->add_option("--schedule", *schedule, "paper (default), pyramid, pyramid-fine, pyramid-lbfgs, pyramid-newton, pyramid2, or a stage list (below)");
   cmd->add_option("--iterations", *iterations, "Total iterations (default: the schedule's)");
   cmd->add_option("--pairs", *pairs, "Pairs (default 600, or all the drive has)");
   cmd->add_option("--batch", *batch, "Batch (default 10)");

@@ -84,11 +84,12 @@ void add_calibrate_command(CLI::App& app) {
       "and beside it <stem>_camchain.yaml, <stem>_loss.png, <stem>_before.png, <stem>_after.png.\n"
       "Schedules: paper (8000 iterations at full resolution, step halved every 500), pyramid (1/4, 1/2, 1/1\n"
       "resolution, 1250 iterations), pyramid-fine (pyramid, then 1000 at full resolution with a sigma-1 blur),\n"
-      "pyramid-lbfgs (pyramid, 500 at sigma 1, then 40 L-BFGS steps on all pairs at sigma 0.5), pyramid2 (1/2,\n"
+      "pyramid-lbfgs (pyramid, 500 at sigma 1, then 40 L-BFGS steps on all pairs at sigma 0.5), pyramid-newton\n"
+      "(the same, its L-BFGS in variables scaled by the Hessian measured first), pyramid2 (1/2,\n"
       "1/1, 900 iterations), or a stage list: comma-separated L:ITERS:HALVE:LR[:SIGMA:TAPS] (Adam at pyramid\n"
       "level L, step halved every HALVE, from LR times the base step), lbfgs:L:STEPS[:SIGMA:TAPS] (L-BFGS on\n"
       "all pairs) or newton:L:STEPS[:SIGMA:TAPS] (the same in variables scaled by the Hessian measured first);\n"
-      "--iterations rescales any. Most accurate on the synthetic rig: --schedule pyramid-lbfgs --edge-scale\n"
+      "--iterations rescales any. Most accurate on the synthetic rig: --schedule pyramid-newton --edge-scale\n"
       "centred --occlusion.");
   auto a = std::make_shared<CalibrateArgs>();
   cmd->add_option("--data", a->data, "Drive folder (or a folder of drives: all of them)")->required()->type_name("DIR");
@@ -96,7 +97,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--out", a->out, "Calibration output (JSON)")->required()->type_name("CALIB.json");
   cmd->add_option("--depth", a->depth, "stereo (OpenCV SGBM on fl_rgb/fr_rgb, default) or files")
       ->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", a->schedule, "paper (default), pyramid, pyramid-fine, pyramid-lbfgs, pyramid2, or a stage list (below)");
+  cmd->add_option("--schedule", a->schedule, "paper (default), pyramid, pyramid-fine, pyramid-lbfgs, pyramid-newton, pyramid2, or a stage list (below)");
   cmd->add_option("--edge-scale", a->edge_scale, "fixed (default, the paper's), matched or centred (calib/loss.hpp)")
       ->check(CLI::IsMember({"fixed", "matched", "centred"}));
   cmd->add_flag("--occlusion", a->occlusion, "Leave out the RGB pixels the thermal camera cannot see (re-found at every stage)");

@@ -119,11 +119,14 @@ std::vector<Stage> named_schedule(const std::string& name, int iterations) {
   } else if (name == "pyramid-lbfgs") {
     s = {Stage{2, 600, 200, 1.0}, Stage{1, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}, Stage{0, 500, 125, 0.5, 1.0, 7},
          Stage{0, 40, 1, 1.0, 0.5, 5, true}};
+  } else if (name == "pyramid-newton") {
+    s = {Stage{2, 600, 200, 1.0}, Stage{1, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}, Stage{0, 500, 125, 0.5, 1.0, 7},
+         Stage{0, 40, 1, 1.0, 0.5, 5, true, true}};
   } else if (name == "pyramid2") {
     s = {Stage{1, 600, 200, 1.0}, Stage{0, 300, 100, 0.5}};
   } else {
     throw UsageError("unknown schedule '" + name +
-                     "' (paper, pyramid, pyramid-fine, pyramid-lbfgs, pyramid2 or a stage list L:ITERS:HALVE:LR[:SIGMA:TAPS],...)");
+                     "' (paper, pyramid, pyramid-fine, pyramid-lbfgs, pyramid-newton, pyramid2 or a stage list L:ITERS:HALVE:LR[:SIGMA:TAPS],...)");
   }
   if (iterations > 0) {
     int total = 0;

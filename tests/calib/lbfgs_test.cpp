@@ -147,4 +147,8 @@ TEST_CASE("newton stages parse like lbfgs stages") {
   CHECK(s[1].lbfgs);
   CHECK_FALSE(s[1].newton);
   CHECK_THROWS_AS(named_schedule("newton:1"), UsageError);
+  const auto pn = named_schedule("pyramid-newton"), pl = named_schedule("pyramid-lbfgs");
+  REQUIRE(pn.size() == pl.size());
+  CHECK((pn.back().newton && pn.back().lbfgs && !pl.back().newton));
+  CHECK((pn.back().iterations == pl.back().iterations && pn.back().blur_sigma == pl.back().blur_sigma));
 }

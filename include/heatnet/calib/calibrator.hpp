@@ -68,7 +68,8 @@ struct CalibOptions {
 // (pyramid, then 1000 full-resolution iterations with a sigma-1, 7-tap blur from half the
 // step: the wide blur's minimum is pulled by unrelated edges nearby, see calib/loss.hpp),
 // "pyramid-lbfgs" (pyramid, 500 iterations at sigma 1, then 40 L-BFGS steps on all pairs at
-// sigma 0.5, 5 taps: the batch noise hides the objective's valleys from Adam). A name with
+// sigma 0.5, 5 taps: the batch noise hides the objective's valleys from Adam),
+// "pyramid-newton" (the same with the last stage a newton one: the most accurate). A name with
 // ':' is a stage list: "L:ITERS:HALVE:LR[:SIGMA:TAPS]" (Adam), "lbfgs:L:STEPS[:SIGMA:TAPS]" or
 // "newton:L:STEPS[:SIGMA:TAPS]" (L-BFGS in Newton-scaled variables), comma-separated; a bad one is a UsageError naming the stage. `iterations`
 // > 0 rescales the iteration counts (and halving periods) to that total.
