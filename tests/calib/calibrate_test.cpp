@@ -119,6 +119,45 @@ TEST_CASE("calibrator: an L-BFGS stage on all pairs recovers the smooth scene's 
   for (size_t i = 1; i < r.loss_curve.size(); ++i) CHECK(r.loss_curve[i] <= r.loss_curve[i - 1]);
 }
 
+TEST_CASE("calibrator: a newton stage through the GPU loss recovers the smooth scene in 8 steps") {
+  const SmoothScene sc = smooth_scene();
+  CalibOptions o;
+  o.batch = 4;
+  o.loss.K_rgb = sc.K;
+  o.loss.blur_taps = 21;
+  o.stages[0] = Stage{0, 8, 1, 1.0};
+  o.stages[0].lbfgs = true;
+  const CalibRun l = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
+  o.stages[0].newton = true;
+  const CalibRun n = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
+  const double before = mean_reprojection(sc.init, sc.truth, sc.K, sc.pairs);
+  const double after_n = mean_reprojection(n.params, sc.truth, sc.K, sc.pairs);
+  const double after_l = mean_reprojection(l.params, sc.truth, sc.K, sc.pairs);
+  WARN("smooth scene, 8 steps: reprojection " << before << " px -> newton " << after_n << " px, plain L-BFGS " << after_l
+                                              << " px");
+  // This scene has no long valley, so both reach its floor (about 0.2 px, the 25-step L-BFGS
+  // test's); the newton stage must get there through the measured Hessian too.
+  CHECK(n.iterations == 8);
+  CHECK(after_n < 0.1 * before);
+  CHECK(after_n < 1.5 * after_l);
+  for (size_t i = 1; i < n.loss_curve.size(); ++i) CHECK(n.loss_curve[i] <= n.loss_curve[i - 1]);
+}
+
+TEST_CASE("calibrator: Adam in the optical-axis coordinates recovers the smooth scene") {
+  const SmoothScene sc = smooth_scene();
+  CalibOptions o;
+  o.stages = {Stage{0, 240, 80, 4.0}};
+  o.batch = 3;
+  o.loss.K_rgb = sc.K;
+  o.loss.blur_taps = 21;
+  o.axis_coordinates = true;
+  const CalibRun r = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
+  const double before = mean_reprojection(sc.init, sc.truth, sc.K, sc.pairs);
+  const double after = mean_reprojection(r.params, sc.truth, sc.K, sc.pairs);
+  WARN("smooth scene, axis coordinates: reprojection " << before << " px -> " << after << " px");
+  CHECK(after < 0.3 * before);
+}
+
 TEST_CASE("calibrator: with a fixed support, renewed at every halving, Adam still recovers the smooth scene") {
   const SmoothScene sc = smooth_scene();
   CalibOptions o;
