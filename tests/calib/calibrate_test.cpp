@@ -143,33 +143,34 @@ TEST_CASE("calibrator: a newton stage through the GPU loss recovers the smooth s
   for (size_t i = 1; i < n.loss_curve.size(); ++i) CHECK(n.loss_curve[i] <= n.loss_curve[i - 1]);
 }
 
-TEST_CASE("calibrator: Adam in the optical-axis coordinates recovers the smooth scene") {
+namespace {
+
+// 240 Adam iterations on the smooth scene, halved every 80, with one option set by `with`;
+// returns the reprojection error before and after.
+std::pair<double, double> adam_on_smooth_scene(bool CalibOptions::*with) {
   const SmoothScene sc = smooth_scene();
   CalibOptions o;
   o.stages = {Stage{0, 240, 80, 4.0}};
   o.batch = 3;
   o.loss.K_rgb = sc.K;
   o.loss.blur_taps = 21;
-  o.axis_coordinates = true;
+  o.*with = true;
   const CalibRun r = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
-  const double before = mean_reprojection(sc.init, sc.truth, sc.K, sc.pairs);
-  const double after = mean_reprojection(r.params, sc.truth, sc.K, sc.pairs);
+  CHECK(r.iterations == 240);
+  return {mean_reprojection(sc.init, sc.truth, sc.K, sc.pairs), mean_reprojection(r.params, sc.truth, sc.K, sc.pairs)};
+}
+
+}  // namespace
+
+TEST_CASE("calibrator: Adam in the optical-axis coordinates recovers the smooth scene") {
+  const auto [before, after] = adam_on_smooth_scene(&CalibOptions::axis_coordinates);
   WARN("smooth scene, axis coordinates: reprojection " << before << " px -> " << after << " px");
   CHECK(after < 0.3 * before);
 }
 
 TEST_CASE("calibrator: with a fixed support, renewed at every halving, Adam still recovers the smooth scene") {
-  const SmoothScene sc = smooth_scene();
-  CalibOptions o;
-  o.stages = {Stage{0, 240, 80, 4.0}};  // the support is rebuilt twice, at iterations 80 and 160
-  o.batch = 3;
-  o.loss.K_rgb = sc.K;
-  o.loss.blur_taps = 21;
-  o.fixed_support = true;
-  const CalibRun r = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
-  const double before = mean_reprojection(sc.init, sc.truth, sc.K, sc.pairs);
-  const double after = mean_reprojection(r.params, sc.truth, sc.K, sc.pairs);
+  // The support is rebuilt twice, at iterations 80 and 160.
+  const auto [before, after] = adam_on_smooth_scene(&CalibOptions::fixed_support);
   WARN("smooth scene, fixed support: reprojection " << before << " px -> " << after << " px");
-  CHECK(r.iterations == 240);
   CHECK(after < 0.3 * before);
 }
