@@ -10,21 +10,17 @@ namespace {
 constexpr size_t kPhiX = 3, kPhiY = 4, kCx = 8, kCy = 9;
 }
 
-ParamVec AxisCoordinates::to_search(const ParamVec& theta) const {
-  ParamVec v = theta;
-  if (!enabled) return v;
-  v[kCx] = theta[kCx] + fx0 * theta[kPhiY];
-  v[kCy] = theta[kCy] - fy0 * theta[kPhiX];
-  return v;
+// The map is a shear that leaves phi alone, so its inverse is the same shear negated.
+ParamVec AxisCoordinates::sheared(const ParamVec& a, double sign) const {
+  ParamVec b = a;
+  if (!enabled) return b;
+  b[kCx] += sign * fx0 * a[kPhiY];
+  b[kCy] -= sign * fy0 * a[kPhiX];
+  return b;
 }
 
-ParamVec AxisCoordinates::to_params(const ParamVec& v) const {
-  ParamVec theta = v;
-  if (!enabled) return theta;
-  theta[kCx] = v[kCx] - fx0 * v[kPhiY];
-  theta[kCy] = v[kCy] + fy0 * v[kPhiX];
-  return theta;
-}
+ParamVec AxisCoordinates::to_search(const ParamVec& theta) const { return sheared(theta, 1); }
+ParamVec AxisCoordinates::to_params(const ParamVec& v) const { return sheared(v, -1); }
 
 ParamVec AxisCoordinates::gradient_to_search(const ParamVec& g) const {
   ParamVec gv = g;

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace heatnet::calib {
 
@@ -24,8 +25,10 @@ ParamVec NewtonScaling::gradient_to_w(const ParamVec& g) const {
 
 NewtonScaling newton_scaling(const Objective& f, const ParamVec& z0, double h, double floor_ratio) {
   constexpr int n = kNumParams;
-  ParamVec g0{};
-  f(z0, g0);
+  NewtonScaling ns;
+  ns.z0 = z0;
+  ns.f0 = f(z0, ns.g0);
+  const ParamVec& g0 = ns.g0;
   Eigen::Matrix<double, n, n> H;
   for (int j = 0; j < n; ++j) {
     ParamVec z = z0, g{};
@@ -36,8 +39,6 @@ NewtonScaling newton_scaling(const Objective& f, const ParamVec& z0, double h, d
   const Eigen::Matrix<double, n, n> S = 0.5 * (H + H.transpose());
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, n, n>> eig(S);
   const double top = eig.eigenvalues().cwiseAbs().maxCoeff();
-  NewtonScaling ns;
-  ns.z0 = z0;
   for (int j = 0; j < n; ++j) {
     const double lambda = std::max(std::abs(eig.eigenvalues()(j)), floor_ratio * top);
     const double scale = lambda > 0 ? 1 / std::sqrt(lambda) : 1.0;
@@ -48,7 +49,12 @@ NewtonScaling newton_scaling(const Objective& f, const ParamVec& z0, double h, d
 
 LbfgsResult minimise_newton_scaled(const Objective& f, const ParamVec& z0, double h, const LbfgsOptions& options) {
   const NewtonScaling ns = newton_scaling(f, z0, h);
+  bool at_start = true;  // L-BFGS first asks for w = 0, which is z0: measured already
   const Objective fw = [&](const ParamVec& w, ParamVec& gw) {
+    if (std::exchange(at_start, false) && w == ParamVec{}) {
+      gw = ns.gradient_to_w(ns.g0);
+      return ns.f0;
+    }
     ParamVec gz{};
     const double L = f(ns.to_z(w), gz);
     gw = ns.gradient_to_w(gz);
@@ -58,7 +64,7 @@ LbfgsResult minimise_newton_scaled(const Objective& f, const ParamVec& z0, doubl
   o.newton_scaled = true;
   LbfgsResult r = minimise_lbfgs(fw, ParamVec{}, o);
   r.x = ns.to_z(r.x);
-  r.evaluations += kNumParams + 1;
+  r.evaluations += kNumParams;  // the Hessian's differences; its start is L-BFGS's first, counted there
   return r;
 }
 

@@ -106,7 +106,13 @@ TEST_CASE("Newton-scaled L-BFGS crosses a narrow valley in a few steps where pla
   // A quadratic whose valley runs diagonally between two coordinates, curvature 1e-6 along it
   // and 1 across, plus 12 mildly scaled coordinates: the rotation-principal point valley's shape.
   const double along = 1e-6;
+  int calls = 0, calls_at_start = 0;
+  ParamVec x0{};
+  x0[0] = 1000, x0[1] = 1000;  // far down the valley: u = 1414, v = 0
+  for (size_t k = 2; k < x0.size(); ++k) x0[k] = 1;
   const Objective f = [&](const ParamVec& x, ParamVec& g) {
+    ++calls;
+    calls_at_start += x == x0;
     const double u = (x[0] + x[1]) / std::sqrt(2.0), v = (x[0] - x[1]) / std::sqrt(2.0);
     double L = 0.5 * (along * u * u + v * v);
     const double du = along * u, dv = v;
@@ -119,15 +125,16 @@ TEST_CASE("Newton-scaled L-BFGS crosses a narrow valley in a few steps where pla
     }
     return L;
   };
-  ParamVec x0{};
-  x0[0] = 1000, x0[1] = 1000;  // far down the valley: u = 1414, v = 0
-  for (size_t k = 2; k < x0.size(); ++k) x0[k] = 1;
   ParamVec g{};
   const double start = f(x0, g);
   LbfgsOptions o;
   o.iterations = 5;
   const LbfgsResult plain = minimise_lbfgs(f, x0, o);
+  calls = calls_at_start = 0;
   const LbfgsResult scaled = minimise_newton_scaled(f, x0, 1.0, o);
+  // Every call counted, and the start measured once (the Hessian's, reused by L-BFGS).
+  CHECK(calls == scaled.evaluations);
+  CHECK(calls_at_start == 1);
   ParamVec gs{};
   CHECK(scaled.value < 1e-9 * start);
   CHECK(std::abs(scaled.x[0]) < 1e-3);

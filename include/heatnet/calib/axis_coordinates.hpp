@@ -22,6 +22,9 @@ struct AxisCoordinates {
   ParamVec to_params(const ParamVec& v) const;
   // d/dv from d/dtheta (the transpose of d theta / d v).
   ParamVec gradient_to_search(const ParamVec& g_theta) const;
+
+ private:
+  ParamVec sheared(const ParamVec& a, double sign) const;
 };
 
 }  // namespace heatnet::calib

@@ -34,7 +34,7 @@ struct Stage {
   // evaluations of them on average).
   bool lbfgs = false;
   // With lbfgs: first measure the 14x14 Hessian by differences of the gradient at the stage's
-  // start and run L-BFGS in Newton-scaled variables (calib/curvature.hpp; 15 more
+  // start and run L-BFGS in Newton-scaled variables (calib/curvature.hpp; 14 more
   // evaluations), so that its first steps follow the objective's valleys.
   bool newton = false;
 };
