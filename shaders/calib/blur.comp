@@ -8,10 +8,22 @@
 // feeds, so this reads ~7 values per output instead of 51 (with the taps from exp() per load,
 // the blur was most of a calibration iteration). The taps come zero-padded by OUT - 1 on each
 // side (wpad[j] = w[j - OUT + 1]), so every (input, output) pair multiplies without a branch.
+// With -DRADIUS=r the radius is a compile-time constant and both loops unroll: every tap index
+// is then a constant, so the taps load once per invocation instead of once per multiply-add
+// (the paper's 51 taps, r = 25, are compiled this way; other radii take the push constant).
+#extension GL_EXT_control_flow_attributes : require
 #include "hn_index.glsl"
 #define OUT 8
 layout(local_size_x = 64) in;
+#ifdef TEXEL_SRC
+// imageLoad on a storage texel buffer: llvmpipe inlines it as one vector gather, where a
+// storage-buffer load is a scalar loop over the lanes (the blur's cost was its loads).
+layout(r32f, binding = 0) readonly uniform imageBuffer src_img;
+#define SRC(i) imageLoad(src_img, int(i)).x
+#else
 layout(std430, binding = 0) readonly buffer Src { float src[]; };
+#define SRC(i) src[i]
+#endif
 layout(std430, binding = 1) writeonly buffer Dst { float dst[]; };
 layout(std140, binding = 2) uniform Taps { vec4 w4[64]; };
 #define WPAD(j) w4[(j) >> 2][(j) & 3]
@@ -33,14 +45,19 @@ void main() {
   uint base = rest * pc.W;
 #endif
   if (plane >= pc.planes) return;
-  int p0 = int(seg) * OUT, r = pc.radius;
+#ifdef RADIUS
+  const int r = RADIUS;
+#else
+  const int r = pc.radius;
+#endif
+  int p0 = int(seg) * OUT;
   float acc[OUT];
   for (int k = 0; k < OUT; ++k) acc[k] = 0.0;
-  for (int t = 0; t < OUT + 2 * r; ++t) {
+  [[unroll]] for (int t = 0; t < OUT + 2 * r; ++t) {
     int pos = p0 - r + t;
-    float v = pos >= 0 && pos < L ? src[base + uint(pos * stride)] : 0.0;
+    float v = pos >= 0 && pos < L ? SRC(base + uint(pos * stride)) : 0.0;
     // Output p0 + k takes input p0 - r + t with tap w[t - k] = wpad[t - k + OUT - 1].
-    for (int k = 0; k < OUT; ++k) acc[k] += WPAD(t - k + OUT - 1) * v;
+    [[unroll]] for (int k = 0; k < OUT; ++k) acc[k] += WPAD(t - k + OUT - 1) * v;
   }
   for (int k = 0; k < OUT; ++k)
     if (p0 + k < L) dst[base + uint((p0 + k) * stride)] = acc[k];

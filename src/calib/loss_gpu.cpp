@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "heatnet/calib/loss.hpp"
+#include "../ops/env_switch.hpp"
 #include "heatnet/error.hpp"
 #include "heatnet/gpu/device.hpp"
 #include "heatnet/gpu/kernel.hpp"
@@ -93,16 +94,23 @@ struct GpuLoss::Impl {
   int batch = 0;
   Tensor params, taps;
   int radius = 0;
+  bool generic_blur = ops::detail::env_switch("HEATNET_CALIB_BLUR_GENERIC");  // read per loss, so tests can compare
 
   void run_blur(Chunk& ch, const Tensor& in, const Tensor& out) {
     gpu::Stream& st = dev.stream();
-    gpu::Kernel& kx = dev.kernels().get("calib/blur_x");
-    gpu::Kernel& ky = dev.kernels().get("calib/blur_y");
+    // The source goes through a storage texel buffer (blur.comp, TEXEL_SRC) where the device
+    // allows one that long; the paper's 51 taps have their own unrolled kernels (RADIUS). The
+    // storage-buffer kernels stay the oracle (HEATNET_CALIB_BLUR_GENERIC=1 forces them).
+    const bool texel = !generic_blur && uint64_t(in.numel()) <= dev.profile().max_texel_elements;
+    const char* variant = !texel ? "" : radius == 25 ? "_r25" : "_texel";
+    gpu::Kernel& kx = dev.kernels().get(std::string("calib/blur_x") + variant);
+    gpu::Kernel& ky = dev.kernels().get(std::string("calib/blur_y") + variant);
+    const auto src = [&](const Tensor& t) { return texel ? gpu::texel(t.span(), VK_FORMAT_R32_SFLOAT) : gpu::Arg(t.span()); };
     const uint32_t sx = uint32_t((W + kBlurOut - 1) / kBlurOut), sy = uint32_t((H + kBlurOut - 1) / kBlurOut);
     const uint32_t planes = uint32_t(ch.images);
-    st.dispatch(kx, {in.span(), ch.tmp.span(), taps.span()}, BlurPush{uint32_t(W), uint32_t(H), planes, radius, sx},
+    st.dispatch(kx, {src(in), ch.tmp.span(), taps.span()}, BlurPush{uint32_t(W), uint32_t(H), planes, radius, sx},
                 st.groups_for(kx, uint64_t(planes) * uint32_t(H) * sx));
-    st.dispatch(ky, {ch.tmp.span(), out.span(), taps.span()}, BlurPush{uint32_t(W), uint32_t(H), planes, radius, sy},
+    st.dispatch(ky, {src(ch.tmp), out.span(), taps.span()}, BlurPush{uint32_t(W), uint32_t(H), planes, radius, sy},
                 st.groups_for(ky, uint64_t(planes) * sy * uint32_t(W)));
   }
 };

@@ -136,3 +136,30 @@ TEST_CASE("calib loss: the GPU loss and its 14 gradients match the double refere
   CHECK(std::abs(L1 - loss_reference({&s.pairs[1]}, p, s.cfg, &r1)) <= 1e-4 * L1);
 }
 }
+
+TEST_CASE("calib loss: the texel-buffer blurs (unrolled at 51 taps) give the storage-buffer blur's loss and gradients") {
+  for (int taps : {51, 21}) {
+    INFO(taps << " taps");
+    Scene s = make_scene(48, 36, 40, 32, 3, 9);
+    s.cfg.edge_scale = EdgeScale::Centred;
+    s.cfg.blur_taps = taps;
+    s.cfg.blur_sigma = 3;
+    const ThermalParams p = perturbed(s.truth);
+    ParamVec g_fast, g_generic;
+    GpuLoss fast(gpu::Device::global(), 48, 36, 40, 32, 3, s.cfg);
+    fast.set_batch(ptrs(s));
+    const double L_fast = fast.evaluate(p, &g_fast);
+    setenv("HEATNET_CALIB_BLUR_GENERIC", "1", 1);
+    GpuLoss generic(gpu::Device::global(), 48, 36, 40, 32, 3, s.cfg);
+    unsetenv("HEATNET_CALIB_BLUR_GENERIC");
+    generic.set_batch(ptrs(s));
+    const double L_generic = generic.evaluate(p, &g_generic);
+    // Same products in the same order; only the compiler's contraction into FMAs may differ.
+    CHECK(std::abs(L_fast - L_generic) <= 1e-6 * L_generic);
+    for (int k = 0; k < kNumParams; ++k) {
+      INFO("param " << k);
+      CHECK(std::abs(g_fast[size_t(k)] - g_generic[size_t(k)]) <= 1e-5 * std::max(std::abs(g_generic[size_t(k)]), 1e-9));
+    }
+    WARN(taps << " taps, texel vs storage-buffer blur: loss " << L_fast << " vs " << L_generic << (L_fast == L_generic ? " (same bits)" : ""));
+  }
+}
