@@ -94,18 +94,21 @@ struct GpuLoss::Impl {
   int batch = 0;
   Tensor params, taps;
   int radius = 0;
-  bool generic_blur = ops::detail::env_switch("HEATNET_CALIB_BLUR_GENERIC");  // read per loss, so tests can compare
+  // The fast kernels (texel-buffer reads, the row layout of calib_rows.glsl) where the device
+  // allows texel buffers and workgroup rows that long; the flat storage-buffer kernels stay
+  // the oracle (HEATNET_CALIB_LEGACY=1 forces them; read per loss, so tests can compare).
+  bool fast = false;
+  gpu::Groups row_groups(uint32_t local, uint32_t rows_per_group, int images) const {
+    return {uint32_t((W + local - 1) / local), uint32_t((uint32_t(images) * H + rows_per_group - 1) / rows_per_group), 1};
+  }
 
   void run_blur(Chunk& ch, const Tensor& in, const Tensor& out) {
     gpu::Stream& st = dev.stream();
-    // The source goes through a storage texel buffer (blur.comp, TEXEL_SRC) where the device
-    // allows one that long; the paper's 51 taps have their own unrolled kernels (RADIUS). The
-    // storage-buffer kernels stay the oracle (HEATNET_CALIB_BLUR_GENERIC=1 forces them).
-    const bool texel = !generic_blur && uint64_t(in.numel()) <= dev.profile().max_texel_elements;
-    const char* variant = !texel ? "" : radius == 25 ? "_r25" : "_texel";
+    // The paper's 51 taps have their own unrolled kernels (blur.comp, RADIUS).
+    const char* variant = !fast ? "" : radius == 25 ? "_r25" : "_texel";
     gpu::Kernel& kx = dev.kernels().get(std::string("calib/blur_x") + variant);
     gpu::Kernel& ky = dev.kernels().get(std::string("calib/blur_y") + variant);
-    const auto src = [&](const Tensor& t) { return texel ? gpu::texel(t.span(), VK_FORMAT_R32_SFLOAT) : gpu::Arg(t.span()); };
+    const auto src = [&](const Tensor& t) { return fast ? gpu::texel(t.span(), VK_FORMAT_R32_SFLOAT) : gpu::Arg(t.span()); };
     const uint32_t sx = uint32_t((W + kBlurOut - 1) / kBlurOut), sy = uint32_t((H + kBlurOut - 1) / kBlurOut);
     const uint32_t planes = uint32_t(ch.images);
     st.dispatch(kx, {src(in), ch.tmp.span(), taps.span()}, BlurPush{uint32_t(W), uint32_t(H), planes, radius, sx},
@@ -131,7 +134,11 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
   for (size_t t = 0; t < k.size(); ++t) wpad[t + kBlurOut - 1] = float(k[t]);
   impl_->taps = Tensor(dev, {kBlurTapFloats});
   impl_->taps.upload(wpad.data());
-  gpu::Kernel& kg = dev.kernels().get("calib/param_grad");
+  const gpu::DeviceProfile& prof = dev.profile();
+  impl_->fast = !ops::detail::env_switch("HEATNET_CALIB_LEGACY") &&
+                uint64_t(n) * 4 * uint64_t(impl_->per_chunk) <= prof.max_texel_elements &&
+                uint64_t(impl_->per_chunk) * uint64_t(H) <= prof.max_workgroup_count[1];
+  gpu::Kernel& kg = dev.kernels().get(impl_->fast ? "calib/param_grad_rows" : "calib/param_grad");
   for (int done = 0; done < max_batch; done += impl_->per_chunk) {
     Impl::Chunk ch;
     ch.images = std::min(impl_->per_chunk, max_batch - done);
@@ -150,7 +157,8 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
       ch.mixed = Tensor(dev, {m});
       ch.coef = Tensor(dev, {3 * int64_t(ch.images)});
     }
-    const gpu::Groups g = dev.stream().groups_for(kg, (uint64_t(m) + kGradItems - 1) / kGradItems);
+    const gpu::Groups g = impl_->fast ? impl_->row_groups(kg.local_size()[0], kGradItems, ch.images)
+                                      : dev.stream().groups_for(kg, (uint64_t(m) + kGradItems - 1) / kGradItems);
     ch.groups = g.x * g.y * g.z;
     ch.partial = Tensor(dev, {int64_t(ch.groups), kNumParams});
     impl_->chunks.push_back(std::move(ch));
@@ -217,9 +225,14 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
   const std::vector<float> block = param_block(params, m.cfg.K_rgb);
   m.params.upload(block.data());
   gpu::Stream& st = m.dev.stream();
-  gpu::Kernel& kp = m.dev.kernels().get("calib/project");
-  gpu::Kernel& ke = m.dev.kernels().get("calib/edge_diff");
-  gpu::Kernel& kg = m.dev.kernels().get("calib/param_grad");
+  const char* variant = m.fast ? "_rows" : "";
+  gpu::Kernel& kp = m.dev.kernels().get(std::string("calib/project") + variant);
+  gpu::Kernel& ke = m.dev.kernels().get(std::string("calib/edge_diff") + variant);
+  gpu::Kernel& kg = m.dev.kernels().get(std::string("calib/param_grad") + variant);
+  const auto in = [&](const Tensor& t) { return m.fast ? gpu::texel(t.span(), VK_FORMAT_R32_SFLOAT) : gpu::Arg(t.span()); };
+  const auto groups = [&](gpu::Kernel& k, uint32_t count, uint32_t rows_per_group, int images, uint32_t items) {
+    return m.fast ? m.row_groups(k.local_size()[0], rows_per_group, images) : st.groups_for(k, (count + items - 1) / items);
+  };
   const double N = double(m.batch) * m.W * m.H;
   const bool fixed = m.cfg.edge_scale == EdgeScale::Fixed;
   const int n_plane = m.W * m.H;
@@ -237,10 +250,10 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
     done += ch.images;
     ++active;
     const uint32_t n = uint32_t(ch.images) * uint32_t(n_plane);
-    st.dispatch(kp, {ch.depth.span(), ch.thermal.span(), m.params.span(), ch.sampled.span()},
-                ProjectPush{uint32_t(m.W), uint32_t(m.H), uint32_t(m.Wt), uint32_t(m.Ht), n}, st.groups_for(kp, n));
-    st.dispatch(ke, {ch.sampled.span(), ch.redge.span(), ch.e.span(), ch.c.span()},
-                EdgePush{uint32_t(m.W), uint32_t(m.H), n}, st.groups_for(ke, n));
+    st.dispatch(kp, {in(ch.depth), in(ch.thermal), m.params.span(), ch.sampled.span()},
+                ProjectPush{uint32_t(m.W), uint32_t(m.H), uint32_t(m.Wt), uint32_t(m.Ht), n}, groups(kp, n, 1, ch.images, 1));
+    st.dispatch(ke, {in(ch.sampled), in(ch.redge), ch.e.span(), ch.c.span()}, EdgePush{uint32_t(m.W), uint32_t(m.H), n},
+                groups(ke, n, 1, ch.images, 1));
     m.run_blur(ch, ch.e, ch.blurred);
     if (fixed) {
       losses.push_back(ops::sum_squares(ch.blurred));
@@ -308,8 +321,8 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
                   st.groups_for(kc, n));
       m.run_blur(ch, ch.mixed, ch.grad_e);
     }
-    st.dispatch(kg, {ch.depth.span(), ch.sampled.span(), ch.grad_e.span(), ch.c.span(), m.params.span(), ch.partial.span()},
-                GradPush{uint32_t(m.W), uint32_t(m.H), n, float(2.0 / N)}, st.groups_for(kg, (n + kGradItems - 1) / kGradItems));
+    st.dispatch(kg, {in(ch.depth), in(ch.sampled), in(ch.grad_e), in(ch.c), m.params.span(), ch.partial.span()},
+                GradPush{uint32_t(m.W), uint32_t(m.H), n, float(2.0 / N)}, groups(kg, n, kGradItems, ch.images, kGradItems));
     grads.push_back(ops::sum_batch(ch.partial));
   }
   grad->fill(0.0);

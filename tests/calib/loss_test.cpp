@@ -137,7 +137,7 @@ TEST_CASE("calib loss: the GPU loss and its 14 gradients match the double refere
 }
 }
 
-TEST_CASE("calib loss: the texel-buffer blurs (unrolled at 51 taps) give the storage-buffer blur's loss and gradients") {
+TEST_CASE("calib loss: the fast kernels (texel reads, row layout, the blur unrolled at 51 taps) give the flat storage-buffer kernels' loss and gradients") {
   for (int taps : {51, 21}) {
     INFO(taps << " taps");
     Scene s = make_scene(48, 36, 40, 32, 3, 9);
@@ -149,9 +149,9 @@ TEST_CASE("calib loss: the texel-buffer blurs (unrolled at 51 taps) give the sto
     GpuLoss fast(gpu::Device::global(), 48, 36, 40, 32, 3, s.cfg);
     fast.set_batch(ptrs(s));
     const double L_fast = fast.evaluate(p, &g_fast);
-    setenv("HEATNET_CALIB_BLUR_GENERIC", "1", 1);
+    setenv("HEATNET_CALIB_LEGACY", "1", 1);
     GpuLoss generic(gpu::Device::global(), 48, 36, 40, 32, 3, s.cfg);
-    unsetenv("HEATNET_CALIB_BLUR_GENERIC");
+    unsetenv("HEATNET_CALIB_LEGACY");
     generic.set_batch(ptrs(s));
     const double L_generic = generic.evaluate(p, &g_generic);
     // Same products in the same order; only the compiler's contraction into FMAs may differ.
@@ -160,6 +160,6 @@ TEST_CASE("calib loss: the texel-buffer blurs (unrolled at 51 taps) give the sto
       INFO("param " << k);
       CHECK(std::abs(g_fast[size_t(k)] - g_generic[size_t(k)]) <= 1e-5 * std::max(std::abs(g_generic[size_t(k)]), 1e-9));
     }
-    WARN(taps << " taps, texel vs storage-buffer blur: loss " << L_fast << " vs " << L_generic << (L_fast == L_generic ? " (same bits)" : ""));
+    WARN(taps << " taps, fast vs flat kernels: loss " << L_fast << " vs " << L_generic << (L_fast == L_generic ? " (same bits)" : ""));
   }
 }
