@@ -13,7 +13,15 @@
 // (-DBORDER, y folded) and the first and last block (-DBORDER with xb: x folded) apart, so the
 // interior runs no border code.
 layout(local_size_x = 64) in;  // a vector: 8 neighbouring blocks of a row tile (or of two)
+#ifdef TEXEL
+// -DTEXEL: the input through a storage texel buffer (rgba32f): llvmpipe inlines imageLoad,
+// while a per-lane storage-buffer load is a scalar load a lane.
+layout(rgba32f, binding = 0) readonly uniform imageBuffer srct;
+#define LD(i) imageLoad(srct, int(i))
+#else
 layout(std430, binding = 0) readonly buffer Src { vec4 src[]; };
+#define LD(i) src[i]
+#endif
 layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
 // Normal: blocks b0 .. b1 - 1 of row tiles t0 .. t1 - 1. edge != 0: (tile t0 + x / 2, block 0
 // or eb1), tiles below t1. M is a multiple of KY. xb: fold x (the first and last block, or narrow images).
@@ -42,17 +50,17 @@ layout(push_constant) uniform Push {
 // outputs the lane does not store, and must not read outside the binding.
 int inside(int j, int L) { return clamp(border_map(j, L), -1, L - 1); }
 vec4 fetch(uint row, int qv) {
-  if (pc.xb == 0u) return src[row + uint(qv)];
+  if (pc.xb == 0u) return LD(row + uint(qv));
   const int W = 4 * int(pc.W4);
   vec4 v;
   [[unroll]] for (int e = 0; e < 4; ++e) {
     const int m = inside(4 * qv + e, W);
-    v[e] = m < 0 ? 0.0 : src[row + uint(m >> 2)][m & 3];
+    v[e] = m < 0 ? 0.0 : LD(row + uint(m >> 2))[m & 3];
   }
   return v;
 }
 #else
-vec4 fetch(uint row, int qv) { return src[row + uint(qv)]; }
+vec4 fetch(uint row, int qv) { return LD(row + uint(qv)); }
 #endif
 
 // The x pass of row y for the lane's WT vec4s from vec4 c0 on.

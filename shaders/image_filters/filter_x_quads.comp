@@ -15,7 +15,15 @@ layout(local_size_x = 1, local_size_y = 64) in;  // a vector: 8 rows of one bord
 #else
 layout(local_size_x = 8, local_size_y = 8) in;  // a vector: 8 consecutive blocks of one row
 #endif
+#ifdef TEXEL
+// -DTEXEL: the input through a storage texel buffer (rgba32f): llvmpipe inlines imageLoad,
+// while a per-lane storage-buffer load is a scalar load a lane.
+layout(rgba32f, binding = 0) readonly uniform imageBuffer srct;
+#define LD(i) imageLoad(srct, int(i))
+#else
 layout(std430, binding = 0) readonly buffer Src { vec4 src[]; };
+#define LD(i) src[i]
+#endif
 layout(std430, binding = 1) readonly buffer Taps { vec4 kq[]; };
 layout(std430, binding = 2) writeonly buffer Dst { vec4 dst[]; };
 // Blocks b0 + x < b1 of WT vec4s; rows: planes x H flattened; A: vec4s left of a block its taps reach.
@@ -37,13 +45,13 @@ vec4 fetch(uint base, int qv) {
   ivec4 m;
   [[unroll]] for (int e = 0; e < 4; ++e) m[e] = border_map(4 * qv + e, W);
   const int a = max(min(m.x, m.w), 0) / 4, b = min(a + 1, int(pc.W4) - 1);
-  const vec4 va = src[base + uint(a)], vb = src[base + uint(b)];
+  const vec4 va = LD(base + uint(a)), vb = LD(base + uint(b));
   vec4 v;
   [[unroll]] for (int e = 0; e < 4; ++e) v[e] = m[e] < 0 ? 0.0 : pick(va, vb, m[e] - 4 * a);
   return v;
 }
 #else
-vec4 fetch(uint base, int qv) { return src[base + uint(qv)]; }
+vec4 fetch(uint base, int qv) { return LD(base + uint(qv)); }
 #endif
 
 void main() {

@@ -8,7 +8,15 @@
 // filter1d.comp (a padded zero tap adds +0). Without -DBORDER every row a lane reads must lie
 // inside the plane (the host dispatches the border row tiles separately with -DBORDER).
 layout(local_size_x = 64) in;  // a vector: 8 columns of one row tile
+#ifdef TEXEL
+// -DTEXEL: the input through a storage texel buffer (rgba32f): llvmpipe inlines imageLoad,
+// while a per-lane storage-buffer load is a scalar load a lane.
+layout(rgba32f, binding = 0) readonly uniform imageBuffer srct;
+#define LD(i) imageLoad(srct, int(i))
+#else
 layout(std430, binding = 0) readonly buffer Src { vec4 src[]; };
+#define LD(i) src[i]
+#endif
 layout(std430, binding = 1) readonly buffer Taps { vec4 kq[]; };
 layout(std430, binding = 2) writeonly buffer Dst { vec4 dst[]; };
 // Row tiles t0 + y < t1 of M rows; r: the radius.
@@ -18,10 +26,10 @@ layout(push_constant) uniform Push { uint W4; uint H; uint planes; int r; int S;
 #include "border_map.glsl"
 vec4 fetch(uint base, int y) {
   const int yr = border_map(y, int(pc.H));
-  return yr < 0 ? vec4(0.0) : src[base + uint(yr) * pc.W4];
+  return yr < 0 ? vec4(0.0) : LD(base + uint(yr) * pc.W4);
 }
 #else
-vec4 fetch(uint base, int y) { return src[base + uint(y) * pc.W4]; }
+vec4 fetch(uint base, int y) { return LD(base + uint(y) * pc.W4); }
 #endif
 
 void main() {

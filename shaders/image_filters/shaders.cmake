@@ -8,6 +8,12 @@ heatnet_shader(NAME image_filters/filter_x_quads SOURCE filter_x_quads.comp DEFI
 heatnet_shader(NAME image_filters/filter_x_quads_border SOURCE filter_x_quads.comp DEFINES WT=8 BORDER)
 heatnet_shader(NAME image_filters/filter_y_quads SOURCE filter_y_quads.comp DEFINES M=16)
 heatnet_shader(NAME image_filters/filter_y_quads_border SOURCE filter_y_quads.comp DEFINES M=16 BORDER)
+# -DTEXEL: the input through a storage texel buffer (the default; HEATNET_FILTER_TEXEL_LEGACY=1
+# keeps the storage-buffer kernels above).
+heatnet_shader(NAME image_filters/filter_x_quads_texel SOURCE filter_x_quads.comp DEFINES WT=8 TEXEL)
+heatnet_shader(NAME image_filters/filter_x_quads_texel_border SOURCE filter_x_quads.comp DEFINES WT=8 BORDER TEXEL)
+heatnet_shader(NAME image_filters/filter_y_quads_texel SOURCE filter_y_quads.comp DEFINES M=16 TEXEL)
+heatnet_shader(NAME image_filters/filter_y_quads_texel_border SOURCE filter_y_quads.comp DEFINES M=16 BORDER TEXEL)
 # Fused separable filters in one pass (filter_fused.comp; image_filters.cpp): KX x KY taps,
 # WT output vec4s and M rows a lane; the interior without border code, border tiles and the
 # first and last block with -DBORDER.
@@ -28,4 +34,6 @@ foreach(v "3x1;3;1;16;0;0" "3x3;3;3;18;0;0" "5x5;5;5;20;0;0" "sobel_x;3;3;18;1;2
   set(d KX=${kx} KY=${ky} WT=${wt} M=${m} XT=${xt} YT=${yt})
   heatnet_shader(NAME image_filters/filter_fused_${name} SOURCE filter_fused.comp DEFINES ${d})
   heatnet_shader(NAME image_filters/filter_fused_${name}_border SOURCE filter_fused.comp DEFINES ${d} BORDER)
+  heatnet_shader(NAME image_filters/filter_fused_${name}_texel SOURCE filter_fused.comp DEFINES ${d} TEXEL)
+  heatnet_shader(NAME image_filters/filter_fused_${name}_texel_border SOURCE filter_fused.comp DEFINES ${d} BORDER TEXEL)
 endforeach()

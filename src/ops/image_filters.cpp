@@ -55,6 +55,23 @@ Tensor run(const Tensor& x, const std::vector<float>& taps, Axis axis, Border bo
 // along y, as their -DWT and -DM.
 constexpr uint32_t kQuadBlock = 8, kQuadRows = 16;
 
+// The vec4 kernels read their input through a storage texel buffer (rgba32f, their -DTEXEL
+// variants): llvmpipe inlines imageLoad, while it loads a per-lane storage-buffer vec4 lane by
+// lane (Sobel x 40 -> 113% of the shader copy per CPU-second, the same bits). Where the view
+// would break a device limit, or with HEATNET_FILTER_TEXEL_LEGACY=1 (read on every call: the
+// oracle of the bit tests), the storage-buffer kernels.
+// `rows`: the batch rows of a dispatch's slice (every slice must start aligned).
+bool texel_input(const Tensor& x, int64_t rows) {
+  if (detail::env_switch("HEATNET_FILTER_TEXEL_LEGACY")) return false;
+  const gpu::DeviceProfile& p = detail::device_of(x).profile();
+  const uint64_t offset = x.storage()->offset() + x.offset(), align = std::max<uint64_t>(p.texel_offset_alignment, 1);
+  const uint64_t row = uint64_t(x.numel() / std::max<int64_t>(x.dim(0), 1));
+  return offset % align == 0 && (row * 4) % align == 0 && row * uint64_t(std::min(rows, x.dim(0))) / 4 <= p.max_texel_elements;
+}
+gpu::Arg input_arg(const Tensor& x, bool texel) {
+  return texel ? gpu::texel(x.span(), VK_FORMAT_R32G32B32A32_SFLOAT) : gpu::Arg(x.span());
+}
+
 struct XPush {
   uint32_t W4, rows;
   int32_t A, S;
@@ -108,14 +125,17 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
   const uint64_t planes = uint64_t(std::min(rows, x.dim(0)) * x.dim(1));
   const auto& maxg = dev.profile().max_workgroup_count;
   Tensor out(dev, x.shape());
+  const bool texel = texel_input(x, rows);
+  const std::string tx = texel ? "_texel" : "";
+  auto src = [&](const Tensor& t) { return input_arg(t, texel); };
   if (axis == Axis::X) {
     const uint64_t A = (r + 3) / 4, S = (4 * A - r + taps.size() + 3) / 4, blocks = (W4 + kQuadBlock - 1) / kQuadBlock;
     if (S > detail::kMaxLoopTrips || (planes * H + 7) / 8 > maxg[1]) return {};
     Tensor k = tap_quads(x, taps, 4 * A - r);
     // Interior blocks: the first vec4 read, b WT - A, at least 0; the last, b WT + WT + S - 1 - A, below W4.
     const Split in = interior(int64_t(A), int64_t(W4) - int64_t(kQuadBlock + S) + int64_t(A), kQuadBlock, blocks);
-    gpu::Kernel& inner = dev.kernels().get("image_filters/filter_x_quads");
-    gpu::Kernel& edge = dev.kernels().get("image_filters/filter_x_quads_border");
+    gpu::Kernel& inner = dev.kernels().get("image_filters/filter_x_quads" + tx);
+    gpu::Kernel& edge = dev.kernels().get("image_filters/filter_x_quads" + tx + "_border");
     // In vec4 columns: [0, c0) and [c1, W4) border, [c0, c1) interior.
     const uint64_t c0 = in.lo * kQuadBlock, c1 = std::min<uint64_t>(in.hi * kQuadBlock, W4);
     detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
@@ -126,12 +146,12 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
         if (to <= from) return;
         const uint64_t b0 = from / kQuadBlock, b1 = (to + kQuadBlock - 1) / kQuadBlock;
         XPush push{uint32_t(W4), nr, int32_t(A), int32_t(S), uint32_t(border), uint32_t(b0), uint32_t(b1)};
-        dev.stream().dispatch(edge, {xs.span(), k.span(), os.span()}, push, {uint32_t(b1 - b0), (nr + 63) / 64, 1});
+        dev.stream().dispatch(edge, {src(xs), k.span(), os.span()}, push, {uint32_t(b1 - b0), (nr + 63) / 64, 1});
       };
       border_cols(0, c0);
       if (in.hi > in.lo) {
         XPush push{uint32_t(W4), nr, int32_t(A), int32_t(S), uint32_t(border), uint32_t(in.lo), uint32_t(in.hi)};
-        dev.stream().dispatch(inner, {xs.span(), k.span(), os.span()}, push,
+        dev.stream().dispatch(inner, {src(xs), k.span(), os.span()}, push,
                               {uint32_t(in.hi - in.lo + 7) / 8, (nr + 7) / 8, 1});
       }
       border_cols(c1, W4);
@@ -142,15 +162,15 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
     Tensor k = tap_quads(x, taps, 0);
     // Interior tiles: the first row read, t M - r, at least 0; the last, t M - r + M - 2 + 4 S, below H.
     const Split in = interior(int64_t(r), int64_t(H) + int64_t(r) + 1 - int64_t(kQuadRows) - 4 * int64_t(S), kQuadRows, tiles);
-    gpu::Kernel& inner = dev.kernels().get("image_filters/filter_y_quads");
-    gpu::Kernel& edge = dev.kernels().get("image_filters/filter_y_quads_border");
+    gpu::Kernel& inner = dev.kernels().get("image_filters/filter_y_quads" + tx);
+    gpu::Kernel& edge = dev.kernels().get("image_filters/filter_y_quads" + tx + "_border");
     detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
       Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
       const uint32_t np = detail::u32((e - b) * x.dim(1));
       auto go = [&](gpu::Kernel& kern, uint64_t t0, uint64_t t1) {
         if (t1 <= t0) return;
         YPush push{uint32_t(W4), uint32_t(H), np, int32_t(r), int32_t(S), uint32_t(border), uint32_t(t0), uint32_t(t1)};
-        dev.stream().dispatch(kern, {xs.span(), k.span(), os.span()}, push,
+        dev.stream().dispatch(kern, {src(xs), k.span(), os.span()}, push,
                               {uint32_t((W4 + 63) / 64), uint32_t(t1 - t0), np});
       };
       go(edge, 0, in.lo);
@@ -212,8 +232,11 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
   const Split bx = interior(1, int64_t(W4) - 1 - int64_t(WT), int64_t(WT), blocks);
   // The x border is only the first and last block when the interior blocks are all the rest.
   const bool split_x = bx.lo == 1 && bx.hi + 1 == blocks && blocks >= 3;
-  gpu::Kernel& inner = dev.kernels().get("image_filters/filter_fused_" + variant);
-  gpu::Kernel& edge = dev.kernels().get("image_filters/filter_fused_" + variant + "_border");
+  const bool texel = texel_input(x, rows);
+  const std::string tx = texel ? "_texel" : "";
+  gpu::Kernel& inner = dev.kernels().get("image_filters/filter_fused_" + variant + tx);
+  gpu::Kernel& edge = dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border");
+  auto src = [&](const Tensor& t) { return input_arg(t, texel); };
   FusedPush push{};
   push.W4 = uint32_t(W4), push.H = uint32_t(H), push.border = uint32_t(border), push.eb1 = uint32_t(blocks - 1);
   std::copy(kx.begin(), kx.end(), push.kx);
@@ -226,7 +249,7 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
       if (b1 <= b0 || t1 <= t0) return;
       FusedPush p = push;
       p.xb = xb, p.edge = 0, p.b0 = uint32_t(b0), p.b1 = uint32_t(b1), p.t0 = uint32_t(t0), p.t1 = uint32_t(t1);
-      dev.stream().dispatch(k, {xs.span(), os.span()}, p, {uint32_t(((b1 - b0) * (t1 - t0) + 63) / 64), 1, np});
+      dev.stream().dispatch(k, {src(xs), os.span()}, p, {uint32_t(((b1 - b0) * (t1 - t0) + 63) / 64), 1, np});
     };
     if (!split_x) {  // narrow images: every lane folds x
       go(edge, true, 0, blocks, 0, tiles);
@@ -238,7 +261,7 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
     // The first and last block of every tile, two lanes a tile.
     FusedPush p = push;
     p.xb = 1, p.edge = 1, p.t0 = 0, p.t1 = uint32_t(tiles);
-    dev.stream().dispatch(edge, {xs.span(), os.span()}, p, {uint32_t((2 * tiles + 63) / 64), 1, np});
+    dev.stream().dispatch(edge, {src(xs), os.span()}, p, {uint32_t((2 * tiles + 63) / 64), 1, np});
   });
   return out;
 }

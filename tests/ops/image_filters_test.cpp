@@ -4,6 +4,7 @@
 #include "heatnet/ops/image_filters.hpp"
 #include "support/op_check.hpp"
 #include "support/reference_losses.hpp"
+#include "support/test_helpers.hpp"
 
 using namespace heatnet;
 using namespace heatnet::test;
@@ -128,5 +129,27 @@ TEST_CASE("the vec4 filter kernels (widths a multiple of 4) match the reference 
       ref::Vec kd(taps.begin(), taps.end());
       for (int a = 0; a < 2; ++a)
         CHECK(rel_l2(ops::filter1d(x, taps, a ? Axis::Y : Axis::X, b).to_vector<float>(), ref::filter1d(to_double(xv), kd, P, H, W, a, bi, false)) <= 1e-5);
+    }
+}
+
+TEST_CASE("the texel-buffer filter kernels give the storage-buffer kernels' bits") {
+  // HEATNET_FILTER_TEXEL_LEGACY=1 reads the input as a storage buffer: the same taps in the same
+  // order, so the same bits, for the fused 3x1/3x3/5x5 pass, both vec4 1-D passes (51 taps: border
+  // blocks and row tiles on both sides of interior ones) and every border; odd planes, a height
+  // past a tile, a width of one vec4.
+  const Shape shapes[] = {{1, 3, 37, 132}, {2, 1, 70, 68}, {1, 2, 9, 4}, {1, 1, 33, 16}};
+  uint32_t seed = 900;
+  for (const Shape& s : shapes)
+    for (Border b : kBorders) {
+      INFO("shape " << shape_string(s) << " border " << int(b));
+      Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
+      for (Axis a : {Axis::X, Axis::Y}) {
+        CHECK(same_bits_as_legacy("HEATNET_FILTER_TEXEL_LEGACY", [&] { return ops::sobel(x, a, b).to_vector<float>(); }));
+        CHECK(same_bits_as_legacy("HEATNET_FILTER_TEXEL_LEGACY",
+                                  [&] { return ops::central_difference(x, a, b).to_vector<float>(); }));
+      }
+      for (int k : {3, 5, 51})
+        CHECK(same_bits_as_legacy("HEATNET_FILTER_TEXEL_LEGACY",
+                                  [&] { return ops::gaussian_blur(x, k, k == 51 ? 8.0 : 0.0, b).to_vector<float>(); }));
     }
 }
