@@ -10,9 +10,23 @@
 //   SUM x;  SQDEV (x - mean)^2;  DOTDEV dy * (x - mean);  PRELU_GRAD x <= 0 ? x * dy : 0.
 #include "hn_index.glsl"
 layout(local_size_x = 64) in;
+// -DTEXEL: x and dy through r32f storage texel views (ops/texel_input.hpp: llvmpipe inlines
+// imageLoad), the same values, so the same sums.
+#ifdef TEXEL
+layout(r32f, binding = 0) readonly uniform imageBuffer x_t;
+#define XV(i) imageLoad(x_t, int(i)).x
+#else
 layout(std430, binding = 0) readonly buffer X { float x[]; };
+#define XV(i) x[i]
+#endif
 #if defined(DOTDEV) || defined(PRELU_GRAD)
+#ifdef TEXEL
+layout(r32f, binding = 1) readonly uniform imageBuffer dy_t;
+#define DYV(i) imageLoad(dy_t, int(i)).x
+#else
 layout(std430, binding = 1) readonly buffer DY { float dy[]; };
+#define DYV(i) dy[i]
+#endif
 #define NEXT_BINDING 2
 #else
 #define NEXT_BINDING 1
@@ -35,14 +49,14 @@ void main() {
   float s = 0.0;
   uint base = g * pc.inner;
   for (uint j = t; j < pc.inner; j += 256u) {
-    float v = x[pc.x_off + base + j];
+    float v = XV(pc.x_off + base + j);
 #if defined(SQDEV)
     float d = v - m;
     s += d * d;
 #elif defined(DOTDEV)
-    s += dy[pc.dy_off + base + j] * (v - m);
+    s += DYV(pc.dy_off + base + j) * (v - m);
 #elif defined(PRELU_GRAD)
-    s += v > 0.0 ? 0.0 : v * dy[pc.dy_off + base + j];
+    s += v > 0.0 ? 0.0 : v * DYV(pc.dy_off + base + j);
 #else
     s += v;
 #endif

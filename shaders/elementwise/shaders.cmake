@@ -18,3 +18,8 @@ heatnet_shader(NAME elementwise/channel_dotdev SOURCE channel_reduce.comp DEFINE
 heatnet_shader(NAME elementwise/channel_prelu_grad SOURCE channel_reduce.comp DEFINES PRELU_GRAD)
 heatnet_shader(NAME elementwise/channel_tree SOURCE channel_tree.comp)
 heatnet_shader(NAME elementwise/channel_combine SOURCE channel_combine.comp)
+# -DTEXEL: inputs through r32f texel views (ops/texel_input.hpp; HEATNET_TEXEL_LEGACY=1 off).
+heatnet_shader(NAME elementwise/channel_sum_texel SOURCE channel_reduce.comp DEFINES SUM TEXEL)
+heatnet_shader(NAME elementwise/channel_sqdev_texel SOURCE channel_reduce.comp DEFINES SQDEV TEXEL)
+heatnet_shader(NAME elementwise/channel_dotdev_texel SOURCE channel_reduce.comp DEFINES DOTDEV TEXEL)
+heatnet_shader(NAME elementwise/channel_prelu_grad_texel SOURCE channel_reduce.comp DEFINES PRELU_GRAD TEXEL)

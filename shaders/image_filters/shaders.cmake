@@ -8,7 +8,7 @@ heatnet_shader(NAME image_filters/filter_x_quads SOURCE filter_x_quads.comp DEFI
 heatnet_shader(NAME image_filters/filter_x_quads_border SOURCE filter_x_quads.comp DEFINES WT=8 BORDER)
 heatnet_shader(NAME image_filters/filter_y_quads SOURCE filter_y_quads.comp DEFINES M=16)
 heatnet_shader(NAME image_filters/filter_y_quads_border SOURCE filter_y_quads.comp DEFINES M=16 BORDER)
-# -DTEXEL: the input through a storage texel buffer (the default; HEATNET_FILTER_TEXEL_LEGACY=1
+# -DTEXEL: the input through a storage texel buffer (the default; HEATNET_TEXEL_LEGACY=1
 # keeps the storage-buffer kernels above).
 heatnet_shader(NAME image_filters/filter_x_quads_texel SOURCE filter_x_quads.comp DEFINES WT=8 TEXEL)
 heatnet_shader(NAME image_filters/filter_x_quads_texel_border SOURCE filter_x_quads.comp DEFINES WT=8 BORDER TEXEL)

@@ -9,7 +9,15 @@
 // 8 columns (one SIMD row of llvmpipe) by 8 planes a group: rows are often only a few vec4s
 // wide, and 64 lanes along them left most of a group idle.
 layout(local_size_x = 8, local_size_y = 1, local_size_z = 8) in;
+// -DTEXEL: read through an rgba32f storage texel buffer (ops/texel_input.hpp: llvmpipe
+// inlines imageLoad), the same values.
+#ifdef TEXEL
+layout(rgba32f, binding = 0) readonly uniform imageBuffer x_t;
+#define X4(i) imageLoad(x_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer X { vec4 x[]; };
+#define X4(i) x[i]
+#endif
 layout(std430, binding = 1) writeonly buffer Y { vec4 y[]; };
 layout(std430, binding = 2) writeonly buffer I { ivec4 idx[]; };
 
@@ -32,7 +40,7 @@ void main() {
     int ih = 2 * int(oh) - 1 + a;
     if (ih < 0 || ih >= int(pc.H)) continue;
     uint row = (pc.in_off / 4u) + (plane * pc.H + uint(ih)) * W4 + 2u * q;
-    vec4 L = q > 0u ? x[row - 1u] : vec4(ninf), M = x[row], R = x[row + 1u];
+    vec4 L = q > 0u ? X4(row - 1u) : vec4(ninf), M = X4(row), R = X4(row + 1u);
     int at = ih * int(pc.W) + c;
     if (q > 0u) take(best.x, bi.x, L.w, at - 1);
     take(best.x, bi.x, M.x, at);

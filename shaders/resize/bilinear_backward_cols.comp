@@ -13,7 +13,15 @@ layout(local_size_x = 8, local_size_y = 1, local_size_z = 8) in;
 #ifdef VEC4
 // OW and the window's offset are multiples of 4: dy is read four columns a load (llvmpipe
 // pays about the same for a vec4 load as for a scalar one).
+// -DTEXEL: read through an rgba32f storage texel buffer (ops/texel_input.hpp: llvmpipe
+// inlines imageLoad), the same values.
+#ifdef TEXEL
+layout(rgba32f, binding = 0) readonly uniform imageBuffer dy_t;
+#define DY4(i) imageLoad(dy_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer DY { vec4 dy[]; };
+#define DY4(i) dy[i]
+#endif
 #else
 layout(std430, binding = 0) readonly buffer DY { float dy[]; };
 #endif
@@ -47,7 +55,7 @@ void main() {
   uint row = (pc.in_off + (plane * pc.OH + oh0) * pc.OW) / 4u, OW4 = pc.OW / 4u;
   for (uint c = lo / 4u; 4u * c < hi; ++c) {
     vec4 g[4];
-    for (uint r = 0u; r < rows; ++r) g[r] = dy[row + r * OW4 + c];
+    for (uint r = 0u; r < rows; ++r) g[r] = DY4(row + r * OW4 + c);
     for (uint k = 0u; k < 4u; ++k) {  // candidates beyond [lo, hi) reach none of the four
       vec4 tap;
       bvec4 reach;

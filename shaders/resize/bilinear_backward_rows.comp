@@ -9,7 +9,15 @@
 // 8 columns (one SIMD row of llvmpipe) by 8 planes a group: rows are often only a few vec4s
 // wide, and 64 lanes along them left most of a group idle.
 layout(local_size_x = 8, local_size_y = 1, local_size_z = 8) in;
+// -DTEXEL: read through an rgba32f storage texel buffer (ops/texel_input.hpp: llvmpipe
+// inlines imageLoad), the same values.
+#ifdef TEXEL
+layout(rgba32f, binding = 0) readonly uniform imageBuffer t_t;
+#define T4(i) imageLoad(t_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer T { vec4 t[]; };
+#define T4(i) t[i]
+#endif
 #ifdef VEC4
 layout(std430, binding = 1) writeonly buffer DX { vec4 dx[]; };  // W and the offset: multiples of 4
 #else
@@ -30,7 +38,7 @@ void main() {
     source_taps(pc.rh, oh, pc.H, i0, i1, l0, l1);
     if (i0 != h && i1 != h) continue;
     float wh = (i0 == h ? l0 : 0.0) + (i1 == h ? l1 : 0.0);
-    s += wh * t[tb + oh * W4];
+    s += wh * T4(tb + oh * W4);
   }
 #ifdef VEC4
   dx[(pc.out_off + (plane * pc.H + h) * pc.W) / 4u + q] = s;

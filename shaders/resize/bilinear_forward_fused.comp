@@ -12,7 +12,15 @@
 // z = plane (count planes from the windows' offsets).
 #include "bilinear_common.glsl"
 layout(local_size_x = 64) in;
+// -DTEXEL: read through an rgba32f storage texel buffer (ops/texel_input.hpp: llvmpipe
+// inlines imageLoad), the same values.
+#ifdef TEXEL
+layout(rgba32f, binding = 0) readonly uniform imageBuffer x_t;
+#define X4(i) imageLoad(x_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer X { vec4 x[]; };
+#define X4(i) x[i]
+#endif
 layout(std430, binding = 1) writeonly buffer Y { vec4 y[]; };
 
 // Element j (0..7) of the pair a, b.
@@ -27,7 +35,7 @@ float b0[4], b1[4];
 
 // b0 x[h][w0] + b1 x[h][w1] of the four columns, from vec4s qa and qb of row h.
 vec4 row_term(uint row, uint qa, uint qb) {
-  const vec4 va = x[row + qa], vb = x[row + qb];
+  const vec4 va = X4(row + qa), vb = X4(row + qb);
   vec4 t;
   [[unroll]] for (int c = 0; c < 4; ++c) t[c] = b0[c] * pick(va, vb, j0[c]) + b1[c] * pick(va, vb, j1[c]);
   return t;

@@ -8,3 +8,7 @@ heatnet_shader(NAME resize/bilinear_forward_rows SOURCE bilinear_forward_rows.co
 heatnet_shader(NAME resize/bilinear_forward_rows_vec4 SOURCE bilinear_forward_rows.comp DEFINES VEC4)
 # Upsampling both axes in one pass (resize.cpp: kFusedRows output rows a lane).
 heatnet_shader(NAME resize/bilinear_forward_fused SOURCE bilinear_forward_fused.comp DEFINES R=32u)
+# -DTEXEL: the vec4 input through an rgba32f texel view (ops/texel_input.hpp; HEATNET_TEXEL_LEGACY=1 off).
+heatnet_shader(NAME resize/bilinear_forward_fused_texel SOURCE bilinear_forward_fused.comp DEFINES R=32u TEXEL)
+heatnet_shader(NAME resize/bilinear_backward_cols_vec4_texel SOURCE bilinear_backward_cols.comp DEFINES VEC4 TEXEL)
+heatnet_shader(NAME resize/bilinear_backward_rows_vec4_texel SOURCE bilinear_backward_rows.comp DEFINES VEC4 TEXEL)

@@ -4,6 +4,7 @@
 #include "heatnet/gpu/stream.hpp"
 #include "ops/chunked_dispatch.hpp"
 #include "ops/op_checks.hpp"
+#include "ops/texel_input.hpp"
 
 namespace heatnet::ops::detail {
 
@@ -45,17 +46,22 @@ Tensor channel_reduce(ChannelSum kind, const Tensor& x, const Tensor& dy, const 
   Tensor strands(dev, {static_cast<int64_t>(d.n * d.c * 256)});
   Tensor partial(dev, {static_cast<int64_t>(d.n * d.c)});
   gpu::Kernel& k = dev.kernels().get(kernel_name(kind));
+  gpu::Kernel& kt = dev.kernels().get(std::string(kernel_name(kind)) + "_texel");
   Window wm = uses_mean ? window(mean) : Window{};
   for_each_plane_chunk(dev, d.n * d.c, d.inner, op, [&](uint64_t p0, uint64_t np) {
     Window wx = window(x, p0 * d.inner, np * d.inner);
     Window wd = uses_dy ? window(dy, p0 * d.inner, np * d.inner) : Window{};
     ReducePush p{uint32_t(np), uint32_t(p0), uint32_t(d.c), uint32_t(d.inner), wx.offset, wd.offset, wm.offset};
     gpu::Groups g = s.groups_for(k, np * 256);
+    const bool tx = texel_views_ok(uses_dy ? std::initializer_list<gpu::BufferSpan>{wx.span, wd.span}
+                                           : std::initializer_list<gpu::BufferSpan>{wx.span}, 4);
+    gpu::Kernel& kk = tx ? kt : k;
+    const gpu::Arg ax = tx ? float_texels(wx.span) : gpu::Arg(wx.span), ad = tx ? float_texels(wd.span) : gpu::Arg(wd.span);
     switch (kind) {
-      case ChannelSum::Sum: s.dispatch(k, {wx.span, strands.span()}, p, g); break;
-      case ChannelSum::SqDev: s.dispatch(k, {wx.span, wm.span, strands.span()}, p, g); break;
-      case ChannelSum::DotDev: s.dispatch(k, {wx.span, wd.span, wm.span, strands.span()}, p, g); break;
-      case ChannelSum::PreluGrad: s.dispatch(k, {wx.span, wd.span, strands.span()}, p, g); break;
+      case ChannelSum::Sum: s.dispatch(kk, {ax, strands.span()}, p, g); break;
+      case ChannelSum::SqDev: s.dispatch(kk, {ax, wm.span, strands.span()}, p, g); break;
+      case ChannelSum::DotDev: s.dispatch(kk, {ax, ad, wm.span, strands.span()}, p, g); break;
+      case ChannelSum::PreluGrad: s.dispatch(kk, {ax, ad, strands.span()}, p, g); break;
     }
   });
   gpu::Kernel& tree = dev.kernels().get("elementwise/channel_tree");

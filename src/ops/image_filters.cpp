@@ -9,6 +9,7 @@
 #include "launch.hpp"
 #include "ops/op_checks.hpp"
 #include "env_switch.hpp"
+#include "ops/texel_input.hpp"
 
 namespace heatnet::ops {
 namespace {
@@ -55,22 +56,16 @@ Tensor run(const Tensor& x, const std::vector<float>& taps, Axis axis, Border bo
 // along y, as their -DWT and -DM.
 constexpr uint32_t kQuadBlock = 8, kQuadRows = 16;
 
-// The vec4 kernels read their input through a storage texel buffer (rgba32f, their -DTEXEL
-// variants): llvmpipe inlines imageLoad, while it loads a per-lane storage-buffer vec4 lane by
-// lane (Sobel x 40 -> 113% of the shader copy per CPU-second, the same bits). Where the view
-// would break a device limit, or with HEATNET_FILTER_TEXEL_LEGACY=1 (read on every call: the
-// oracle of the bit tests), the storage-buffer kernels.
-// `rows`: the batch rows of a dispatch's slice (every slice must start aligned).
+// The vec4 kernels read their input through an rgba32f texel view (their -DTEXEL variants,
+// ops/texel_input.hpp; Sobel x 40 -> 113% of the shader copy per CPU-second, the same bits)
+// where every batch slice's view is allowed.
 bool texel_input(const Tensor& x, int64_t rows) {
-  if (detail::env_switch("HEATNET_FILTER_TEXEL_LEGACY")) return false;
-  const gpu::DeviceProfile& p = detail::device_of(x).profile();
-  const uint64_t offset = x.storage()->offset() + x.offset(), align = std::max<uint64_t>(p.texel_offset_alignment, 1);
-  const uint64_t row = uint64_t(x.numel() / std::max<int64_t>(x.dim(0), 1));
-  return offset % align == 0 && (row * 4) % align == 0 && row * uint64_t(std::min(rows, x.dim(0))) / 4 <= p.max_texel_elements;
+  const uint64_t row = uint64_t(x.numel() / std::max<int64_t>(x.dim(0), 1)) * 4;
+  for (int64_t b = 0; b < x.dim(0); b += rows)
+    if (!detail::texel_views_ok({x.slice_rows(b, std::min(b + rows, x.dim(0))).span()}, 16)) return false;
+  return row % 16 == 0;
 }
-gpu::Arg input_arg(const Tensor& x, bool texel) {
-  return texel ? gpu::texel(x.span(), VK_FORMAT_R32G32B32A32_SFLOAT) : gpu::Arg(x.span());
-}
+gpu::Arg input_arg(const Tensor& x, bool texel) { return texel ? detail::vec4_texels(x.span()) : gpu::Arg(x.span()); }
 
 struct XPush {
   uint32_t W4, rows;

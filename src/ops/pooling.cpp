@@ -11,6 +11,7 @@
 #include "heatnet/gpu/kernel.hpp"
 #include "heatnet/gpu/stream.hpp"
 #include "ops/chunked_dispatch.hpp"
+#include "ops/texel_input.hpp"
 #include "ops/op_checks.hpp"
 #include "env_switch.hpp"
 
@@ -80,6 +81,7 @@ MaxPoolResult max_pool2d(const Tensor& x, const Pool2d& p) {
   gpu::Stream& s = dev.stream();
   PoolPush g = geometry(x.shape(), os, p);
   gpu::Kernel* stem = stem_shape(g) ? &dev.kernels().get("pooling/max_forward_stem") : nullptr;
+  gpu::Kernel* stem_t = stem_shape(g) ? &dev.kernels().get("pooling/max_forward_stem_texel") : nullptr;
   const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
   const auto& limits = dev.profile().max_workgroup_count;
   if (g.OH > limits[1]) fail(op, "output height " + std::to_string(g.OH) + " exceeds the device's workgroup count");
@@ -93,7 +95,11 @@ MaxPoolResult max_pool2d(const Tensor& x, const Pool2d& p) {
       push.in_off = wx.offset, push.out_off = wy.offset, push.idx_off = wi.offset;
       if (stem && stem_windows({wx.offset, wy.offset, wi.offset})) {  // groups: 8 quads x 8 planes
         push.count = uint32_t(nq);
-        s.dispatch(*stem, {wx.span, wy.span, wi.span}, push, {(g.OW / 4 + 7) / 8, g.OH, uint32_t(nq + 7) / 8});
+        const gpu::Groups gs{(g.OW / 4 + 7) / 8, g.OH, uint32_t(nq + 7) / 8};
+        if (texel_views_ok({wx.span}, 16))
+          s.dispatch(*stem_t, {vec4_texels(wx.span), wy.span, wi.span}, push, gs);
+        else
+          s.dispatch(*stem, {wx.span, wy.span, wi.span}, push, gs);
       } else {
         s.dispatch(k, {wx.span, wy.span, wi.span}, push, {(g.OW + 63) / 64, g.OH, uint32_t(nq)});
       }

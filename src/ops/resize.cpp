@@ -10,6 +10,7 @@
 #include "heatnet/gpu/kernel.hpp"
 #include "heatnet/gpu/stream.hpp"
 #include "ops/chunked_dispatch.hpp"
+#include "ops/texel_input.hpp"
 #include "ops/op_checks.hpp"
 #include "env_switch.hpp"
 
@@ -62,6 +63,7 @@ Tensor forward(const Tensor& x, int64_t oh, int64_t ow, bool align, double sh, d
                      (x.storage()->offset() + x.offset()) % 16 == 0 && !detail::env_switch("HEATNET_RESIZE_LEGACY");
   if (fused) {
     gpu::Kernel& kf = dev.kernels().get("resize/bilinear_forward_fused");
+    gpu::Kernel& kft = dev.kernels().get("resize/bilinear_forward_fused_texel");
     const uint64_t lanes = uint64_t(g.OW / 4) * ((g.OH + kFusedRows - 1) / kFusedRows);
     if ((lanes + 63) / 64 > limits[0]) fail(op, "output " + std::to_string(g.OH) + "x" + std::to_string(g.OW) + " exceeds the device's workgroup count");
     for_each_plane_chunk(dev, uint64_t(x.dim(0) * x.dim(1)), std::max(in_plane, out_plane), op, [&](uint64_t p0, uint64_t np) {
@@ -71,7 +73,10 @@ Tensor forward(const Tensor& x, int64_t oh, int64_t ow, bool align, double sh, d
         ResizePush push = g;
         push.count = uint32_t(nq);  // planes
         push.in_off = wx.offset, push.out_off = wy.offset;
-        s.dispatch(kf, {wx.span, wy.span}, push, {uint32_t((lanes + 63) / 64), 1, uint32_t(nq)});
+        if (texel_views_ok({wx.span}, 16))
+          s.dispatch(kft, {vec4_texels(wx.span), wy.span}, push, {uint32_t((lanes + 63) / 64), 1, uint32_t(nq)});
+        else
+          s.dispatch(kf, {wx.span, wy.span}, push, {uint32_t((lanes + 63) / 64), 1, uint32_t(nq)});
       });
     });
     return y;
@@ -147,6 +152,8 @@ Tensor resize_bilinear_backward(const Tensor& grad_out, const Shape& input_shape
   const bool vec4_rows = ow % 4 == 0 && input_shape[3] % 4 == 0;
   gpu::Kernel* cols4 = vec4_rows ? &dev.kernels().get("resize/bilinear_backward_cols_vec4") : nullptr;
   gpu::Kernel* rows4 = vec4_rows ? &dev.kernels().get("resize/bilinear_backward_rows_vec4") : nullptr;
+  gpu::Kernel* cols4t = vec4_rows ? &dev.kernels().get("resize/bilinear_backward_cols_vec4_texel") : nullptr;
+  gpu::Kernel* rows4t = vec4_rows ? &dev.kernels().get("resize/bilinear_backward_rows_vec4_texel") : nullptr;
   gpu::Stream& s = dev.stream();
   ResizePush g{0, 0, 0, uint32_t(input_shape[2]), uint32_t(input_shape[3]), uint32_t(oh), uint32_t(ow),
                align_corners ? 1u : 0u, source_scale(input_shape[2], oh, align_corners, scale_h),
@@ -178,10 +185,18 @@ Tensor resize_bilinear_backward(const Tensor& grad_out, const Shape& input_shape
       push.count = uint32_t(nq);  // planes
       push.in_off = wd.offset, push.out_off = wt.offset;
       const bool v4 = vec4_rows && wd.offset % 4 == 0 && wx.offset % 4 == 0;
-      s.dispatch(v4 ? *cols4 : cols, {wd.span, wt.span}, push, {(g.OH + 31) / 32, quads, uint32_t(nq + 7) / 8});
+      const gpu::Groups gc{(g.OH + 31) / 32, quads, uint32_t(nq + 7) / 8};
+      if (v4 && texel_views_ok({wd.span}, 16))
+        s.dispatch(*cols4t, {vec4_texels(wd.span), wt.span}, push, gc);
+      else
+        s.dispatch(v4 ? *cols4 : cols, {wd.span, wt.span}, push, gc);
       push.count = uint32_t(nq);  // planes
       push.in_off = wt.offset, push.out_off = wx.offset;
-      s.dispatch(v4 ? *rows4 : rows, {wt.span, wx.span}, push, {(quads + 7) / 8, g.H, uint32_t(nq + 7) / 8});
+      const gpu::Groups gr{(quads + 7) / 8, g.H, uint32_t(nq + 7) / 8};
+      if (v4 && texel_views_ok({wt.span}, 16))
+        s.dispatch(*rows4t, {vec4_texels(wt.span), wx.span}, push, gr);
+      else
+        s.dispatch(v4 ? *rows4 : rows, {wt.span, wx.span}, push, gr);
     });
   });
   return dx;

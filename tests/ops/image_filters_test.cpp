@@ -133,7 +133,7 @@ TEST_CASE("the vec4 filter kernels (widths a multiple of 4) match the reference 
 }
 
 TEST_CASE("the texel-buffer filter kernels give the storage-buffer kernels' bits") {
-  // HEATNET_FILTER_TEXEL_LEGACY=1 reads the input as a storage buffer: the same taps in the same
+  // HEATNET_TEXEL_LEGACY=1 reads the input as a storage buffer: the same taps in the same
   // order, so the same bits, for the fused 3x1/3x3/5x5 pass, both vec4 1-D passes (51 taps: border
   // blocks and row tiles on both sides of interior ones) and every border; odd planes, a height
   // past a tile, a width of one vec4.
@@ -144,12 +144,12 @@ TEST_CASE("the texel-buffer filter kernels give the storage-buffer kernels' bits
       INFO("shape " << shape_string(s) << " border " << int(b));
       Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
       for (Axis a : {Axis::X, Axis::Y}) {
-        CHECK(same_bits_as_legacy("HEATNET_FILTER_TEXEL_LEGACY", [&] { return ops::sobel(x, a, b).to_vector<float>(); }));
-        CHECK(same_bits_as_legacy("HEATNET_FILTER_TEXEL_LEGACY",
+        CHECK(same_bits_as_legacy("HEATNET_TEXEL_LEGACY", [&] { return ops::sobel(x, a, b).to_vector<float>(); }));
+        CHECK(same_bits_as_legacy("HEATNET_TEXEL_LEGACY",
                                   [&] { return ops::central_difference(x, a, b).to_vector<float>(); }));
       }
       for (int k : {3, 5, 51})
-        CHECK(same_bits_as_legacy("HEATNET_FILTER_TEXEL_LEGACY",
+        CHECK(same_bits_as_legacy("HEATNET_TEXEL_LEGACY",
                                   [&] { return ops::gaussian_blur(x, k, k == 51 ? 8.0 : 0.0, b).to_vector<float>(); }));
     }
 }
