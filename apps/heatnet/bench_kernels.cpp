@@ -1,7 +1,9 @@
 // heatnet bench kernels: one run measures the device's FMA peak and copy bandwidth, then
 // every kernel family: the benchmark convolutions (GFLOP/s and share of the FMA peak) and
 // the memory-bound ops (GB/s of the bytes they must read and write, and share of the copy
-// bandwidth; the target is at least half).
+// bandwidth; the target is at least half). A kernel that also counts its FLOPs is rated
+// against whichever bound takes longer on this device (roofline): its bytes at the copy
+// bandwidth or its FLOPs at the FMA peak (GFLOP/s and share of the peak when compute-bound).
 #include "bench_kernels.hpp"
 
 #include <algorithm>
@@ -38,6 +40,7 @@ struct MemKernel {
   std::string name;
   double bytes;  // the least the op must read plus write
   std::function<void()> run;
+  double flops = 0;  // useful FLOPs (2 a multiply-add) where they may bound it, else 0
 };
 
 double mb(const Shape& s, double elem_bytes = 4) {
@@ -104,8 +107,10 @@ std::vector<MemKernel> memory_kernels(gpu::Stream& stream) {
       {"grid sample", I + 2 * P + I, s([=] { (void)ops::grid_sample(*image, *grid); })},
       {"grid sample backward input", I + 2 * P + I,
        s([=] { (void)ops::grid_sample_backward_input(*image, *grid, img); })},
-      {"filters gaussian blur 5x5", 2 * I, s([=] { (void)ops::gaussian_blur(*image, 5, 1.0); })},
-      {"filters gaussian blur 51 taps", 2 * I, s([=] { (void)ops::gaussian_blur(*image, 51, 8.0); })},
+      // A separable k-tap blur: k multiply-adds an output along x and k along y.
+      {"filters gaussian blur 5x5", 2 * I, s([=] { (void)ops::gaussian_blur(*image, 5, 1.0); }), 2.0 * (5 + 5) * I / 4},
+      {"filters gaussian blur 51 taps", 2 * I, s([=] { (void)ops::gaussian_blur(*image, 51, 8.0); }),
+       2.0 * (51 + 51) * I / 4},
       {"filters sobel x", 2 * I, s([=] { (void)ops::sobel(*image, ops::Axis::X); })},
       {"filters central difference x", 2 * I, s([=] { (void)ops::central_difference(*image, ops::Axis::X); })},
       {"filters central difference y", 2 * I, s([=] { (void)ops::central_difference(*image, ops::Axis::Y); })},
@@ -136,33 +141,56 @@ void add_bench_kernels(CLI::App& bench) {
     const CopyBandwidth copy = measure_copy_bandwidth(dev, 64);
     std::printf("FMA peak        %8.1f GFLOP/s (best fma_peak shape: %s)", peak.gflops, peak.variant.c_str());
     if (cpu) std::printf("  %.1f GFLOP per CPU-second", peak.gflops_per_cpu_second);
-    std::printf("\ncopy bandwidth  %8.2f GB/s read+written (64 MiB shader copy)", copy.gbs);
+    std::printf("\ncopy bandwidth  %8.2f GB/s read+written (64 MiB shader copy, best: %s)", copy.gbs, copy.variant.c_str());
     if (cpu) std::printf("  %.2f GB per CPU-second", copy.gbs_per_cpu_second);
+    std::printf("\n  storage-buffer copy %.2f GB/s", copy.storage_gbs);
+    if (cpu) std::printf("  %.2f GB per CPU-second", copy.storage_gbs_per_cpu_second);
     std::printf("\n");
     nlohmann::json results = nlohmann::json::array();
     run_conv_benchmarks(dev, peak, {cpu ? "cpu-device" : "gpu"}, {4, 1}, *only, *repeats, results);
 
     std::printf("\nmemory-bound kernels (GB/s of the bytes each must read and write; target >= 50%% of copy)\n");
+    std::printf("  compute-bound ones (their FLOPs at the FMA peak take longer than their bytes at the copy\n"
+                "  bandwidth) are rated in GFLOP/s of their useful multiply-adds; target >= 50%% of the FMA peak\n");
     std::vector<std::string> slow;
     int measured = 0;
+    // Rates of this run: per CPU-second on a software device (steadier on shared cores).
+    const double bw = cpu ? copy.gbs_per_cpu_second : copy.gbs, fma = cpu ? peak.gflops_per_cpu_second : peak.gflops;
     for (const MemKernel& k : memory_kernels(stream)) {
       if (k.name.find(*only) == std::string::npos) continue;
       Timing t = best_seconds(*repeats, k.run);
       const double gbs = k.bytes / t.wall / 1e9, gbs_cpu = k.bytes / t.cpu / 1e9;
       const double frac = gbs / copy.gbs, frac_cpu = gbs_cpu / copy.gbs_per_cpu_second;
-      const bool ok = (cpu ? frac_cpu : frac) >= 0.5;
+      const bool compute = k.flops > 0 && k.flops / fma >= k.bytes / bw;  // both in ns
+      const double gf = k.flops / t.wall / 1e9, gf_cpu = k.flops / t.cpu / 1e9;
+      const double pfrac = gf / peak.gflops, pfrac_cpu = gf_cpu / peak.gflops_per_cpu_second;
+      const bool ok = compute ? (cpu ? pfrac_cpu : pfrac) >= 0.5 : (cpu ? frac_cpu : frac) >= 0.5;
       ++measured;
       if (!ok) slow.push_back(k.name);
-      std::printf("  %-32s %8.2f ms %7.2f GB/s %6.1f%% of copy", k.name.c_str(), t.wall * 1e3, gbs, 100 * frac);
-      if (cpu) std::printf("  cpu%% %6.1f", 100 * frac_cpu);
-      std::printf("  %s\n", ok ? "ok" : "BELOW HALF");
-      results.push_back({{"kernel", k.name}, {"ms", t.wall * 1e3}, {"bytes", k.bytes}, {"gbs", gbs},
-                         {"fraction_of_copy", frac}, {"cpu_seconds", t.cpu},
-                         {"fraction_of_copy_per_cpu_second", frac_cpu}, {"at_least_half", ok}});
+      if (compute) {
+        std::printf("  %-32s %8.2f ms %7.2f GFLOP/s %5.1f%% of peak", k.name.c_str(), t.wall * 1e3, gf, 100 * pfrac);
+        if (cpu) std::printf("  cpu%% %6.1f", 100 * pfrac_cpu);
+        std::printf("  %s (compute-bound: %.0f FLOP a byte)\n", ok ? "ok" : "BELOW HALF", k.flops / k.bytes);
+      } else {
+        std::printf("  %-32s %8.2f ms %7.2f GB/s %6.1f%% of copy", k.name.c_str(), t.wall * 1e3, gbs, 100 * frac);
+        if (cpu) std::printf("  cpu%% %6.1f", 100 * frac_cpu);
+        std::printf("  %s\n", ok ? "ok" : "BELOW HALF");
+      }
+      nlohmann::json r = {{"kernel", k.name}, {"ms", t.wall * 1e3}, {"bytes", k.bytes}, {"gbs", gbs},
+                          {"fraction_of_copy", frac}, {"cpu_seconds", t.cpu},
+                          {"fraction_of_copy_per_cpu_second", frac_cpu}, {"at_least_half", ok},
+                          {"bound", compute ? "compute" : "memory"}};
+      if (k.flops > 0) {
+        r["flops"] = k.flops;
+        r["gflops"] = gf;
+        r["fraction_of_peak"] = pfrac;
+        r["fraction_of_peak_per_cpu_second"] = pfrac_cpu;
+      }
+      results.push_back(r);
     }
     if (measured > 0) {
-      std::printf("%d of %d memory-bound kernels reach half the copy bandwidth%s", measured - int(slow.size()), measured,
-                  cpu ? " (per CPU-second)" : "");
+      std::printf("%d of %d kernels reach half their bound (copy bandwidth or FMA peak)%s", measured - int(slow.size()),
+                  measured, cpu ? " (per CPU-second)" : "");
       if (!slow.empty()) {
         std::printf("; below:");
         for (const auto& n : slow) std::printf(" [%s]", n.c_str());
@@ -181,6 +209,7 @@ void add_bench_kernels(CLI::App& bench) {
                           {"fma_peak_gflops", peak.gflops}, {"fma_peak_variant", peak.variant},
                           {"fma_peak_gflops_per_cpu_second", peak.gflops_per_cpu_second},
                           {"copy_gbs", copy.gbs}, {"copy_gbs_per_cpu_second", copy.gbs_per_cpu_second},
+                          {"copy_variant", copy.variant}, {"storage_copy_gbs_per_cpu_second", copy.storage_gbs_per_cpu_second},
                           {"results", results}};
       io::write_atomic(*json_path, j.dump(2) + "\n");
     }

@@ -56,17 +56,31 @@ CopyBandwidth measure_copy_bandwidth(gpu::Device& dev, int mib) {
   const uint64_t bytes = uint64_t(mib) << 20;
   Tensor a = Tensor::zeros({int64_t(bytes / 4)}, DType::I32), b = Tensor::zeros({int64_t(bytes / 4)}, DType::I32);
   stream.sync();
-  gpu::Kernel& copy = dev.kernels().get("runtime/copy_words");
-  const uint64_t chunk = std::min<uint64_t>(dev.profile().max_storage_range, 64ull << 20) / 16 * 16;
-  Timing t = best_seconds(3, [&] {
-    for (uint64_t off = 0; off < bytes; off += chunk) {
-      const uint64_t n = std::min(chunk, bytes - off);
-      const auto count = static_cast<uint32_t>(n / 16);
-      stream.dispatch(copy, {a.span().sub(off, n), b.span().sub(off, n)}, count, stream.groups_for(copy, count));
-    }
-    stream.sync();
-  });
-  return {2.0 * double(bytes) / t.wall / 1e9, 2.0 * double(bytes) / t.cpu / 1e9};
+  const gpu::DeviceProfile& p = dev.profile();
+  // The best of a storage-buffer copy and one reading through a texel view (where the device
+  // allows one of the chunk), as kernels may read either way.
+  uint64_t chunk = std::min<uint64_t>(p.max_storage_range, 64ull << 20) / 16 * 16;
+  const bool texel = chunk / 16 <= p.max_texel_elements && (p.texel_offset_alignment <= 16 || chunk % p.texel_offset_alignment == 0);
+  CopyBandwidth best;
+  for (const char* name : {"runtime/copy_words", "runtime/copy_words_texel"}) {
+    const bool tx = std::string(name).ends_with("texel");
+    if (tx && !texel) continue;
+    gpu::Kernel& copy = dev.kernels().get(name);
+    Timing t = best_seconds(3, [&] {
+      for (uint64_t off = 0; off < bytes; off += chunk) {
+        const uint64_t n = std::min(chunk, bytes - off);
+        const auto count = static_cast<uint32_t>(n / 16);
+        const gpu::Arg src = tx ? gpu::texel(a.span().sub(off, n), VK_FORMAT_R32G32B32A32_UINT) : gpu::Arg(a.span().sub(off, n));
+        stream.dispatch(copy, {src, b.span().sub(off, n)}, count, stream.groups_for(copy, count));
+      }
+      stream.sync();
+    });
+    const double gbs = 2.0 * double(bytes) / t.wall / 1e9, cpu = 2.0 * double(bytes) / t.cpu / 1e9;
+    if (cpu > best.gbs_per_cpu_second) best.variant = tx ? "texel" : "storage";
+    if (!tx) best.storage_gbs = gbs, best.storage_gbs_per_cpu_second = cpu;
+    best.gbs = std::max(best.gbs, gbs), best.gbs_per_cpu_second = std::max(best.gbs_per_cpu_second, cpu);
+  }
+  return best;
 }
 
 }  // namespace heatnet::cli

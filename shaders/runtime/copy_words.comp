@@ -10,10 +10,18 @@ layout(local_size_x = 256) in;
 #else
 #define ELEM uvec4
 #endif
+#ifdef TEXEL
+// -DTEXEL: the source through an rgba32ui storage texel buffer, as the texel-input kernels read
+// theirs (llvmpipe inlines imageLoad; it loads a per-lane storage-buffer value lane by lane).
+layout(rgba32ui, binding = 0) readonly uniform uimageBuffer srct;
+#define SRC(i) imageLoad(srct, int(i))
+#else
 layout(std430, binding = 0) readonly buffer Src { ELEM src[]; };
+#define SRC(i) src[i]
+#endif
 layout(std430, binding = 1) writeonly buffer Dst { ELEM dst[]; };
 layout(push_constant) uniform Push { uint count; } pc;
 void main() {
   uint i = hn_global_index();
-  if (i < pc.count) dst[i] = src[i];
+  if (i < pc.count) dst[i] = SRC(i);
 }

@@ -1,5 +1,6 @@
 heatnet_shader(NAME runtime/copy_words SOURCE copy_words.comp)
 heatnet_shader(NAME runtime/copy_words_scalar SOURCE copy_words.comp DEFINES SCALAR)
+heatnet_shader(NAME runtime/copy_words_texel SOURCE copy_words.comp DEFINES TEXEL)
 heatnet_shader(NAME runtime/add_scalar SOURCE add_scalar.comp)
 heatnet_shader(NAME runtime/scale_texel SOURCE scale_texel.comp)
 heatnet_shader(NAME runtime/fill_index SOURCE fill_index.comp)
