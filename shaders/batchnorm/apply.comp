@@ -6,7 +6,15 @@
 #include "hn_index.glsl"
 #include "hn_lanes.glsl"
 layout(local_size_x = 256) in;
+// -DTEXEL (with VEC4): the vec4 inputs through rgba32f storage texel views
+// (ops/texel_input.hpp: llvmpipe inlines imageLoad), the same values.
+#ifdef TEXEL
+layout(rgba32f, binding = 0) readonly uniform imageBuffer x_t;
+#define XE(i) imageLoad(x_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer X { ELEM x[]; };
+#define XE(i) x[i]
+#endif
 layout(std430, binding = 1) readonly buffer Mean { float mean[]; };
 layout(std430, binding = 2) readonly buffer Scale { float scale[]; };
 layout(std430, binding = 3) readonly buffer Bias { float bias[]; };
@@ -23,12 +31,12 @@ void main() {
   const float m = mean[pc.mean_off + c], k = scale[c], b = bias[pc.bias_off + c];
   [[unroll]] for (uint r = 0u; r < 4u; ++r) {
     const uint i = i0 + 256u * r;
-    y[pc.y_off + i] = (x[pc.x_off + i] - m) * k + b;
+    y[pc.y_off + i] = (XE(pc.x_off + i) - m) * k + b;
   }
 #else
   uint i = hn_global_index();
   if (i >= pc.count) return;
   uint c = ((pc.base + i * LANES) / pc.inner) % pc.channels;
-  y[pc.y_off + i] = (x[pc.x_off + i] - mean[pc.mean_off + c]) * scale[c] + bias[pc.bias_off + c];
+  y[pc.y_off + i] = (XE(pc.x_off + i) - mean[pc.mean_off + c]) * scale[c] + bias[pc.bias_off + c];
 #endif
 }

@@ -6,8 +6,19 @@
 #include "hn_index.glsl"
 #include "hn_lanes.glsl"
 layout(local_size_x = 256) in;
+// -DTEXEL (with VEC4): the vec4 inputs through rgba32f storage texel views
+// (ops/texel_input.hpp: llvmpipe inlines imageLoad), the same values.
+#ifdef TEXEL
+layout(rgba32f, binding = 0) readonly uniform imageBuffer dy_t;
+layout(rgba32f, binding = 1) readonly uniform imageBuffer x_t;
+#define DYE(i) imageLoad(dy_t, int(i))
+#define XE(i) imageLoad(x_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer DY { ELEM dy[]; };
 layout(std430, binding = 1) readonly buffer X { ELEM x[]; };
+#define DYE(i) dy[i]
+#define XE(i) x[i]
+#endif
 layout(std430, binding = 2) readonly buffer Mean { float mean[]; };
 layout(std430, binding = 3) readonly buffer Coef { vec4 coef[]; };
 layout(std430, binding = 4) writeonly buffer DX { ELEM dx[]; };
@@ -22,13 +33,13 @@ void main() {
   const float m = mean[pc.mean_off + c];
   [[unroll]] for (uint r = 0u; r < 4u; ++r) {
     const uint i = i0 + 256u * r;
-    dx[pc.dx_off + i] = k.x * (dy[pc.dy_off + i] - k.y - (x[pc.x_off + i] - m) * k.z);
+    dx[pc.dx_off + i] = k.x * (DYE(pc.dy_off + i) - k.y - (XE(pc.x_off + i) - m) * k.z);
   }
 #else
   uint i = hn_global_index();
   if (i >= pc.count) return;
   uint c = ((pc.base + i * LANES) / pc.inner) % pc.channels;
   vec4 k = coef[c];
-  dx[pc.dx_off + i] = k.x * (dy[pc.dy_off + i] - k.y - (x[pc.x_off + i] - mean[pc.mean_off + c]) * k.z);
+  dx[pc.dx_off + i] = k.x * (DYE(pc.dy_off + i) - k.y - (XE(pc.x_off + i) - mean[pc.mean_off + c]) * k.z);
 #endif
 }

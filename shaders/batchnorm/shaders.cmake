@@ -7,3 +7,6 @@ heatnet_shader(NAME batchnorm/backward_apply SOURCE backward_apply.comp)
 heatnet_shader(NAME batchnorm/backward_apply_vec4 SOURCE backward_apply.comp DEFINES VEC4)
 heatnet_shader(NAME batchnorm/apply_vec4_group SOURCE apply.comp DEFINES VEC4 GROUP_CHANNEL)
 heatnet_shader(NAME batchnorm/backward_apply_vec4_group SOURCE backward_apply.comp DEFINES VEC4 GROUP_CHANNEL)
+# -DTEXEL: the vec4 inputs through rgba32f texel views (ops/texel_input.hpp; HEATNET_TEXEL_LEGACY=1 off).
+heatnet_shader(NAME batchnorm/apply_vec4_group_texel SOURCE apply.comp DEFINES VEC4 GROUP_CHANNEL TEXEL)
+heatnet_shader(NAME batchnorm/backward_apply_vec4_group_texel SOURCE backward_apply.comp DEFINES VEC4 GROUP_CHANNEL TEXEL)

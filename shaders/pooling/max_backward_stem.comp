@@ -9,8 +9,19 @@
 // 8 columns (one SIMD row of llvmpipe) by 8 planes a group: rows are often only a few vec4s
 // wide, and 64 lanes along them left most of a group idle.
 layout(local_size_x = 8, local_size_y = 1, local_size_z = 8) in;
+#ifdef TEXEL
+// -DTEXEL: dy and the indices through rgba32f / rgba32i storage texel views
+// (ops/texel_input.hpp: llvmpipe inlines imageLoad), the same values.
+layout(rgba32f, binding = 0) readonly uniform imageBuffer dy_t;
+layout(rgba32i, binding = 1) readonly uniform iimageBuffer idx_t;
+#define DY4(i) imageLoad(dy_t, int(i))
+#define IDX4(i) imageLoad(idx_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer DY { vec4 dy[]; };
 layout(std430, binding = 1) readonly buffer I { ivec4 idx[]; };
+#define DY4(i) dy[i]
+#define IDX4(i) idx[i]
+#endif
 layout(std430, binding = 2) writeonly buffer DX { vec4 dx[]; };
 
 // One output row's candidates for the eight inputs: columns 4q .. 4q+3 and 4q+4 (-1 where absent).
@@ -27,11 +38,11 @@ Row load_row(uint plane, int oh, uint q) {
   if (oh >= int(pc.OH)) return r;
   const uint OW4 = pc.OW / 4u;
   uint o = (plane * pc.OH + uint(oh)) * OW4 + q;
-  r.i = idx[pc.idx_off / 4u + o];
-  r.d = dy[pc.in_off / 4u + o];
+  r.i = IDX4(pc.idx_off / 4u + o);
+  r.d = DY4(pc.in_off / 4u + o);
   if (q + 1u < OW4) {
-    r.ie = idx[pc.idx_off / 4u + o + 1u].x;
-    r.de = dy[pc.in_off / 4u + o + 1u].x;
+    r.ie = IDX4(pc.idx_off / 4u + o + 1u).x;
+    r.de = DY4(pc.in_off / 4u + o + 1u).x;
   }
   return r;
 }

@@ -11,6 +11,7 @@
 #include "ops/channel_reduce.hpp"
 #include "ops/chunked_dispatch.hpp"
 #include "ops/op_checks.hpp"
+#include "ops/texel_input.hpp"
 #include "env_switch.hpp"
 
 namespace heatnet::ops {
@@ -61,6 +62,7 @@ Tensor apply(const Tensor& x, const Tensor& mean, const Tensor& scale_c, const T
   const uint32_t lanes = vec4_ready({&x, &y}, d.inner) ? 4 : 1;
   const bool group = lanes == 4 && group_channel(d.inner, chunk_elements(dev));
   gpu::Kernel& k = dev.kernels().get(group ? "batchnorm/apply_vec4_group" : lanes == 4 ? "batchnorm/apply_vec4" : "batchnorm/apply");
+  gpu::Kernel& kt = dev.kernels().get("batchnorm/apply_vec4_group_texel");
   gpu::Stream& s = dev.stream();
   Window wm = window(mean), wb = window(bias);
   for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
@@ -68,7 +70,10 @@ Tensor apply(const Tensor& x, const Tensor& mean, const Tensor& scale_c, const T
     const uint32_t n = uint32_t(count / lanes);
     ApplyPush p{n, wx.offset / lanes, wy.offset / lanes, wm.offset, wb.offset, uint32_t(first), uint32_t(d.inner),
                 uint32_t(d.c)};
-    s.dispatch(k, {wx.span, wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, group ? n / 4 : n));
+    if (group && texel_views_ok({wx.span}, 16))
+      s.dispatch(kt, {vec4_texels(wx.span), wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, n / 4));
+    else
+      s.dispatch(k, {wx.span, wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, group ? n / 4 : n));
   });
   return y;
 }
@@ -170,13 +175,17 @@ BatchNormGrads batch_norm_backward(const Tensor& grad_out, const Tensor& x, cons
   gpu::Kernel& k = dev.kernels().get(group       ? "batchnorm/backward_apply_vec4_group"
                                      : lanes == 4 ? "batchnorm/backward_apply_vec4"
                                                   : "batchnorm/backward_apply");
+  gpu::Kernel& kt = dev.kernels().get("batchnorm/backward_apply_vec4_group_texel");
   Window wm = window(saved_mean);
   for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t len) {
     Window wdy = window(grad_out, first, len), wx = window(x, first, len), wdx = window(dx, first, len);
     const uint32_t n = uint32_t(len / lanes);
     BackApplyPush p{n, wdy.offset / lanes, wx.offset / lanes, wdx.offset / lanes, wm.offset, uint32_t(first),
                     uint32_t(d.inner), uint32_t(d.c)};
-    s.dispatch(k, {wdy.span, wx.span, wm.span, coef.span(), wdx.span}, p, s.groups_for(k, group ? n / 4 : n));
+    if (group && texel_views_ok({wdy.span, wx.span}, 16))
+      s.dispatch(kt, {vec4_texels(wdy.span), vec4_texels(wx.span), wm.span, coef.span(), wdx.span}, p, s.groups_for(k, n / 4));
+    else
+      s.dispatch(k, {wdy.span, wx.span, wm.span, coef.span(), wdx.span}, p, s.groups_for(k, group ? n / 4 : n));
   });
   return {dx, dw, db};
 }

@@ -125,6 +125,7 @@ Tensor max_pool2d_backward(const Tensor& grad_out, const Tensor& indices, const 
   gpu::Stream& s = dev.stream();
   PoolPush g = geometry(input_shape, os, p);
   gpu::Kernel* stem = stem_shape(g) ? &dev.kernels().get("pooling/max_backward_stem") : nullptr;
+  gpu::Kernel* stem_t = stem_shape(g) ? &dev.kernels().get("pooling/max_backward_stem_texel") : nullptr;
   const uint64_t in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
   // Groups: stride blocks of input columns by 64, block rows, planes (z, at most the device's limit).
   const uint32_t block_cols = (g.W + g.sw - 1) / g.sw, block_rows = (g.H + g.sh - 1) / g.sh;
@@ -139,7 +140,11 @@ Tensor max_pool2d_backward(const Tensor& grad_out, const Tensor& indices, const 
       push.in_off = wd.offset, push.idx_off = wi.offset, push.out_off = wx.offset;
       if (stem && stem_windows({wd.offset, wi.offset, wx.offset})) {  // a lane: 2 rows x 8 columns of inputs
         push.count = uint32_t(nq);
-        s.dispatch(*stem, {wd.span, wi.span, wx.span}, push, {(g.W / 8 + 7) / 8, g.OH, uint32_t(nq + 7) / 8});
+        const gpu::Groups gs{(g.W / 8 + 7) / 8, g.OH, uint32_t(nq + 7) / 8};
+        if (texel_views_ok({wd.span, wi.span}, 16))
+          s.dispatch(*stem_t, {vec4_texels(wd.span), gpu::texel(wi.span, VK_FORMAT_R32G32B32A32_SINT), wx.span}, push, gs);
+        else
+          s.dispatch(*stem, {wd.span, wi.span, wx.span}, push, gs);
       } else {
         s.dispatch(k, {wd.span, wi.span, wx.span}, push, {(block_cols + 63) / 64, block_rows, uint32_t(nq)});
       }

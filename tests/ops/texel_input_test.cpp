@@ -63,7 +63,7 @@ TEST_CASE("max pooling and bilinear resize through texel views keep their bits")
       Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
       CHECK(same_bits([&] {
         ops::MaxPoolResult r = ops::max_pool2d(x, p);
-        std::vector<float> v = joined({r.output});
+        std::vector<float> v = joined({r.output, ops::max_pool2d_backward(r.output, r.indices, s, p)});
         for (int32_t i : r.indices.to_vector<int32_t>()) v.push_back(float(i));
         return v;
       }));
