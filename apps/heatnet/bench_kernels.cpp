@@ -209,7 +209,7 @@ void add_bench_kernels(CLI::App& bench) {
                           {"fma_peak_gflops", peak.gflops}, {"fma_peak_variant", peak.variant},
                           {"fma_peak_gflops_per_cpu_second", peak.gflops_per_cpu_second},
                           {"copy_gbs", copy.gbs}, {"copy_gbs_per_cpu_second", copy.gbs_per_cpu_second},
-                          {"copy_variant", copy.variant}, {"storage_copy_gbs_per_cpu_second", copy.storage_gbs_per_cpu_second},
+                          {"copy_variant", copy.variant}, {"rated_per_cpu_second", cpu}, {"storage_copy_gbs_per_cpu_second", copy.storage_gbs_per_cpu_second},
                           {"results", results}};
       io::write_atomic(*json_path, j.dump(2) + "\n");
     }

@@ -86,3 +86,26 @@ TEST_CASE("bench kernels measures its peaks and the kernels --only selects") {
   }
   std::filesystem::remove(path);
 }
+
+TEST_CASE("bench kernels rates a kernel by the longer of its byte and FLOP bounds") {
+  auto path = std::filesystem::temp_directory_path() / "heatnet_bench_kernels_roofline_test.json";
+  std::filesystem::remove(path);
+  auto r = run_command(kHeatnet + " bench kernels --only \"51 taps\" --repeats 1 --json " + path.string());
+  REQUIRE(r.status == 0);
+  std::ifstream in(path);
+  auto j = nlohmann::json::parse(in);
+  // The copy reference is the better of the storage-buffer and texel-view copies.
+  CHECK(j["copy_gbs_per_cpu_second"].get<double>() >= j["storage_copy_gbs_per_cpu_second"].get<double>());
+  REQUIRE(j["results"].size() == 1);
+  const auto& row = j["results"][0];
+  // 51 multiply-adds an output along each axis, 2 FLOPs each, over the 4x3x256x512 image.
+  CHECK(row["flops"].get<double>() == 2.0 * 102 * 4 * 3 * 256 * 512);
+  CHECK(row["gflops"].get<double>() > 0);
+  const bool cpu = j["rated_per_cpu_second"].get<bool>();
+  const double fma = cpu ? j["fma_peak_gflops_per_cpu_second"].get<double>() : j["fma_peak_gflops"].get<double>();
+  const double bw = cpu ? j["copy_gbs_per_cpu_second"].get<double>() : j["copy_gbs"].get<double>();
+  const bool compute = row["flops"].get<double>() / fma >= row["bytes"].get<double>() / bw;
+  CHECK(row["bound"].get<std::string>() == (compute ? "compute" : "memory"));
+  CHECK_THAT(r.output, Contains(compute ? "of peak" : "of copy"));
+  std::filesystem::remove(path);
+}
