@@ -5,7 +5,8 @@
 // values, so the same bits). A view needs an offset aligned to minTexelBufferOffsetAlignment,
 // a size that is whole texels and at most maxTexelBufferElements; where a window breaks one,
 // or with HEATNET_TEXEL_LEGACY=1 (read on every call: the oracle of the bit tests and of
-// before/after runs), the storage-buffer kernels run.
+// before/after runs), the storage-buffer kernels run. Only on CPU devices (lavapipe), whose
+// loads this is about; GPUs keep the storage-buffer kernels, as for conv2d's texel GEMMs.
 #include <algorithm>
 #include <cstdint>
 #include <initializer_list>
@@ -22,6 +23,7 @@ inline bool texel_legacy() { return env_switch("HEATNET_TEXEL_LEGACY"); }
 // Whether `s` can be viewed as texels of `texel_bytes` (16: rgba32f, 4: r32f).
 inline bool texel_view_ok(const gpu::BufferSpan& s, uint64_t texel_bytes) {
   const gpu::DeviceProfile& p = s.buffer->device().profile();
+  if (!p.is_cpu) return false;
   const uint64_t align = std::max<uint64_t>(p.texel_offset_alignment, 1);
   return (s.buffer->offset() + s.offset) % align == 0 && s.bytes % texel_bytes == 0 &&
          s.bytes / texel_bytes <= p.max_texel_elements;
