@@ -23,3 +23,8 @@ heatnet_shader(NAME elementwise/channel_sum_texel SOURCE channel_reduce.comp DEF
 heatnet_shader(NAME elementwise/channel_sqdev_texel SOURCE channel_reduce.comp DEFINES SQDEV TEXEL)
 heatnet_shader(NAME elementwise/channel_dotdev_texel SOURCE channel_reduce.comp DEFINES DOTDEV TEXEL)
 heatnet_shader(NAME elementwise/channel_prelu_grad_texel SOURCE channel_reduce.comp DEFINES PRELU_GRAD TEXEL)
+# -DTEXEL: same-shape vec4 inputs through rgba32f texel views (ops/texel_input.hpp; HEATNET_TEXEL_LEGACY=1 off).
+heatnet_shader(NAME elementwise/add_vec4_texel SOURCE binary.comp DEFINES OP_ADD VEC4 TEXEL)
+heatnet_shader(NAME elementwise/sub_vec4_texel SOURCE binary.comp DEFINES OP_SUB VEC4 TEXEL)
+heatnet_shader(NAME elementwise/mul_vec4_texel SOURCE binary.comp DEFINES OP_MUL VEC4 TEXEL)
+heatnet_shader(NAME elementwise/affine_vec4_texel SOURCE affine.comp DEFINES VEC4 TEXEL)

@@ -9,6 +9,7 @@
 #include "heatnet/gpu/stream.hpp"
 #include "ops/channel_reduce.hpp"
 #include "ops/chunked_dispatch.hpp"
+#include "ops/texel_input.hpp"
 #include "ops/op_checks.hpp"
 
 namespace heatnet::ops {
@@ -56,7 +57,11 @@ Tensor binary(const char* op, const char* family_op, const Tensor& a, const Tens
     const uint32_t n = uint32_t(count / lanes);
     BinaryPush p{n, wa.offset / lanes, same ? wb.offset / lanes : wb.offset, wo.offset / lanes, uint32_t(first),
                  uint32_t(d.inner), uint32_t(d.c)};
-    s.dispatch(k, {wa.span, wb.span, wo.span}, p, s.groups_for(k, n));
+    if (same && lanes == 4 && texel_views_ok({wa.span, wb.span}, 16))
+      s.dispatch(dev.kernels().get(name + "_texel"), {vec4_texels(wa.span), vec4_texels(wb.span), wo.span}, p,
+                 s.groups_for(k, n));
+    else
+      s.dispatch(k, {wa.span, wb.span, wo.span}, p, s.groups_for(k, n));
   });
   return out;
 }
@@ -78,8 +83,11 @@ Tensor affine(const Tensor& x, float scale_by, float shift) {
   for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
     Window wx = window(x, first, count), wo = window(out, first, count);
     const uint32_t n = uint32_t(count / lanes);
-    s.dispatch(k, {wx.span, wo.span}, AffinePush{n, wx.offset / lanes, wo.offset / lanes, scale_by, shift},
-               s.groups_for(k, n));
+    const AffinePush p{n, wx.offset / lanes, wo.offset / lanes, scale_by, shift};
+    if (lanes == 4 && texel_views_ok({wx.span}, 16))
+      s.dispatch(dev.kernels().get("elementwise/affine_vec4_texel"), {vec4_texels(wx.span), wo.span}, p, s.groups_for(k, n));
+    else
+      s.dispatch(k, {wx.span, wo.span}, p, s.groups_for(k, n));
   });
   return out;
 }

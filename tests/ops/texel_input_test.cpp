@@ -82,3 +82,17 @@ TEST_CASE("max pooling and bilinear resize through texel views keep their bits")
     }
   }
 }
+
+TEST_CASE("elementwise add, sub, mul and affine through texel views keep their bits") {
+  uint32_t seed = 1500;
+  for (int chunks : {0, 1})
+    for (Shape s : {Shape{2, 3, 8, 12}, Shape{3, 5, 7}, Shape{1, 1, 1, 4}}) {
+      INFO("shape " << shape_string(s) << " small chunks " << chunks);
+      SmallChunks small(chunks ? 36 : 0);  // windows that start mid-texel
+      Tensor a = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
+      Tensor b = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
+      CHECK(same_bits([&] {
+        return joined({ops::add(a, b), ops::sub(a, b), ops::mul(a, b), ops::scale(a, 0.3f), ops::add_scalar(a, -1.7f)});
+      }));
+    }
+}
