@@ -3,7 +3,9 @@
 // same run (bench_peaks.hpp).
 #include "bench_conv.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <string>
@@ -35,10 +37,39 @@ const BenchShape kShapes[] = {
     {"conv 1x1 2048->2048 @8x8", 2048, 2048, 1, 8, {1, 1, 0, 0, 1, 1}, true},
 };
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
+// --against ENV: the pass timed with ENV=1 (an older kernel's switch) and without it, the two
+// alternating run by run in this process, so both see the same minutes of the shared cores.
+struct Against {
+  double old_cpu, new_cpu;  // medians of CPU seconds
+};
+Against time_against(const std::string& spec, int repeats, const std::function<void()>& fn) {
+  const size_t eq = spec.find('=');  // NAME or NAME=VALUE
+  const std::string env = spec.substr(0, eq), value = eq == std::string::npos ? "1" : spec.substr(eq + 1);
+  std::vector<double> olds, news;
+  for (int r = -1; r < repeats; ++r) {  // r == -1: warm-up of both
+    for (bool old : {true, false}) {
+      if (old) setenv(env.c_str(), value.c_str(), 1);
+      double c0 = cpu_seconds();
+      fn();
+      const double c = cpu_seconds() - c0;
+      if (old) unsetenv(env.c_str());
+      if (r >= 0) (old ? olds : news).push_back(c);
+    }
+  }
+  return {median(olds), median(news)};
+}
+
 }  // namespace
 
 void run_conv_benchmarks(gpu::Device& dev, const FmaPeak& peak, const std::vector<std::string>& paths,
-                         const std::vector<int>& batches, const std::string& only, int repeats, nlohmann::json& results) {
+                         const std::vector<int>& batches, const std::string& only, int repeats, nlohmann::json& results,
+                         const std::string& against) {
   gpu::Stream& stream = dev.stream();
   const bool cpu = dev.profile().is_cpu;
   for (int n : batches) {
@@ -70,6 +101,18 @@ void run_conv_benchmarks(gpu::Device& dev, const FmaPeak& peak, const std::vecto
                                                stream.sync();
                                              }});
         for (const Pass& pass : passes) {
+          if (!against.empty()) {
+            const Against a = time_against(against, reps, pass.run);
+            const double po = flops / a.old_cpu / 1e9 / peak.gflops_per_cpu_second;
+            const double pn = flops / a.new_cpu / 1e9 / peak.gflops_per_cpu_second;
+            std::printf("  %-10s %-11s cpu %8.2f -> %8.2f ms  cpu%% %5.1f -> %5.1f  (%.2fx)\n", pname.c_str(),
+                        pass.name, a.old_cpu * 1e3, a.new_cpu * 1e3, 100 * po, 100 * pn, a.old_cpu / a.new_cpu);
+            results.push_back({{"kernel", "conv2d"}, {"shape", name}, {"x", xs}, {"w", ws}, {"path", pname},
+                               {"pass", pass.name}, {"against", against}, {"old_cpu_seconds", a.old_cpu},
+                               {"cpu_seconds", a.new_cpu}, {"old_fraction_of_peak_per_cpu_second", po},
+                               {"fraction_of_peak_per_cpu_second", pn}});
+            continue;
+          }
           Timing t = best_seconds(reps, pass.run);
           const double gf = flops / t.wall / 1e9, gf_cpu = flops / t.cpu / 1e9;
           std::printf("  %-10s %-11s %9.2f ms %8.2f GFLOP/s  %5.1f%% of peak", pname.c_str(), pass.name, t.wall * 1e3,
@@ -99,6 +142,10 @@ void add_bench_conv(CLI::App& bench) {
   cmd->add_option("--paths", *paths, "Paths to measure: reference, cpu-device, gpu (default cpu-device)")
       ->check(CLI::IsMember({"reference", "cpu-device", "gpu"}));
   cmd->add_option("--batch", *batches, "Batch sizes (default 4 1)")->check(CLI::Range(1, 64));
+  auto against = std::make_shared<std::string>();
+  cmd->add_option("--against", *against,
+                  "Also time each pass with this environment switch (NAME: set to 1; or NAME=VALUE) set, the two "
+                  "alternating run by run; prints median CPU times, shares of the peak and the speed-up");
   cmd->callback([=] {
     gpu::Device& dev = gpu::Device::global();
     std::printf("device: %s (%s)\n", dev.profile().name.c_str(), dev.profile().driver.c_str());
@@ -111,7 +158,7 @@ void add_bench_conv(CLI::App& bench) {
       std::printf("\n");
     }
     nlohmann::json results = nlohmann::json::array();
-    run_conv_benchmarks(dev, peak, *paths, *batches, *only, *repeats, results);
+    run_conv_benchmarks(dev, peak, *paths, *batches, *only, *repeats, results, *against);
     if (!dev.stream().timings().empty()) {  // HEATNET_PROFILE=1: device time by kernel, all runs
       std::printf("\ndevice time by kernel (HEATNET_PROFILE, every run above):\n");
       for (const auto& [name, t] : dev.stream().timings())

@@ -11,7 +11,9 @@ void add_bench_conv(CLI::App& bench);
 
 // The benchmark convolutions (the list: 3x3, dilated, stem, 1x1) at each batch size,
 // forward / grad-input / grad-weight on each path, printed and appended to `results`, each
-// beside `peak`. Shapes whose name does not contain `only` are skipped.
+// beside `peak`. Shapes whose name does not contain `only` are skipped. A non-empty `against`
+// names an environment switch: each pass is then timed with it set and unset, alternating.
 void run_conv_benchmarks(gpu::Device& dev, const FmaPeak& peak, const std::vector<std::string>& paths,
-                         const std::vector<int>& batches, const std::string& only, int repeats, nlohmann::json& results);
+                         const std::vector<int>& batches, const std::string& only, int repeats, nlohmann::json& results,
+                         const std::string& against = "");
 }  // namespace heatnet::cli

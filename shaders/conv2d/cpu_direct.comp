@@ -32,7 +32,14 @@ void main() {
   if (cell >= cells) return;
   const uint g = cell % groups, p = (cell / groups) % pc.P, n = cell / (groups * pc.P);
   const uint m0 = gl_WorkGroupID.y * TM;
+#ifdef KFLAT
+  // The reduction is (c, r, s) itself, 4 consecutive entries a step (pack_taps_grid with the
+  // weights read as 1 x 1 of C*R*S channels): the pack has C channels, none padded.
+  const int crs = int(pc.C * pc.R * pc.S);
+  const int rows = (crs + 3) & ~3;
+#else
   const int rows = int(pc.R * pc.S * pc.Cp);  // this workgroup's weight block: rows + bias
+#endif
   const int wbase = int(pc.off1 / 4u) + int(gl_WorkGroupID.y) * (rows + 1) * TM4;
   // Column vec4s past the row's end read a valid neighbour (clamped) and are not stored.
   int qofs[TN];
@@ -52,7 +59,33 @@ void main() {
   const int plane = int(pc.Hp * pc.Q4v), chan = int(pc.S) * plane;
   // 4 channels at a time through all R x S taps: their rows stay in cache across the taps.
   const int img = int(pc.off0 / 4u) + int(n * pc.Cp) * chan + int(p * uint(pc.sh) * pc.Q4v);
-#ifdef FLAT_TAPS
+#if defined(KFLAT)
+  // Each of a step's four entries walks (c, r, s) on its own offset (selects, no division);
+  // the pad entries past C*R*S read the image's first entry, times a zero weight.
+  const int rstep = int(uint(pc.dh) * pc.Q4v), S = int(pc.S), R = int(pc.R), C = int(pc.C);
+  const int steps = rows / 4;
+  int xo = img, s = 0, r = 0, c = 0;
+  for (int step = 0; step < steps; ++step) {
+    {
+      {
+        int xj[4];
+        [[unroll]] for (int j = 0; j < 4; j++) {
+          xj[j] = xo;
+          ++s;
+          xo += plane;
+          const bool ws = s == S;
+          xo += ws ? rstep - S * plane : 0;
+          s = ws ? 0 : s;
+          r = ws ? r + 1 : r;
+          const bool wr = r == R;
+          xo += wr ? chan - R * rstep : 0;
+          r = wr ? 0 : r;
+          c = wr ? c + 1 : c;
+          const bool wc = c == C;
+          xo = wc ? img : xo;
+          c = wc ? 0 : c;
+        }
+#elif defined(FLAT_TAPS)
   // One loop over (4 channels, r, s), the tap and channel moves made by selects: nested tap
   // loops measured about half as fast on llvmpipe as this.
   const int rstep = int(uint(pc.dh) * pc.Q4v);
@@ -64,7 +97,7 @@ void main() {
 #else
   for (int c4 = 0; c4 < c4n; ++c4) {
 #endif
-#if defined(FLAT_TAPS)
+#if defined(FLAT_TAPS) || defined(KFLAT)
 #elif defined(ONE_TAP)
     // 1x1: no tap loops (llvmpipe pays for entering a loop, measured ~2x on 1x1 layers).
     {
@@ -74,12 +107,18 @@ void main() {
     for (uint r = 0; r < pc.R; ++r) {
       for (uint s = 0; s < pc.S; ++s) {
 #endif
-#ifndef FLAT_TAPS
+#if !defined(FLAT_TAPS) && !defined(KFLAT)
         const int xi = img + 4 * c4 * chan + int(s) * plane + int(r * uint(pc.dh) * pc.Q4v);
 #endif
         vec4 b[TN][4];
         [[unroll]] for (int u = 0; u < TN; u++)
-          [[unroll]] for (int j = 0; j < 4; j++) b[u][j] = imageLoad(xs, xi + j * chan + qofs[u]);
+          [[unroll]] for (int j = 0; j < 4; j++) {
+#ifdef KFLAT
+            b[u][j] = imageLoad(xs, xj[j] + qofs[u]);
+#else
+            b[u][j] = imageLoad(xs, xi + j * chan + qofs[u]);
+#endif
+          }
 #ifdef ACC_MAJOR
         // All operands first, then each accumulator takes its four channels' products in
         // one run (the same adds in the same order as below, so the same bits).

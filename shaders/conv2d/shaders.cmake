@@ -42,6 +42,7 @@ foreach(tile "8;1" "8;2" "16;1" "16;2" "16;4" "32;1" "32;2")
   heatnet_shader(NAME conv2d/cpu_direct_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn})
   heatnet_shader(NAME conv2d/cpu_direct_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP)
   heatnet_shader(NAME conv2d/cpu_direct_f_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ACC_MAJOR FLAT_TAPS)
+  heatnet_shader(NAME conv2d/cpu_direct_k_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ACC_MAJOR KFLAT)
   heatnet_shader(NAME conv2d/cpu_direct_a_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR)
 endforeach()
 # cpu_wgrad_x_: the older nested loops (HEATNET_CONV_TAPS_LEGACY=1); f_: (row, column vec4) as

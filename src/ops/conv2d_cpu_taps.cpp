@@ -22,11 +22,13 @@ constexpr int64_t kLanes = 64;  // local_size_x of the kernels
 struct DirectTile {
   int64_t tm, tn;
 };
-DirectTile direct_tile(int64_t K, int64_t q4v) {
+DirectTile direct_tile(int64_t K, int64_t q4v, bool flat_k) {
   if (const char* e = std::getenv("HEATNET_CONV_TILE")) {
     DirectTile t{};
     if (std::sscanf(e, "m%" SCNd64 "_n%" SCNd64, &t.tm, &t.tn) == 2) return t;
   }
+  // cpu_direct_k_ (the stem): m16_n4 measured 1.25x faster than m32_n2 there.
+  if (flat_k && K > 8 && q4v >= 4) return {16, 4};
   return {K <= 8 ? 8 : K <= 16 ? 16 : 32, q4v >= 2 ? 2 : 1};
 }
 struct WgradTile {
@@ -45,13 +47,21 @@ WgradTile wgrad_tile(int64_t K) {
 // benchmarks and the bit comparison test (the same adds in the same order: the same bits).
 bool taps_legacy() { return detail::env_switch("HEATNET_CONV_TAPS_LEGACY"); }
 
+// Forward with C % 4 != 0 (the 7x7 stem, C = 3; the thermal stem, C = 1) reduces over (c, r, s)
+// as one run of 4-entry steps (cpu_direct_k_) instead of padding the channels to 4 (a quarter
+// of the stem's FMAs, three quarters at C = 1, on zeros). HEATNET_CONV_FLATK_LEGACY=1 brings
+// back the padded channels, for before/after runs and the bit comparison test.
+bool flatk_legacy() { return detail::env_switch("HEATNET_CONV_FLATK_LEGACY"); }
+
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
 // A convolution as the kernels see it (tap_push.glsl): source C x H x W, output K x P x Q.
 struct Problem {
   int64_t N, C, H, W, K, P, Q, R, S;
   int sh, sw, dh, dw, ph, pw;
-  int64_t Cp() const { return round4(C); }
+  bool flat_k = false;  // the pack keeps C channels (cpu_direct_k_), not C rounded up to 4
+  int64_t Cp() const { return flat_k ? C : round4(C); }
+  int64_t CRS4() const { return round4(C * R * S); }
   int64_t Q4v() const { return (Q + 3) / 4; }
   int64_t Hp() const { return (P - 1) * sh + (R - 1) * dh + 1; }
   int64_t pack_per_image() const { return S * Cp() * Hp() * Q4v() * 4; }
@@ -111,7 +121,7 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
 Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Tensor* bias, bool dgrad, int64_t tm) {
   gpu::Device& dev = w.storage()->device();
   const int64_t blocks = (pr.K + tm - 1) / tm;
-  Tensor packed(dev, {blocks * (pr.R * pr.S * pr.Cp() + 1) * tm});
+  Tensor packed(dev, {blocks * ((pr.flat_k ? pr.CRS4() : pr.R * pr.S * pr.Cp()) + 1) * tm});
   Bound wb = bind(w), bb = bias ? bind(*bias) : wb, pb = bind(packed);
   TapPush push{};
   push.C = u32(g.C), push.K = u32(g.K), push.R = u32(g.R), push.S = u32(g.S), push.Cp = u32(pr.Cp());
@@ -119,6 +129,14 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
   push.flags = (bias ? 1u : 0u) | (dgrad ? 2u : 0u);
   // pack_taps_grid: a source channel a lane, no per-lane division; pack_taps_1x1: vec4 loads
   // where the channel counts allow (both the same values as pack_taps).
+  if (pr.flat_k) {
+    // The weights w[k][c][r][s] read as 1 x 1 of C*R*S channels: rows in (c, r, s) order.
+    push.C = u32(g.crs()), push.R = 1, push.S = 1, push.Cp = u32(pr.CRS4());
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_grid");
+    dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32_SFLOAT), bb.span, pb.span}, push,
+                          {ceil_div(pr.CRS4(), kLanes), 2, u32(blocks)});
+    return packed;
+  }
   const bool vec1x1 = g.R == 1 && g.S == 1 && g.C % 4 == 0 && g.K % 4 == 0 && wb.off % 4 == 0;
   if (!taps_legacy() && vec1x1 && pb.off % 4 == 0 && blocks <= 65535) {
     gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_1x1");
@@ -136,11 +154,12 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
 }
 
 // out = conv(src, packed weights) as `pr` describes; out is N x K x P x Q.
-bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tensor& w, const Tensor* bias,
+bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, const Tensor* bias,
             const Tensor& out, bool dgrad) {
   gpu::Device& dev = src.storage()->device();
-  if (!usable(dev, pr, (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
-  const DirectTile tile = direct_tile(pr.K, pr.Q4v());
+  pr.flat_k = !dgrad && pr.C % 4 != 0 && pr.R * pr.S > 1 && !taps_legacy() && !flatk_legacy();
+  if (!usable(dev, pr, pr.flat_k ? pr.CRS4() / 4 : (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
+  const DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.flat_k);
   const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
   // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
   // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid
@@ -149,7 +168,8 @@ bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tenso
   Tensor wp = pack_taps(g, pr, w, bias, dgrad, tile.tm);
   const bool one_tap = pr.R == 1 && pr.S == 1;
   gpu::Kernel& k =
-      dev.kernels().get(std::string("conv2d/cpu_direct_") + (taps_legacy() ? "" : one_tap ? "a_" : "f_") +
+      dev.kernels().get(std::string("conv2d/cpu_direct_") +
+                        (taps_legacy() ? "" : pr.flat_k ? "k_" : one_tap ? "a_" : "f_") +
                         (one_tap ? "1x1_" : "") + "m" +
                         std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
   const int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, out_img});

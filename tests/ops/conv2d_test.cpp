@@ -141,6 +141,8 @@ TEST_CASE("conv2d cpu-device legacy shifted-pack kernels match the CPU reference
 }
 // The flat loops make the same adds in the same order as the nested ones: the same bits.
 TEST_CASE("conv2d cpu-device flat-loop kernels give the legacy kernels' bits") {
+  // The forward's flat (c, r, s) reduction (C % 4 != 0) adds in another order: off here.
+  setenv("HEATNET_CONV_FLATK_LEGACY", "1", 1);
   uint32_t seed = 500;
   for (const ConvShape& s : kShapes) {
     INFO(describe(s));
@@ -159,6 +161,13 @@ TEST_CASE("conv2d cpu-device flat-loop kernels give the legacy kernels' bits") {
         return ops::conv2d_backward(dy, x, w, false, true, false, params_of(s), ConvPath::CpuDevice).grad_weight.to_vector<float>();
       }));
   }
+  unsetenv("HEATNET_CONV_FLATK_LEGACY");
+}
+// The channel-padded forward (the before kernel of the flat (c, r, s) reduction) stays tested.
+TEST_CASE("conv2d cpu-device channel-padded forward matches the CPU reference") {
+  setenv("HEATNET_CONV_FLATK_LEGACY", "1", 1);
+  check_path(ConvPath::CpuDevice);
+  unsetenv("HEATNET_CONV_FLATK_LEGACY");
 }
 TEST_CASE("conv2d auto path matches the CPU reference") {
   ConvPath chosen = ops::resolve_conv_path(ConvPath::Auto, gpu::Device::global());
