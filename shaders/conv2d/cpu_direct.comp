@@ -22,7 +22,13 @@ layout(local_size_x = 64) in;
 // that clobbers all vector registers (seen in the generated code).
 layout(rgba32f, binding = 0) readonly uniform imageBuffer xs;   // shifted pack
 layout(rgba32f, binding = 1) readonly uniform imageBuffer wpk;  // pack_taps output
+#ifdef VEC_OUT
+// Q % 4 == 0 and off2 % 4 == 0 (the host checks): the accumulators stored as vec4s, a quarter
+// of the scattered stores (every per-lane store is a scatter in llvmpipe).
+layout(std430, binding = 2) writeonly buffer Out4 { vec4 o4[]; };
+#else
 layout(std430, binding = 2) writeonly buffer Out { float o[]; };
+#endif
 
 #define TM4 (TM / 4)
 void main() {
@@ -163,6 +169,17 @@ void main() {
       }
     }
   }
+#ifdef VEC_OUT
+  [[unroll]] for (int u = 0; u < TN; u++) {
+    const uint q0 = (g * TN + uint(u)) * 4u;
+    if (q0 >= pc.Q) break;
+    [[unroll]] for (int j = 0; j < TM; j++) {
+      uint m = m0 + uint(j);
+      if (m >= pc.K) break;
+      o4[(pc.off2 + ((n * pc.K + m) * pc.P + p) * pc.Q + q0) / 4u] = acc[u][j];
+    }
+  }
+#else
   [[unroll]] for (int u = 0; u < TN; u++) {
     const uint q0 = (g * TN + uint(u)) * 4u;
     [[unroll]] for (int j = 0; j < TM; j++) {
@@ -173,4 +190,5 @@ void main() {
         if (q0 + uint(e) < pc.Q) o[base + uint(e)] = acc[u][j][e];
     }
   }
+#endif
 }

@@ -20,7 +20,13 @@ layout(local_size_x = 64) in;
 // imageLoad, not texelFetch: llvmpipe inlines it (see cpu_direct.comp).
 layout(rgba32f, binding = 0) readonly uniform imageBuffer dy;  // rows of Q4v vec4s
 layout(rgba32f, binding = 1) readonly uniform imageBuffer xs;  // shifted pack of x
+#ifdef VEC_PART
+// C*R*S % 4 == 0 and off2 % 4 == 0 (the host checks): each 4 columns stored as one vec4
+// (every per-lane store is a scatter in llvmpipe; short reductions spend much on them).
+layout(std430, binding = 2) writeonly buffer Part4 { vec4 part4[]; };
+#else
 layout(std430, binding = 2) writeonly buffer Part { float part[]; };
+#endif
 void main() {
   const uint rs = pc.R * pc.S, crs = pc.C * rs;
   const uint col0 = gl_GlobalInvocationID.x * TC;
@@ -28,11 +34,35 @@ void main() {
   const uint k0 = gl_WorkGroupID.y * TK;
   const int plane = int(pc.Hp * pc.Q4v), chan = int(pc.S) * plane;
   int cb[TC];  // where each column's x rows start, relative to the (n, p) row
+#ifdef COL_WALK
+  // Two divisions a lane, then the TC columns walked by selects: llvmpipe runs a per-lane
+  // division as one scalar division a lane, and four a column were a large part of the short
+  // reductions (batch 1, 1x1). Past crs, a column repeats the last one (as the clamp below).
+  {
+    const uint c0 = col0 / rs, rem = col0 - c0 * rs, r0 = rem / pc.S;
+    const int R = int(pc.R), S = int(pc.S), rstep = int(uint(pc.dh) * pc.Q4v);
+    int r = int(r0), s = int(rem - r0 * pc.S);
+    int off = int(pc.off1 / 4u) + int(c0) * chan + s * plane + r * rstep;
+    [[unroll]] for (int j = 0; j < TC; j++) {
+      cb[j] = (j == 0 || col0 + uint(j) < crs) ? off : cb[max(j - 1, 0)];
+      ++s;
+      off += plane;
+      const bool ws = s == S;
+      off += ws ? rstep - S * plane : 0;
+      s = ws ? 0 : s;
+      r = ws ? r + 1 : r;
+      const bool wr = r == R;
+      off += wr ? chan - R * rstep : 0;
+      r = wr ? 0 : r;
+    }
+  }
+#else
   [[unroll]] for (int j = 0; j < TC; j++) {
     uint col = min(col0 + uint(j), crs - 1u);
     uint c = col / rs, r = (col % rs) / pc.S, s = col % pc.S;
     cb[j] = int(pc.off1 / 4u) + int(c) * chan + int(s) * plane + int(r * uint(pc.dh) * pc.Q4v);
   }
+#endif
   // Channels past K read channel K-1 and are never stored.
   const int kplane = int(pc.P * pc.Q4v);
   int kofs[TK];
@@ -121,9 +151,19 @@ void main() {
 #define HN_SUM(a) dot(a, vec4(1.0))
 #endif
   const uint base = pc.off2 + gl_WorkGroupID.z * pc.K * crs;
+#ifdef VEC_PART
+  [[unroll]] for (int t = 0; t < TK; t++) {
+    if (k0 + uint(t) >= pc.K) break;
+    [[unroll]] for (int j = 0; j < TC; j += 4)
+      if (col0 + uint(j) < crs)
+        part4[(base + (k0 + uint(t)) * crs + col0 + uint(j)) / 4u] =
+            vec4(HN_SUM(acc[t][j]), HN_SUM(acc[t][j + 1]), HN_SUM(acc[t][j + 2]), HN_SUM(acc[t][j + 3]));
+  }
+#else
   [[unroll]] for (int t = 0; t < TK; t++) {
     if (k0 + uint(t) >= pc.K) break;
     [[unroll]] for (int j = 0; j < TC; j++)
       if (col0 + uint(j) < crs) part[base + (k0 + uint(t)) * crs + col0 + uint(j)] = HN_SUM(acc[t][j]);
   }
+#endif
 }

@@ -44,13 +44,21 @@ foreach(tile "8;1" "8;2" "16;1" "16;2" "16;4" "32;1" "32;2")
   heatnet_shader(NAME conv2d/cpu_direct_f_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ACC_MAJOR FLAT_TAPS)
   heatnet_shader(NAME conv2d/cpu_direct_k_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ACC_MAJOR KFLAT)
   heatnet_shader(NAME conv2d/cpu_direct_a_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR)
+  heatnet_shader(NAME conv2d/cpu_direct_vk_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ACC_MAJOR KFLAT VEC_OUT)
+  heatnet_shader(NAME conv2d/cpu_direct_va_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR VEC_OUT)
 endforeach()
 # cpu_wgrad_x_: the older nested loops (HEATNET_CONV_TAPS_LEGACY=1); f_: (row, column vec4) as
-# one flat loop, the same bits; d_ (Q4v even): two column vec4s a trip, one float sum a column.
+# one flat loop, the same bits; d_ (Q4v even): two column vec4s a trip, one float sum a column;
+# wf_ / wd_: f_ / d_ with the columns walked, not divided (the same bits); wfv_ / wdv_: their
+# sums stored as vec4s (C*R*S % 4 == 0; the defaults there).
 foreach(tile "8;4" "8;8" "16;4" "16;8" "16;16")
   list(GET tile 0 tk)
   list(GET tile 1 tc)
   heatnet_shader(NAME conv2d/cpu_wgrad_x_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc})
   heatnet_shader(NAME conv2d/cpu_wgrad_f_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS)
   heatnet_shader(NAME conv2d/cpu_wgrad_d_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS PAIRS)
+  heatnet_shader(NAME conv2d/cpu_wgrad_wf_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS COL_WALK)
+  heatnet_shader(NAME conv2d/cpu_wgrad_wd_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS PAIRS COL_WALK)
+  heatnet_shader(NAME conv2d/cpu_wgrad_wfv_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS COL_WALK VEC_PART)
+  heatnet_shader(NAME conv2d/cpu_wgrad_wdv_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS PAIRS COL_WALK VEC_PART)
 endforeach()

@@ -53,6 +53,14 @@ bool taps_legacy() { return detail::env_switch("HEATNET_CONV_TAPS_LEGACY"); }
 // back the padded channels, for before/after runs and the bit comparison test.
 bool flatk_legacy() { return detail::env_switch("HEATNET_CONV_FLATK_LEGACY"); }
 
+// Grad-weight's columns walked by selects (cpu_wgrad_w*_, the same bits);
+// HEATNET_CONV_WCOLS_LEGACY=1 brings back four divisions a column.
+bool wcols_legacy() { return detail::env_switch("HEATNET_CONV_WCOLS_LEGACY"); }
+
+// cpu_direct's accumulators stored as vec4s where Q % 4 == 0 (cpu_direct_v*_, the same
+// values); HEATNET_CONV_VECOUT_LEGACY=1 brings back float stores.
+bool vecout_legacy() { return detail::env_switch("HEATNET_CONV_VECOUT_LEGACY"); }
+
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
 // A convolution as the kernels see it (tap_push.glsl): source C x H x W, output K x P x Q.
@@ -167,8 +175,14 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   if (taps_legacy() && pr.N * cells < 32 && pr.C * pr.R * pr.S >= 1024) return false;
   Tensor wp = pack_taps(g, pr, w, bias, dgrad, tile.tm);
   const bool one_tap = pr.R == 1 && pr.S == 1;
+  // vec4 stores: whole rows of 4-aligned columns in every chunk's binding. Measured 1.06-1.7x
+  // faster on the 1x1 and flat-K kernels, 0.7-0.9x on the flat-tap (3x3) kernel, which keeps
+  // float stores.
+  const bool vec_out = !taps_legacy() && !vecout_legacy() && (one_tap || pr.flat_k) && pr.Q % 4 == 0 &&
+                       bind(out).off % 4 == 0;
   gpu::Kernel& k =
       dev.kernels().get(std::string("conv2d/cpu_direct_") +
+                        (vec_out ? "v" : "") +
                         (taps_legacy() ? "" : pr.flat_k ? "k_" : one_tap ? "a_" : "f_") +
                         (one_tap ? "1x1_" : "") + "m" +
                         std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
@@ -218,9 +232,14 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const WgradTile tile = wgrad_tile(g.K);
   // cpu_wgrad_d (even Q4v): two column vec4s a trip and one float sum a column, which changes
   // the order of the adds; cpu_wgrad_f keeps the legacy kernel's order and bits.
-  const char* kind = taps_legacy() ? "x" : q4 % 2 == 0 ? "d" : "f";
-  gpu::Kernel& k = dev.kernels().get(std::string("conv2d/cpu_wgrad_") + kind + "_k" + std::to_string(tile.tk) + "_c" +
-                                     std::to_string(tile.tc));
+  const char* kind = taps_legacy()    ? "x"
+                     : wcols_legacy() ? (q4 % 2 == 0 ? "d" : "f")
+                                      : (q4 % 2 == 0 ? "wd" : "wf");
+  const std::string tname = "_k" + std::to_string(tile.tk) + "_c" + std::to_string(tile.tc);
+  gpu::Kernel& k = dev.kernels().get(std::string("conv2d/cpu_wgrad_") + kind + tname);
+  // vec4 stores of the sums (measured 1.0-1.2x): whole vec4s of columns, aligned slices.
+  const bool vec_part = !taps_legacy() && !wcols_legacy() && !vecout_legacy() && g.crs() % 4 == 0 && tile.tc % 4 == 0;
+  gpu::Kernel* kv = vec_part ? &dev.kernels().get(std::string("conv2d/cpu_wgrad_") + kind + "v" + tname) : nullptr;
   const uint32_t gx = ceil_div(ceil_div(g.crs(), tile.tc), kLanes), gy = ceil_div(g.K, tile.tk);
   // Enough workgroups for every core (and a few more for balance), at least 8 rows each.
   const int64_t rows = std::min(chunk, g.N) * g.P;
@@ -233,7 +252,7 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
             TapPush push = pr.push();
             push.N = u32(nb), push.off0 = yb.off, push.off1 = xs.b.off, push.off2 = out_off;
             push.split_rows = ceil_div(nb * g.P, sp);
-            dev.stream().dispatch(k,
+            dev.stream().dispatch(kv && out_off % 4 == 0 ? *kv : k,
                                   {gpu::texel(yb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
                                    gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT), part.span},
                                   push, {gx, gy, sp});
