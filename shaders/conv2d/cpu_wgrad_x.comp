@@ -29,9 +29,18 @@ layout(std430, binding = 2) writeonly buffer Part { float part[]; };
 #endif
 void main() {
   const uint rs = pc.R * pc.S, crs = pc.C * rs;
+#ifdef LANE_K
+  // Lanes over (channel block, column group) together, for few or ragged columns (the stem's
+  // 147 = 18.4 groups of 8 filled 19 of a workgroup's 64 lanes, so 3 of its 8-lane vectors, for
+  // each channel block): one division a lane, the same sums.
+  const uint cgroups = (crs + TC - 1u) / TC, gid = gl_GlobalInvocationID.x, kb = gid / cgroups;
+  const uint col0 = (gid - kb * cgroups) * TC, k0 = kb * TK;
+  if (k0 >= pc.K) return;
+#else
   const uint col0 = gl_GlobalInvocationID.x * TC;
   if (col0 >= crs) return;
   const uint k0 = gl_WorkGroupID.y * TK;
+#endif
   const int plane = int(pc.Hp * pc.Q4v), chan = int(pc.S) * plane;
   int cb[TC];  // where each column's x rows start, relative to the (n, p) row
 #ifdef COL_WALK

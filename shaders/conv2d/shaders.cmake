@@ -50,7 +50,8 @@ endforeach()
 # cpu_wgrad_x_: the older nested loops (HEATNET_CONV_TAPS_LEGACY=1); f_: (row, column vec4) as
 # one flat loop, the same bits; d_ (Q4v even): two column vec4s a trip, one float sum a column;
 # wf_ / wd_: f_ / d_ with the columns walked, not divided (the same bits); wfv_ / wdv_: their
-# sums stored as vec4s (C*R*S % 4 == 0; the defaults there).
+# sums stored as vec4s (C*R*S % 4 == 0; the defaults there); l*: lanes over (channel block,
+# column group) where that fills the 8-lane vectors better (few or ragged columns).
 foreach(tile "8;4" "8;8" "16;4" "16;8" "16;16")
   list(GET tile 0 tk)
   list(GET tile 1 tc)
@@ -61,4 +62,10 @@ foreach(tile "8;4" "8;8" "16;4" "16;8" "16;16")
   heatnet_shader(NAME conv2d/cpu_wgrad_wd_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS PAIRS COL_WALK)
   heatnet_shader(NAME conv2d/cpu_wgrad_wfv_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS COL_WALK VEC_PART)
   heatnet_shader(NAME conv2d/cpu_wgrad_wdv_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS PAIRS COL_WALK VEC_PART)
+  foreach(v "wf;FLAT_ROWS COL_WALK" "wd;FLAT_ROWS PAIRS COL_WALK" "wfv;FLAT_ROWS COL_WALK VEC_PART" "wdv;FLAT_ROWS PAIRS COL_WALK VEC_PART")
+    list(GET v 0 vname)
+    list(GET v 1 vdefs)
+    separate_arguments(vdefs)
+    heatnet_shader(NAME conv2d/cpu_wgrad_l${vname}_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} ${vdefs} LANE_K)
+  endforeach()
 endforeach()

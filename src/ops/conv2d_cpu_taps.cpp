@@ -22,13 +22,13 @@ constexpr int64_t kLanes = 64;  // local_size_x of the kernels
 struct DirectTile {
   int64_t tm, tn;
 };
-DirectTile direct_tile(int64_t K, int64_t q4v, bool flat_k) {
+DirectTile direct_tile(int64_t K, int64_t q4v, bool exact_c) {
   if (const char* e = std::getenv("HEATNET_CONV_TILE")) {
     DirectTile t{};
     if (std::sscanf(e, "m%" SCNd64 "_n%" SCNd64, &t.tm, &t.tn) == 2) return t;
   }
   // cpu_direct_k_ (the stem): m16_n4 measured 1.25x faster than m32_n2 there.
-  if (flat_k && K > 8 && q4v >= 4) return {16, 4};
+  if (exact_c && K > 8 && q4v >= 4) return {16, 4};
   return {K <= 8 ? 8 : K <= 16 ? 16 : 32, q4v >= 2 ? 2 : 1};
 }
 struct WgradTile {
@@ -56,6 +56,9 @@ bool flatk_legacy() { return detail::env_switch("HEATNET_CONV_FLATK_LEGACY"); }
 // Grad-weight's columns walked by selects (cpu_wgrad_w*_, the same bits);
 // HEATNET_CONV_WCOLS_LEGACY=1 brings back four divisions a column.
 bool wcols_legacy() { return detail::env_switch("HEATNET_CONV_WCOLS_LEGACY"); }
+// Grad-weight lanes over (channel block, column group) where that fills llvmpipe's vectors
+// better (cpu_wgrad_l*_, the same bits); HEATNET_CONV_LANEK_LEGACY=1: channel blocks by workgroup.
+bool lanek_legacy() { return detail::env_switch("HEATNET_CONV_LANEK_LEGACY"); }
 
 // cpu_direct's accumulators stored as vec4s where Q % 4 == 0 (cpu_direct_v*_, the same
 // values); HEATNET_CONV_VECOUT_LEGACY=1 brings back float stores.
@@ -67,8 +70,10 @@ int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 struct Problem {
   int64_t N, C, H, W, K, P, Q, R, S;
   int sh, sw, dh, dw, ph, pw;
-  bool flat_k = false;  // the pack keeps C channels (cpu_direct_k_), not C rounded up to 4
-  int64_t Cp() const { return flat_k ? C : round4(C); }
+  // The pack keeps C channels, not C rounded up to 4: the flat-K forward (cpu_direct_k_) and
+  // grad-weight, whose columns never read the padding channels.
+  bool exact_c = false;
+  int64_t Cp() const { return exact_c ? C : round4(C); }
   int64_t CRS4() const { return round4(C * R * S); }
   int64_t Q4v() const { return (Q + 3) / 4; }
   int64_t Hp() const { return (P - 1) * sh + (R - 1) * dh + 1; }
@@ -129,7 +134,7 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
 Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Tensor* bias, bool dgrad, int64_t tm) {
   gpu::Device& dev = w.storage()->device();
   const int64_t blocks = (pr.K + tm - 1) / tm;
-  Tensor packed(dev, {blocks * ((pr.flat_k ? pr.CRS4() : pr.R * pr.S * pr.Cp()) + 1) * tm});
+  Tensor packed(dev, {blocks * ((pr.exact_c ? pr.CRS4() : pr.R * pr.S * pr.Cp()) + 1) * tm});
   Bound wb = bind(w), bb = bias ? bind(*bias) : wb, pb = bind(packed);
   TapPush push{};
   push.C = u32(g.C), push.K = u32(g.K), push.R = u32(g.R), push.S = u32(g.S), push.Cp = u32(pr.Cp());
@@ -137,7 +142,7 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
   push.flags = (bias ? 1u : 0u) | (dgrad ? 2u : 0u);
   // pack_taps_grid: a source channel a lane, no per-lane division; pack_taps_1x1: vec4 loads
   // where the channel counts allow (both the same values as pack_taps).
-  if (pr.flat_k) {
+  if (pr.exact_c) {
     // The weights w[k][c][r][s] read as 1 x 1 of C*R*S channels: rows in (c, r, s) order.
     push.C = u32(g.crs()), push.R = 1, push.S = 1, push.Cp = u32(pr.CRS4());
     gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_grid");
@@ -165,9 +170,9 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
 bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, const Tensor* bias,
             const Tensor& out, bool dgrad) {
   gpu::Device& dev = src.storage()->device();
-  pr.flat_k = !dgrad && pr.C % 4 != 0 && pr.R * pr.S > 1 && !taps_legacy() && !flatk_legacy();
-  if (!usable(dev, pr, pr.flat_k ? pr.CRS4() / 4 : (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
-  const DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.flat_k);
+  pr.exact_c = !dgrad && pr.C % 4 != 0 && pr.R * pr.S > 1 && !taps_legacy() && !flatk_legacy();
+  if (!usable(dev, pr, pr.exact_c ? pr.CRS4() / 4 : (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
+  const DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.exact_c);
   const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
   // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
   // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid
@@ -178,12 +183,12 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   // vec4 stores: whole rows of 4-aligned columns in every chunk's binding. Measured 1.06-1.7x
   // faster on the 1x1 and flat-K kernels, 0.7-0.9x on the flat-tap (3x3) kernel, which keeps
   // float stores.
-  const bool vec_out = !taps_legacy() && !vecout_legacy() && (one_tap || pr.flat_k) && pr.Q % 4 == 0 &&
+  const bool vec_out = !taps_legacy() && !vecout_legacy() && (one_tap || pr.exact_c) && pr.Q % 4 == 0 &&
                        bind(out).off % 4 == 0;
   gpu::Kernel& k =
       dev.kernels().get(std::string("conv2d/cpu_direct_") +
                         (vec_out ? "v" : "") +
-                        (taps_legacy() ? "" : pr.flat_k ? "k_" : one_tap ? "a_" : "f_") +
+                        (taps_legacy() ? "" : pr.exact_c ? "k_" : one_tap ? "a_" : "f_") +
                         (one_tap ? "1x1_" : "") + "m" +
                         std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
   const int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, out_img});
@@ -221,7 +226,8 @@ bool taps_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const
 
 bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw) {
   gpu::Device& dev = dy.storage()->device();
-  const Problem pr = forward_problem(g);
+  Problem pr = forward_problem(g);
+  pr.exact_c = !taps_legacy() && !flatk_legacy();
   // dy is read as vec4s along q: whole, aligned rows.
   if (g.Q % 4 != 0 || bind(dy).off % 4 != 0) return false;
   const int64_t q4 = g.Q / 4;
@@ -236,11 +242,19 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
                      : wcols_legacy() ? (q4 % 2 == 0 ? "d" : "f")
                                       : (q4 % 2 == 0 ? "wd" : "wf");
   const std::string tname = "_k" + std::to_string(tile.tk) + "_c" + std::to_string(tile.tc);
-  gpu::Kernel& k = dev.kernels().get(std::string("conv2d/cpu_wgrad_") + kind + tname);
+  // llvmpipe runs a workgroup as 8-lane vectors: with lanes over (channel block, column group)
+  // together (l*), fewer vectors where the column groups fill them badly (the stem: 12 -> 10).
+  const int64_t cgroups = ceil_div(g.crs(), tile.tc), kblocks = ceil_div(g.K, tile.tk);
+  const int64_t vec_now = kblocks * (cgroups / kLanes * (kLanes / 8) + ceil_div(cgroups % kLanes, 8));
+  const bool lane_k = !taps_legacy() && !wcols_legacy() && !lanek_legacy() &&
+                      ceil_div(cgroups * kblocks, 8) * 20 < vec_now * 19;
+  const std::string pre = std::string("conv2d/cpu_wgrad_") + (lane_k ? "l" : "") + kind;
+  gpu::Kernel& k = dev.kernels().get(pre + tname);
   // vec4 stores of the sums (measured 1.0-1.2x): whole vec4s of columns, aligned slices.
   const bool vec_part = !taps_legacy() && !wcols_legacy() && !vecout_legacy() && g.crs() % 4 == 0 && tile.tc % 4 == 0;
-  gpu::Kernel* kv = vec_part ? &dev.kernels().get(std::string("conv2d/cpu_wgrad_") + kind + "v" + tname) : nullptr;
-  const uint32_t gx = ceil_div(ceil_div(g.crs(), tile.tc), kLanes), gy = ceil_div(g.K, tile.tk);
+  gpu::Kernel* kv = vec_part ? &dev.kernels().get(pre + "v" + tname) : nullptr;
+  const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
+  const uint32_t gy = lane_k ? 1 : u32(kblocks);
   // Enough workgroups for every core (and a few more for balance), at least 8 rows each.
   const int64_t rows = std::min(chunk, g.N) * g.P;
   const int64_t want = (32 + int64_t(gx) * gy - 1) / (int64_t(gx) * gy);
