@@ -30,6 +30,8 @@ endforeach()
 # Shifted-pack kernels (tap_push.glsl): _mN / _kN_cM are register-tile sizes.
 heatnet_shader(NAME conv2d/pack_shift SOURCE pack_shift.comp)
 heatnet_shader(NAME conv2d/pack_shift_grid SOURCE pack_shift_grid.comp)
+heatnet_shader(NAME conv2d/pack_shift_vec1 SOURCE pack_shift_vec.comp DEFINES SW=1)
+heatnet_shader(NAME conv2d/pack_shift_vec2 SOURCE pack_shift_vec.comp DEFINES SW=2)
 heatnet_shader(NAME conv2d/pack_taps SOURCE pack_taps.comp)
 heatnet_shader(NAME conv2d/pack_taps_grid SOURCE pack_taps_grid.comp)
 heatnet_shader(NAME conv2d/pack_taps_1x1 SOURCE pack_taps_1x1.comp)

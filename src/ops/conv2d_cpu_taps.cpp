@@ -34,12 +34,15 @@ DirectTile direct_tile(int64_t K, int64_t q4v, bool exact_c) {
 struct WgradTile {
   int64_t tk, tc;
 };
-WgradTile wgrad_tile(int64_t K) {
+WgradTile wgrad_tile(int64_t K, bool one_tap) {
   if (const char* e = std::getenv("HEATNET_WGRAD_TILE")) {
     WgradTile t{};
     if (std::sscanf(e, "k%" SCNd64 "_c%" SCNd64, &t.tk, &t.tc) == 2) return t;
   }
-  return {K <= 8 ? 8 : 16, 8};  // measured best of the four on the benchmark layers
+  // k16_c8 measured best of the four on the benchmark layers, k16_c16 1.01-1.13x faster than
+  // it on the 1x1 ones (most at batch 1), k16_c4 1.15-1.35x slower everywhere.
+  if (one_tap && K > 8) return {16, 16};
+  return {K <= 8 ? 8 : 16, 8};
 }
 
 // The kernels below before their loops were flattened (nested tap / row loops, cpu_direct's
@@ -63,6 +66,10 @@ bool lanek_legacy() { return detail::env_switch("HEATNET_CONV_LANEK_LEGACY"); }
 // cpu_direct's accumulators stored as vec4s where Q % 4 == 0 (cpu_direct_v*_, the same
 // values); HEATNET_CONV_VECOUT_LEGACY=1 brings back float stores.
 bool vecout_legacy() { return detail::env_switch("HEATNET_CONV_VECOUT_LEGACY"); }
+
+// The shifted pack read by vec4s (pack_shift_vec, the same values);
+// HEATNET_CONV_VPACK_LEGACY=1 brings back pack_shift_grid's scalar loads.
+bool vpack_legacy() { return detail::env_switch("HEATNET_CONV_VPACK_LEGACY"); }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
@@ -119,9 +126,12 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
   const int64_t planes = nb * pr.Cp() * pr.S;
   // pack_shift_grid: no per-lane division (the same values); the pack starts its binding.
   if (!taps_legacy() && out.b.off == 0 && planes <= 65535 && pr.Hp() <= 8 * kMaxLoopTrips) {
-    gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift_grid");
-    dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
-                          {ceil_div(pr.Q4v(), 8), 1, u32(planes)});
+    // pack_shift_vec: vec4 loads where the source rows are whole vec4s (the same values).
+    const bool vec = !vpack_legacy() && pr.W % 4 == 0 && sb.off % 4 == 0 && (pr.sw == 1 || pr.sw == 2);
+    gpu::Kernel& k = dev.kernels().get(vec ? (pr.sw == 1 ? "conv2d/pack_shift_vec1" : "conv2d/pack_shift_vec2")
+                                           : "conv2d/pack_shift_grid");
+    dev.stream().dispatch(k, {gpu::texel(sb.span, vec ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT), out.b.span},
+                          push, {ceil_div(pr.Q4v(), 8), 1, u32(planes)});
   } else {
     gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift");
     dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
@@ -235,7 +245,7 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   if (rows_max < 1 || !usable(dev, pr, 0)) return false;
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pr.pack_per_image()}), 1);
-  const WgradTile tile = wgrad_tile(g.K);
+  const WgradTile tile = wgrad_tile(g.K, g.R == 1 && g.S == 1);
   // cpu_wgrad_d (even Q4v): two column vec4s a trip and one float sum a column, which changes
   // the order of the adds; cpu_wgrad_f keeps the legacy kernel's order and bits.
   const char* kind = taps_legacy()    ? "x"
