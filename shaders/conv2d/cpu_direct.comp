@@ -21,7 +21,15 @@ layout(local_size_x = 64) in;
 // texelFetch on an RGBA32F uniform texel buffer is a call into a separate sampling function
 // that clobbers all vector registers (seen in the generated code).
 layout(rgba32f, binding = 0) readonly uniform imageBuffer xs;   // shifted pack
-layout(rgba32f, binding = 1) readonly uniform imageBuffer wpk;  // pack_taps output
+layout(rgba32f, binding = 1) readonly uniform imageBuffer wpk;  // pack_taps output (RAW_W: w itself)
+#ifdef RAW_W
+// RAW_W (1x1, channel counts % 4 == 0): the weights read where they lie, no pack_taps (whose
+// pass was up to about 40% of a batch-1 1x1 2048 -> 2048 layer). Forward: w[m][c] is read as
+// one vec4 along c per output channel; grad-input (DGRAD): w[k][m] with k the source already
+// lies along m, as the pack would. The bias comes from its own buffer (flags & 1, offset
+// split_rows). The same products in the same order as the packed kernel: the same bits.
+layout(std430, binding = 3) readonly buffer Bias { float bias_in[]; };
+#endif
 #ifdef VEC_OUT
 // Q % 4 == 0 and off2 % 4 == 0 (the host checks): the accumulators stored as vec4s, a quarter
 // of the scattered stores (every per-lane store is a scatter in llvmpipe).
@@ -52,7 +60,15 @@ void main() {
   [[unroll]] for (int u = 0; u < TN; u++) qofs[u] = int(min(g * TN + uint(u), pc.Q4v - 1u));
   vec4 acc[TN][TM];
   [[unroll]] for (int t = 0; t < TM4; t++) {
+#ifdef RAW_W
+    vec4 bias = vec4(0.0);
+    [[unroll]] for (int e = 0; e < 4; e++) {
+      const uint m = m0 + uint(4 * t + e);
+      if ((pc.flags & 1u) != 0u && m < pc.K) bias[e] = bias_in[pc.split_rows + m];
+    }
+#else
     vec4 bias = imageLoad(wpk, wbase + rows * TM4 + t);
+#endif
     [[unroll]] for (int u = 0; u < TN; u++) {
       acc[u][4 * t + 0] = vec4(bias.x);
       acc[u][4 * t + 1] = vec4(bias.y);
@@ -61,6 +77,9 @@ void main() {
     }
   }
   int wi = wbase;
+#ifdef RAW_W
+  const int wraw = int(pc.off1 / 4u);
+#endif
   const int c4n = int(pc.Cp / 4u), wstep = TM4;
   const int plane = int(pc.Hp * pc.Q4v), chan = int(pc.S) * plane;
   // 4 channels at a time through all R x S taps: their rows stay in cache across the taps.
@@ -129,8 +148,24 @@ void main() {
         // All operands first, then each accumulator takes its four channels' products in
         // one run (the same adds in the same order as below, so the same bits).
         vec4 wv[TM4][4];
+#if defined(RAW_W) && !defined(DGRAD)
+        // wv[t][j][e] = w[m0 + 4t + e][4*c4 + j]: one vec4 along c per output channel,
+        // channels past K clamped (read, never stored).
+        [[unroll]] for (int t = 0; t < TM4; t++) {
+          vec4 wr[4];
+          [[unroll]] for (int e = 0; e < 4; e++)
+            wr[e] = imageLoad(wpk, wraw + int(min(m0 + uint(4 * t + e), pc.K - 1u)) * c4n + c4);
+          [[unroll]] for (int j = 0; j < 4; j++) wv[t][j] = vec4(wr[0][j], wr[1][j], wr[2][j], wr[3][j]);
+        }
+#elif defined(RAW_W)
+        // wv[t][j] = w[4*c4 + j][m0 + 4t .. +3], vec4s past K clamped (never stored).
+        [[unroll]] for (int t = 0; t < TM4; t++)
+          [[unroll]] for (int j = 0; j < 4; j++)
+            wv[t][j] = imageLoad(wpk, wraw + (4 * c4 + j) * int(pc.K / 4u) + min(int(m0 / 4u) + t, int(pc.K / 4u) - 1));
+#else
         [[unroll]] for (int t = 0; t < TM4; t++)
           [[unroll]] for (int j = 0; j < 4; j++) wv[t][j] = imageLoad(wpk, wi + j * wstep + t);
+#endif
         [[unroll]] for (int t = 0; t < TM4; t++) {
           [[unroll]] for (int e = 0; e < 4; e++) {
             [[unroll]] for (int u = 0; u < TN; u++) {

@@ -48,6 +48,10 @@ foreach(tile "8;1" "8;2" "16;1" "16;2" "16;4" "32;1" "32;2")
   heatnet_shader(NAME conv2d/cpu_direct_a_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR)
   heatnet_shader(NAME conv2d/cpu_direct_vk_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ACC_MAJOR KFLAT VEC_OUT)
   heatnet_shader(NAME conv2d/cpu_direct_va_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR VEC_OUT)
+  heatnet_shader(NAME conv2d/cpu_direct_ra_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR RAW_W)
+  heatnet_shader(NAME conv2d/cpu_direct_rd_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR RAW_W DGRAD)
+  heatnet_shader(NAME conv2d/cpu_direct_vra_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR RAW_W VEC_OUT)
+  heatnet_shader(NAME conv2d/cpu_direct_vrd_1x1_m${tm}_n${tn} SOURCE cpu_direct.comp DEFINES TM=${tm} TN=${tn} ONE_TAP ACC_MAJOR RAW_W DGRAD VEC_OUT)
 endforeach()
 # cpu_wgrad_x_: the older nested loops (HEATNET_CONV_TAPS_LEGACY=1); f_: (row, column vec4) as
 # one flat loop, the same bits; d_ (Q4v even): two column vec4s a trip, one float sum a column;

@@ -70,6 +70,9 @@ bool vecout_legacy() { return detail::env_switch("HEATNET_CONV_VECOUT_LEGACY"); 
 // The shifted pack read by vec4s (pack_shift_vec, the same values);
 // HEATNET_CONV_VPACK_LEGACY=1 brings back pack_shift_grid's scalar loads.
 bool vpack_legacy() { return detail::env_switch("HEATNET_CONV_VPACK_LEGACY"); }
+// 1x1 weights read where they lie (cpu_direct_ra_ / rd_, the same bits);
+// HEATNET_CONV_RAWW_LEGACY=1 brings back the pack_taps_1x1 pass.
+bool raww_legacy() { return detail::env_switch("HEATNET_CONV_RAWW_LEGACY"); }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
@@ -188,8 +191,14 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid
   // cpu_direct is 1.6-1.9x faster than cpu_tile, so only the legacy kernels keep the rule.
   if (taps_legacy() && pr.N * cells < 32 && pr.C * pr.R * pr.S >= 1024) return false;
-  Tensor wp = pack_taps(g, pr, w, bias, dgrad, tile.tm);
   const bool one_tap = pr.R == 1 && pr.S == 1;
+  // 1x1 with channel counts % 4 == 0 and at most two 8-lane vectors of output cells (so each
+  // packed weight would be read at most twice): the kernel reads w where it lies (RAW_W), no
+  // pack pass. 1x1 2048->2048 at 8x8, batch 1: 1.13-1.22x; with more cells the pack's
+  // sequential order pays (raw measured 0.5-0.9x at 512->128 @32x32 and at batch 4).
+  const bool raw = !taps_legacy() && !raww_legacy() && one_tap && pr.N * cells <= 16 && pr.C % 4 == 0 &&
+                   pr.K % 4 == 0 && bind(w).off % 4 == 0;
+  Tensor wp = raw ? Tensor() : pack_taps(g, pr, w, bias, dgrad, tile.tm);
   // vec4 stores: whole rows of 4-aligned columns in every chunk's binding. Measured 1.06-1.7x
   // faster on the 1x1 and flat-K kernels, 0.7-0.9x on the flat-tap (3x3) kernel, which keeps
   // float stores.
@@ -198,22 +207,27 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   gpu::Kernel& k =
       dev.kernels().get(std::string("conv2d/cpu_direct_") +
                         (vec_out ? "v" : "") +
-                        (taps_legacy() ? "" : pr.exact_c ? "k_" : one_tap ? "a_" : "f_") +
+                        (taps_legacy() ? "" : pr.exact_c ? "k_" : raw ? (dgrad ? "rd_" : "ra_") : one_tap ? "a_" : "f_") +
                         (one_tap ? "1x1_" : "") + "m" +
                         std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
   const int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, out_img});
   const int64_t chunk = batch_chunk(dev.profile(), pr.N, biggest, (cells + kLanes - 1) / kLanes + 1);
-  Bound wb = bind(wp);
+  Bound wb = bind(raw ? w : wp), bb = raw && bias ? bind(*bias) : wb;
   for (int64_t n0 = 0; n0 < pr.N; n0 += chunk) {
     const int64_t nb = std::min(chunk, pr.N - n0);
     Packed xs = pack_shift(pr, src, n0, nb);
     Bound ob = bind(out, n0 * out_img, nb * out_img);
     TapPush push = pr.push();
     push.N = u32(nb), push.off0 = xs.b.off, push.off1 = wb.off, push.off2 = ob.off, push.cols = u32(tile.tm / 4);
-    dev.stream().dispatch(k,
-                          {gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT),
-                           gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), ob.span},
-                          push, {ceil_div(nb * cells, kLanes), ceil_div(pr.K, tile.tm), 1});
+    const gpu::Arg xt = gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT);
+    const gpu::Arg wt = gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT);
+    const gpu::Groups groups{ceil_div(nb * cells, kLanes), ceil_div(pr.K, tile.tm), 1};
+    if (raw) {
+      push.flags = bias ? 1u : 0u, push.split_rows = bb.off;  // RAW_W: the bias's offset
+      dev.stream().dispatch(k, {xt, wt, ob.span, bb.span}, push, groups);
+    } else {
+      dev.stream().dispatch(k, {xt, wt, ob.span}, push, groups);
+    }
   }
   return true;
 }
