@@ -15,7 +15,7 @@ layout(push_constant) uniform TapPush {
   int sh, sw, dh, dw, ph, pw;
   uint off0, off1, off2;  // element offsets into bindings 0, 1, 2
   uint cols;              // packed weights: vec4s per row
-  uint split_rows;        // grad-weight: (n, p) rows per split
+  uint split_rows;        // grad-weight: (n, p) rows per split; cpu_direct RAW_W: bias offset
   uint flags;             // pack_taps: 1 = has bias, 2 = grad-input (flipped, transposed)
 } pc;
 #endif
