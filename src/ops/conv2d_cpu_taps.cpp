@@ -49,30 +49,33 @@ WgradTile wgrad_tile(int64_t K, bool one_tap) {
 // channel-major step): HEATNET_CONV_TAPS_LEGACY=1, read on every call, for before/after
 // benchmarks and the bit comparison test (the same adds in the same order: the same bits).
 bool taps_legacy() { return detail::env_switch("HEATNET_CONV_TAPS_LEGACY"); }
+// HEATNET_CONV_ROUND5_LEGACY=1 sets every switch below at once: the kernels as the fourth
+// round left them, for whole-round before/after runs (bench conv --against).
+bool round5_legacy() { return detail::env_switch("HEATNET_CONV_ROUND5_LEGACY"); }
 
 // Forward with C % 4 != 0 (the 7x7 stem, C = 3; the thermal stem, C = 1) reduces over (c, r, s)
 // as one run of 4-entry steps (cpu_direct_k_) instead of padding the channels to 4 (a quarter
 // of the stem's FMAs, three quarters at C = 1, on zeros). HEATNET_CONV_FLATK_LEGACY=1 brings
 // back the padded channels, for before/after runs and the bit comparison test.
-bool flatk_legacy() { return detail::env_switch("HEATNET_CONV_FLATK_LEGACY"); }
+bool flatk_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_FLATK_LEGACY"); }
 
 // Grad-weight's columns walked by selects (cpu_wgrad_w*_, the same bits);
 // HEATNET_CONV_WCOLS_LEGACY=1 brings back four divisions a column.
-bool wcols_legacy() { return detail::env_switch("HEATNET_CONV_WCOLS_LEGACY"); }
+bool wcols_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_WCOLS_LEGACY"); }
 // Grad-weight lanes over (channel block, column group) where that fills llvmpipe's vectors
 // better (cpu_wgrad_l*_, the same bits); HEATNET_CONV_LANEK_LEGACY=1: channel blocks by workgroup.
-bool lanek_legacy() { return detail::env_switch("HEATNET_CONV_LANEK_LEGACY"); }
+bool lanek_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_LANEK_LEGACY"); }
 
 // cpu_direct's accumulators stored as vec4s where Q % 4 == 0 (cpu_direct_v*_, the same
 // values); HEATNET_CONV_VECOUT_LEGACY=1 brings back float stores.
-bool vecout_legacy() { return detail::env_switch("HEATNET_CONV_VECOUT_LEGACY"); }
+bool vecout_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_VECOUT_LEGACY"); }
 
 // The shifted pack read by vec4s (pack_shift_vec, the same values);
 // HEATNET_CONV_VPACK_LEGACY=1 brings back pack_shift_grid's scalar loads.
-bool vpack_legacy() { return detail::env_switch("HEATNET_CONV_VPACK_LEGACY"); }
+bool vpack_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_VPACK_LEGACY"); }
 // 1x1 weights read where they lie (cpu_direct_ra_ / rd_, the same bits);
 // HEATNET_CONV_RAWW_LEGACY=1 brings back the pack_taps_1x1 pass.
-bool raww_legacy() { return detail::env_switch("HEATNET_CONV_RAWW_LEGACY"); }
+bool raww_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_RAWW_LEGACY"); }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
@@ -259,7 +262,7 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   if (rows_max < 1 || !usable(dev, pr, 0)) return false;
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pr.pack_per_image()}), 1);
-  const WgradTile tile = wgrad_tile(g.K, g.R == 1 && g.S == 1);
+  const WgradTile tile = wgrad_tile(g.K, g.R == 1 && g.S == 1 && !round5_legacy());
   // cpu_wgrad_d (even Q4v): two column vec4s a trip and one float sum a column, which changes
   // the order of the adds; cpu_wgrad_f keeps the legacy kernel's order and bits.
   const char* kind = taps_legacy()    ? "x"

@@ -163,11 +163,12 @@ TEST_CASE("conv2d cpu-device flat-loop kernels give the legacy kernels' bits") {
   }
   unsetenv("HEATNET_CONV_FLATK_LEGACY");
 }
-// The channel-padded forward (the before kernel of the flat (c, r, s) reduction) stays tested.
-TEST_CASE("conv2d cpu-device channel-padded forward matches the CPU reference") {
-  setenv("HEATNET_CONV_FLATK_LEGACY", "1", 1);
+// The fifth round's before kernels (channel-padded forward, float stores, scalar packs,
+// packed 1x1 weights, grad-weight by workgroup blocks) stay tested as its oracle.
+TEST_CASE("conv2d cpu-device fourth-round kernels match the CPU reference") {
+  setenv("HEATNET_CONV_ROUND5_LEGACY", "1", 1);
   check_path(ConvPath::CpuDevice);
-  unsetenv("HEATNET_CONV_FLATK_LEGACY");
+  unsetenv("HEATNET_CONV_ROUND5_LEGACY");
 }
 TEST_CASE("conv2d auto path matches the CPU reference") {
   ConvPath chosen = ops::resolve_conv_path(ConvPath::Auto, gpu::Device::global());
