@@ -22,28 +22,60 @@ constexpr int64_t kLanes = 64;  // local_size_x of the kernels
 struct DirectTile {
   int64_t tm, tn;
 };
-DirectTile direct_tile(int64_t K, int64_t q4v) {
+DirectTile direct_tile(int64_t K, int64_t q4v, bool exact_c) {
   if (const char* e = std::getenv("HEATNET_CONV_TILE")) {
     DirectTile t{};
     if (std::sscanf(e, "m%" SCNd64 "_n%" SCNd64, &t.tm, &t.tn) == 2) return t;
   }
+  // cpu_direct_k_ (the stem): m16_n4 measured 1.25x faster than m32_n2 there.
+  if (exact_c && K > 8 && q4v >= 4) return {16, 4};
   return {K <= 8 ? 8 : K <= 16 ? 16 : 32, q4v >= 2 ? 2 : 1};
 }
 struct WgradTile {
   int64_t tk, tc;
 };
-WgradTile wgrad_tile(int64_t K) {
+WgradTile wgrad_tile(int64_t K, bool one_tap) {
   if (const char* e = std::getenv("HEATNET_WGRAD_TILE")) {
     WgradTile t{};
     if (std::sscanf(e, "k%" SCNd64 "_c%" SCNd64, &t.tk, &t.tc) == 2) return t;
   }
-  return {K <= 8 ? 8 : 16, 8};  // measured best of the four on the benchmark layers
+  // k16_c8 measured best of the four on the benchmark layers, k16_c16 1.01-1.13x faster than
+  // it on the 1x1 ones (most at batch 1), k16_c4 1.15-1.35x slower everywhere.
+  if (one_tap && K > 8) return {16, 16};
+  return {K <= 8 ? 8 : 16, 8};
 }
 
 // The kernels below before their loops were flattened (nested tap / row loops, cpu_direct's
 // channel-major step): HEATNET_CONV_TAPS_LEGACY=1, read on every call, for before/after
 // benchmarks and the bit comparison test (the same adds in the same order: the same bits).
 bool taps_legacy() { return detail::env_switch("HEATNET_CONV_TAPS_LEGACY"); }
+// HEATNET_CONV_ROUND5_LEGACY=1 sets every switch below at once: the kernels as the fourth
+// round left them, for whole-round before/after runs (bench conv --against).
+bool round5_legacy() { return detail::env_switch("HEATNET_CONV_ROUND5_LEGACY"); }
+
+// Forward with C % 4 != 0 (the 7x7 stem, C = 3; the thermal stem, C = 1) reduces over (c, r, s)
+// as one run of 4-entry steps (cpu_direct_k_) instead of padding the channels to 4 (a quarter
+// of the stem's FMAs, three quarters at C = 1, on zeros). HEATNET_CONV_FLATK_LEGACY=1 brings
+// back the padded channels, for before/after runs and the bit comparison test.
+bool flatk_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_FLATK_LEGACY"); }
+
+// Grad-weight's columns walked by selects (cpu_wgrad_w*_, the same bits);
+// HEATNET_CONV_WCOLS_LEGACY=1 brings back four divisions a column.
+bool wcols_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_WCOLS_LEGACY"); }
+// Grad-weight lanes over (channel block, column group) where that fills llvmpipe's vectors
+// better (cpu_wgrad_l*_, the same bits); HEATNET_CONV_LANEK_LEGACY=1: channel blocks by workgroup.
+bool lanek_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_LANEK_LEGACY"); }
+
+// cpu_direct's accumulators stored as vec4s where Q % 4 == 0 (cpu_direct_v*_, the same
+// values); HEATNET_CONV_VECOUT_LEGACY=1 brings back float stores.
+bool vecout_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_VECOUT_LEGACY"); }
+
+// The shifted pack read by vec4s (pack_shift_vec, the same values);
+// HEATNET_CONV_VPACK_LEGACY=1 brings back pack_shift_grid's scalar loads.
+bool vpack_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_VPACK_LEGACY"); }
+// 1x1 weights read where they lie (cpu_direct_ra_ / rd_, the same bits);
+// HEATNET_CONV_RAWW_LEGACY=1 brings back the pack_taps_1x1 pass.
+bool raww_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_RAWW_LEGACY"); }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
@@ -51,7 +83,11 @@ int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 struct Problem {
   int64_t N, C, H, W, K, P, Q, R, S;
   int sh, sw, dh, dw, ph, pw;
-  int64_t Cp() const { return round4(C); }
+  // The pack keeps C channels, not C rounded up to 4: the flat-K forward (cpu_direct_k_) and
+  // grad-weight, whose columns never read the padding channels.
+  bool exact_c = false;
+  int64_t Cp() const { return exact_c ? C : round4(C); }
+  int64_t CRS4() const { return round4(C * R * S); }
   int64_t Q4v() const { return (Q + 3) / 4; }
   int64_t Hp() const { return (P - 1) * sh + (R - 1) * dh + 1; }
   int64_t pack_per_image() const { return S * Cp() * Hp() * Q4v() * 4; }
@@ -96,9 +132,12 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
   const int64_t planes = nb * pr.Cp() * pr.S;
   // pack_shift_grid: no per-lane division (the same values); the pack starts its binding.
   if (!taps_legacy() && out.b.off == 0 && planes <= 65535 && pr.Hp() <= 8 * kMaxLoopTrips) {
-    gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift_grid");
-    dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
-                          {ceil_div(pr.Q4v(), 8), 1, u32(planes)});
+    // pack_shift_vec: vec4 loads where the source rows are whole vec4s (the same values).
+    const bool vec = !vpack_legacy() && pr.W % 4 == 0 && sb.off % 4 == 0 && (pr.sw == 1 || pr.sw == 2);
+    gpu::Kernel& k = dev.kernels().get(vec ? (pr.sw == 1 ? "conv2d/pack_shift_vec1" : "conv2d/pack_shift_vec2")
+                                           : "conv2d/pack_shift_grid");
+    dev.stream().dispatch(k, {gpu::texel(sb.span, vec ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT), out.b.span},
+                          push, {ceil_div(pr.Q4v(), 8), 1, u32(planes)});
   } else {
     gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift");
     dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32_SFLOAT), out.b.span}, push,
@@ -111,7 +150,7 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
 Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Tensor* bias, bool dgrad, int64_t tm) {
   gpu::Device& dev = w.storage()->device();
   const int64_t blocks = (pr.K + tm - 1) / tm;
-  Tensor packed(dev, {blocks * (pr.R * pr.S * pr.Cp() + 1) * tm});
+  Tensor packed(dev, {blocks * ((pr.exact_c ? pr.CRS4() : pr.R * pr.S * pr.Cp()) + 1) * tm});
   Bound wb = bind(w), bb = bias ? bind(*bias) : wb, pb = bind(packed);
   TapPush push{};
   push.C = u32(g.C), push.K = u32(g.K), push.R = u32(g.R), push.S = u32(g.S), push.Cp = u32(pr.Cp());
@@ -119,6 +158,14 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
   push.flags = (bias ? 1u : 0u) | (dgrad ? 2u : 0u);
   // pack_taps_grid: a source channel a lane, no per-lane division; pack_taps_1x1: vec4 loads
   // where the channel counts allow (both the same values as pack_taps).
+  if (pr.exact_c) {
+    // The weights w[k][c][r][s] read as 1 x 1 of C*R*S channels: rows in (c, r, s) order.
+    push.C = u32(g.crs()), push.R = 1, push.S = 1, push.Cp = u32(pr.CRS4());
+    gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_grid");
+    dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32_SFLOAT), bb.span, pb.span}, push,
+                          {ceil_div(pr.CRS4(), kLanes), 2, u32(blocks)});
+    return packed;
+  }
   const bool vec1x1 = g.R == 1 && g.S == 1 && g.C % 4 == 0 && g.K % 4 == 0 && wb.off % 4 == 0;
   if (!taps_legacy() && vec1x1 && pb.off % 4 == 0 && blocks <= 65535) {
     gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_1x1");
@@ -136,35 +183,54 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
 }
 
 // out = conv(src, packed weights) as `pr` describes; out is N x K x P x Q.
-bool direct(const Geometry& g, const Problem& pr, const Tensor& src, const Tensor& w, const Tensor* bias,
+bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, const Tensor* bias,
             const Tensor& out, bool dgrad) {
   gpu::Device& dev = src.storage()->device();
-  if (!usable(dev, pr, (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
-  const DirectTile tile = direct_tile(pr.K, pr.Q4v());
+  pr.exact_c = !dgrad && pr.C % 4 != 0 && pr.R * pr.S > 1 && !taps_legacy() && !flatk_legacy();
+  if (!usable(dev, pr, pr.exact_c ? pr.CRS4() / 4 : (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
+  const DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.exact_c);
   const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
   // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
   // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid
   // cpu_direct is 1.6-1.9x faster than cpu_tile, so only the legacy kernels keep the rule.
   if (taps_legacy() && pr.N * cells < 32 && pr.C * pr.R * pr.S >= 1024) return false;
-  Tensor wp = pack_taps(g, pr, w, bias, dgrad, tile.tm);
   const bool one_tap = pr.R == 1 && pr.S == 1;
+  // 1x1 with channel counts % 4 == 0 and at most two 8-lane vectors of output cells (so each
+  // packed weight would be read at most twice): the kernel reads w where it lies (RAW_W), no
+  // pack pass. 1x1 2048->2048 at 8x8, batch 1: 1.13-1.22x; with more cells the pack's
+  // sequential order pays (raw measured 0.5-0.9x at 512->128 @32x32 and at batch 4).
+  const bool raw = !taps_legacy() && !raww_legacy() && one_tap && pr.N * cells <= 16 && pr.C % 4 == 0 &&
+                   pr.K % 4 == 0 && bind(w).off % 4 == 0;
+  Tensor wp = raw ? Tensor() : pack_taps(g, pr, w, bias, dgrad, tile.tm);
+  // vec4 stores: whole rows of 4-aligned columns in every chunk's binding. Measured 1.06-1.7x
+  // faster on the 1x1 and flat-K kernels, 0.7-0.9x on the flat-tap (3x3) kernel, which keeps
+  // float stores.
+  const bool vec_out = !taps_legacy() && !vecout_legacy() && (one_tap || pr.exact_c) && pr.Q % 4 == 0 &&
+                       bind(out).off % 4 == 0;
   gpu::Kernel& k =
-      dev.kernels().get(std::string("conv2d/cpu_direct_") + (taps_legacy() ? "" : one_tap ? "a_" : "f_") +
+      dev.kernels().get(std::string("conv2d/cpu_direct_") +
+                        (vec_out ? "v" : "") +
+                        (taps_legacy() ? "" : pr.exact_c ? "k_" : raw ? (dgrad ? "rd_" : "ra_") : one_tap ? "a_" : "f_") +
                         (one_tap ? "1x1_" : "") + "m" +
                         std::to_string(tile.tm) + "_n" + std::to_string(tile.tn));
   const int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, out_img});
   const int64_t chunk = batch_chunk(dev.profile(), pr.N, biggest, (cells + kLanes - 1) / kLanes + 1);
-  Bound wb = bind(wp);
+  Bound wb = bind(raw ? w : wp), bb = raw && bias ? bind(*bias) : wb;
   for (int64_t n0 = 0; n0 < pr.N; n0 += chunk) {
     const int64_t nb = std::min(chunk, pr.N - n0);
     Packed xs = pack_shift(pr, src, n0, nb);
     Bound ob = bind(out, n0 * out_img, nb * out_img);
     TapPush push = pr.push();
     push.N = u32(nb), push.off0 = xs.b.off, push.off1 = wb.off, push.off2 = ob.off, push.cols = u32(tile.tm / 4);
-    dev.stream().dispatch(k,
-                          {gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT),
-                           gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), ob.span},
-                          push, {ceil_div(nb * cells, kLanes), ceil_div(pr.K, tile.tm), 1});
+    const gpu::Arg xt = gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT);
+    const gpu::Arg wt = gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT);
+    const gpu::Groups groups{ceil_div(nb * cells, kLanes), ceil_div(pr.K, tile.tm), 1};
+    if (raw) {
+      push.flags = bias ? 1u : 0u, push.split_rows = bb.off;  // RAW_W: the bias's offset
+      dev.stream().dispatch(k, {xt, wt, ob.span, bb.span}, push, groups);
+    } else {
+      dev.stream().dispatch(k, {xt, wt, ob.span}, push, groups);
+    }
   }
   return true;
 }
@@ -187,7 +253,8 @@ bool taps_grad_input(const Geometry& g, const Tensor& dy, const Tensor& w, const
 
 bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, const Tensor& dw) {
   gpu::Device& dev = dy.storage()->device();
-  const Problem pr = forward_problem(g);
+  Problem pr = forward_problem(g);
+  pr.exact_c = !taps_legacy() && !flatk_legacy();
   // dy is read as vec4s along q: whole, aligned rows.
   if (g.Q % 4 != 0 || bind(dy).off % 4 != 0) return false;
   const int64_t q4 = g.Q / 4;
@@ -195,13 +262,26 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   if (rows_max < 1 || !usable(dev, pr, 0)) return false;
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pr.pack_per_image()}), 1);
-  const WgradTile tile = wgrad_tile(g.K);
+  const WgradTile tile = wgrad_tile(g.K, g.R == 1 && g.S == 1 && !round5_legacy());
   // cpu_wgrad_d (even Q4v): two column vec4s a trip and one float sum a column, which changes
   // the order of the adds; cpu_wgrad_f keeps the legacy kernel's order and bits.
-  const char* kind = taps_legacy() ? "x" : q4 % 2 == 0 ? "d" : "f";
-  gpu::Kernel& k = dev.kernels().get(std::string("conv2d/cpu_wgrad_") + kind + "_k" + std::to_string(tile.tk) + "_c" +
-                                     std::to_string(tile.tc));
-  const uint32_t gx = ceil_div(ceil_div(g.crs(), tile.tc), kLanes), gy = ceil_div(g.K, tile.tk);
+  const char* kind = taps_legacy()    ? "x"
+                     : wcols_legacy() ? (q4 % 2 == 0 ? "d" : "f")
+                                      : (q4 % 2 == 0 ? "wd" : "wf");
+  const std::string tname = "_k" + std::to_string(tile.tk) + "_c" + std::to_string(tile.tc);
+  // llvmpipe runs a workgroup as 8-lane vectors: with lanes over (channel block, column group)
+  // together (l*), fewer vectors where the column groups fill them badly (the stem: 12 -> 10).
+  const int64_t cgroups = ceil_div(g.crs(), tile.tc), kblocks = ceil_div(g.K, tile.tk);
+  const int64_t vec_now = kblocks * (cgroups / kLanes * (kLanes / 8) + ceil_div(cgroups % kLanes, 8));
+  const bool lane_k = !taps_legacy() && !wcols_legacy() && !lanek_legacy() &&
+                      ceil_div(cgroups * kblocks, 8) * 20 < vec_now * 19;
+  const std::string pre = std::string("conv2d/cpu_wgrad_") + (lane_k ? "l" : "") + kind;
+  gpu::Kernel& k = dev.kernels().get(pre + tname);
+  // vec4 stores of the sums (measured 1.0-1.2x): whole vec4s of columns, aligned slices.
+  const bool vec_part = !taps_legacy() && !wcols_legacy() && !vecout_legacy() && g.crs() % 4 == 0 && tile.tc % 4 == 0;
+  gpu::Kernel* kv = vec_part ? &dev.kernels().get(pre + "v" + tname) : nullptr;
+  const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
+  const uint32_t gy = lane_k ? 1 : u32(kblocks);
   // Enough workgroups for every core (and a few more for balance), at least 8 rows each.
   const int64_t rows = std::min(chunk, g.N) * g.P;
   const int64_t want = (32 + int64_t(gx) * gy - 1) / (int64_t(gx) * gy);
@@ -213,7 +293,7 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
             TapPush push = pr.push();
             push.N = u32(nb), push.off0 = yb.off, push.off1 = xs.b.off, push.off2 = out_off;
             push.split_rows = ceil_div(nb * g.P, sp);
-            dev.stream().dispatch(k,
+            dev.stream().dispatch(kv && out_off % 4 == 0 ? *kv : k,
                                   {gpu::texel(yb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
                                    gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT), part.span},
                                   push, {gx, gy, sp});
