@@ -90,7 +90,8 @@ void add_calibrate_command(CLI::App& app) {
       "level L, step halved every HALVE, from LR times the base step), lbfgs:L:STEPS[:SIGMA:TAPS] (L-BFGS on\n"
       "all pairs) or newton:L:STEPS[:SIGMA:TAPS] (the same in variables scaled by the Hessian measured first);\n"
       "--iterations rescales any. Most accurate on the synthetic rig: --schedule pyramid-newton --edge-scale\n"
-      "centred --occlusion.");
+      "centred --occlusion (0.14-0.17 px there with SGBM depth; the paper's sigma-3 loss has its own minimum\n"
+      "0.4-0.5 px from the truth at 640x512, so the default schedule cannot end closer).");
   auto a = std::make_shared<CalibrateArgs>();
   cmd->add_option("--data", a->data, "Drive folder (or a folder of drives: all of them)")->required()->type_name("DIR");
   cmd->add_option("--rig", a->rig, "Rig file (JSON)")->required()->type_name("RIG.json");
