@@ -7,7 +7,7 @@
 #include <cstring>
 
 #include "heatnet/calib/loss.hpp"
-#include "../ops/env_switch.hpp"
+#include "ops/texel_input.hpp"
 #include "heatnet/error.hpp"
 #include "heatnet/gpu/device.hpp"
 #include "heatnet/gpu/kernel.hpp"
@@ -94,9 +94,10 @@ struct GpuLoss::Impl {
   int batch = 0;
   Tensor params, taps;
   int radius = 0;
-  // The fast kernels (texel-buffer reads, the row layout of calib_rows.glsl) where the device
-  // allows texel buffers and workgroup rows that long; the flat storage-buffer kernels stay
-  // the oracle (HEATNET_CALIB_LEGACY=1 forces them; read per loss, so tests can compare).
+  // The fast kernels (texel-buffer reads, the row layout of calib_rows.glsl) on CPU devices
+  // where every plane can be viewed as texels and the rows fit a dispatch; the flat
+  // storage-buffer kernels stay the oracle and the GPU path (HEATNET_CALIB_LEGACY=1 forces
+  // them; read per loss, so tests can compare).
   bool fast = false;
   gpu::Groups row_groups(uint32_t local, uint32_t rows_per_group, int images) const {
     return {uint32_t((W + local - 1) / local), uint32_t((uint32_t(images) * H + rows_per_group - 1) / rows_per_group), 1};
@@ -134,11 +135,6 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
   for (size_t t = 0; t < k.size(); ++t) wpad[t + kBlurOut - 1] = float(k[t]);
   impl_->taps = Tensor(dev, {kBlurTapFloats});
   impl_->taps.upload(wpad.data());
-  const gpu::DeviceProfile& prof = dev.profile();
-  impl_->fast = !ops::detail::env_switch("HEATNET_CALIB_LEGACY") &&
-                uint64_t(n) * 4 * uint64_t(impl_->per_chunk) <= prof.max_texel_elements &&
-                uint64_t(impl_->per_chunk) * uint64_t(H) <= prof.max_workgroup_count[1];
-  gpu::Kernel& kg = dev.kernels().get(impl_->fast ? "calib/param_grad_rows" : "calib/param_grad");
   for (int done = 0; done < max_batch; done += impl_->per_chunk) {
     Impl::Chunk ch;
     ch.images = std::min(impl_->per_chunk, max_batch - done);
@@ -157,16 +153,30 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
       ch.mixed = Tensor(dev, {m});
       ch.coef = Tensor(dev, {3 * int64_t(ch.images)});
     }
+    impl_->chunks.push_back(std::move(ch));
+  }
+  // The fast kernels read every input plane as texels (on CPU devices, as ops' texel inputs)
+  // and need a workgroup row per image row.
+  impl_->fast = !ops::detail::env_switch("HEATNET_CALIB_LEGACY") &&
+                uint64_t(impl_->per_chunk) * uint64_t(H) <= dev.profile().max_workgroup_count[1];
+  for (const Impl::Chunk& ch : impl_->chunks)
+    for (const Tensor* t : {&ch.depth, &ch.redge, &ch.thermal, &ch.sampled, &ch.e, &ch.c, &ch.tmp, &ch.blurred, &ch.grad_e,
+                            &ch.mixed})
+      if (t->defined() && !ops::detail::texel_view_ok(t->span(), 4)) impl_->fast = false;
+  gpu::Kernel& kg = dev.kernels().get(impl_->fast ? "calib/param_grad_rows" : "calib/param_grad");
+  for (Impl::Chunk& ch : impl_->chunks) {
+    const uint64_t m = uint64_t(n) * uint64_t(ch.images);
     const gpu::Groups g = impl_->fast ? impl_->row_groups(kg.local_size()[0], kGradItems, ch.images)
-                                      : dev.stream().groups_for(kg, (uint64_t(m) + kGradItems - 1) / kGradItems);
+                                      : dev.stream().groups_for(kg, (m + kGradItems - 1) / kGradItems);
     ch.groups = g.x * g.y * g.z;
     ch.partial = Tensor(dev, {int64_t(ch.groups), kNumParams});
-    impl_->chunks.push_back(std::move(ch));
   }
   impl_->params = Tensor(dev, {kParamFloats});
 }
 
 GpuLoss::~GpuLoss() = default;
+
+bool GpuLoss::fast_kernels() const { return impl_->fast; }
 
 void GpuLoss::forget_uploads() {
   for (Impl::Chunk& ch : impl_->chunks) {

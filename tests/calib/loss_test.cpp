@@ -152,6 +152,8 @@ TEST_CASE("calib loss: the fast kernels (texel reads, row layout, the blur unrol
     setenv("HEATNET_CALIB_LEGACY", "1", 1);
     GpuLoss generic(gpu::Device::global(), 48, 36, 40, 32, 3, s.cfg);
     unsetenv("HEATNET_CALIB_LEGACY");
+    REQUIRE(!generic.fast_kernels());
+    if (gpu::Device::global().profile().is_cpu) REQUIRE(fast.fast_kernels());  // else both are the flat ones
     generic.set_batch(ptrs(s));
     const double L_generic = generic.evaluate(p, &g_generic);
     // Same products in the same order; only the compiler's contraction into FMAs may differ.

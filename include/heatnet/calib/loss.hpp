@@ -105,6 +105,9 @@ class GpuLoss {
   // Forgets which pairs the slots hold, so the next set_batch uploads every pair again: for
   // pairs rebuilt in place (the fixed support's renewals).
   void forget_uploads();
+  // Whether this loss runs the fast kernels (texel reads, row layout: CPU devices) or the flat
+  // storage-buffer ones (GPUs, HEATNET_CALIB_LEGACY=1).
+  bool fast_kernels() const;
   // Loss of the current batch and, if grad is given, its 14 gradients.
   double evaluate(const ThermalParams& params, ParamVec* grad = nullptr);
 
