@@ -7,15 +7,35 @@
 #include "hn_index.glsl"
 #include "hn_lanes.glsl"
 layout(local_size_x = 256) in;
+// -DTEXEL (with VEC4): x, dy and PReLU's w through storage texel views (rgba32f, r32f for w;
+// ops/texel_input.hpp: llvmpipe inlines imageLoad), the same values, so the same bits.
+#ifdef TEXEL
+layout(rgba32f, binding = 0) readonly uniform imageBuffer x_t;
+#define XE(i) imageLoad(x_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer X { ELEM x[]; };
+#define XE(i) x[i]
+#endif
 #if defined(BACKWARD)
+#ifdef TEXEL
+layout(rgba32f, binding = 1) readonly uniform imageBuffer dy_t;
+#define DYE(i) imageLoad(dy_t, int(i))
+#else
 layout(std430, binding = 1) readonly buffer DY { ELEM dy[]; };
+#define DYE(i) dy[i]
+#endif
 #define NEXT_BINDING 2
 #else
 #define NEXT_BINDING 1
 #endif
 #if defined(PRELU)
+#ifdef TEXEL
+layout(r32f, binding = NEXT_BINDING) readonly uniform imageBuffer w_t;
+#define WE(i) imageLoad(w_t, int(i)).x
+#else
 layout(std430, binding = NEXT_BINDING) readonly buffer W { float w[]; };
+#define WE(i) w[i]
+#endif
 layout(std430, binding = NEXT_BINDING + 1) writeonly buffer O { ELEM o[]; };
 #else
 layout(std430, binding = NEXT_BINDING) writeonly buffer O { ELEM o[]; };
@@ -27,15 +47,15 @@ layout(push_constant) uniform Push {
 void main() {
   uint i = hn_global_index();
   if (i >= pc.count) return;
-  ELEM v = x[pc.x_off + i];
+  ELEM v = XE(pc.x_off + i);
 #if defined(PRELU)
   uint c = pc.per_channel != 0u ? ((pc.base + i * LANES) / pc.inner) % pc.channels : 0u;
-  float a = w[pc.w_off + c];
+  float a = WE(pc.w_off + c);
 #elif defined(LEAKY)
   float a = pc.slope;
 #endif
 #if defined(BACKWARD)
-  ELEM g = dy[pc.dy_off + i];
+  ELEM g = DYE(pc.dy_off + i);
 #else
   ELEM g = v;
 #endif

@@ -11,6 +11,7 @@
 #include "ops/channel_reduce.hpp"
 #include "ops/chunked_dispatch.hpp"
 #include "ops/op_checks.hpp"
+#include "ops/texel_input.hpp"
 
 namespace heatnet::ops {
 
@@ -38,7 +39,17 @@ Tensor pointwise(const char* kernel, const Tensor& x, const Tensor* dy, const Te
     const uint32_t n = uint32_t(count / lanes);
     PointwisePush p{n, wx.offset / lanes, wd.offset / lanes, ww.offset, wo.offset / lanes, uint32_t(first),
                     uint32_t(d.inner), uint32_t(d.c), per_channel ? 1u : 0u, slope};
-    if (dy && w.defined()) s.dispatch(k, {wx.span, wd.span, ww.span, wo.span}, p, s.groups_for(k, n));
+    // The vec4 kernels read x, dy and w through texel views where every window allows one.
+    const bool texel = lanes == 4 && texel_views_ok({wx.span, dy ? wd.span : wx.span}, 16) &&
+                       (!w.defined() || texel_views_ok({ww.span}, 4));
+    if (texel) {
+      gpu::Kernel& kt = dev.kernels().get(std::string(kernel) + "_vec4_texel");
+      const gpu::Arg xa = vec4_texels(wx.span);
+      if (dy && w.defined()) s.dispatch(kt, {xa, vec4_texels(wd.span), float_texels(ww.span), wo.span}, p, s.groups_for(k, n));
+      else if (dy) s.dispatch(kt, {xa, vec4_texels(wd.span), wo.span}, p, s.groups_for(k, n));
+      else if (w.defined()) s.dispatch(kt, {xa, float_texels(ww.span), wo.span}, p, s.groups_for(k, n));
+      else s.dispatch(kt, {xa, wo.span}, p, s.groups_for(k, n));
+    } else if (dy && w.defined()) s.dispatch(k, {wx.span, wd.span, ww.span, wo.span}, p, s.groups_for(k, n));
     else if (dy) s.dispatch(k, {wx.span, wd.span, wo.span}, p, s.groups_for(k, n));
     else if (w.defined()) s.dispatch(k, {wx.span, ww.span, wo.span}, p, s.groups_for(k, n));
     else s.dispatch(k, {wx.span, wo.span}, p, s.groups_for(k, n));

@@ -1,9 +1,12 @@
 #include "heatnet/ops/optim.hpp"
 
 #include <cmath>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "launch.hpp"
+#include "texel_input.hpp"
 
 namespace heatnet::ops {
 namespace {
@@ -56,6 +59,28 @@ void for_chunks(const Tensor& param, std::initializer_list<const Tensor*> tensor
   });
 }
 
+// On CPU devices, chunks of whole vec4s whose every piece allows a texel view run the
+// -DTEXEL -DVEC4 kernel (`shader` + "_vec4_texel": the writable pieces bound as storage
+// buffers, then every piece again, read through rgba32f views); else the scalar kernel.
+template <class Push>
+void step(const Tensor& param, const char* shader, uint32_t n, const std::vector<Tensor>& t,
+          std::initializer_list<size_t> written, Push push) {
+  bool texel = n % 4 == 0;
+  for (const Tensor& x : t) texel = texel && detail::texel_views_ok({x.span()}, 16);
+  std::vector<gpu::Arg> args;
+  if (texel) {
+    for (size_t w : written) args.push_back(t[w].span());
+    for (const Tensor& x : t) args.push_back(detail::vec4_texels(x.span()));
+    push.count = n / 4;
+  } else {
+    for (const Tensor& x : t) args.push_back(x.span());
+  }
+  if (push.count == 0) return;
+  gpu::Device& dev = detail::device_of(param);
+  gpu::Kernel& k = dev.kernels().get(texel ? std::string(shader) + "_vec4_texel" : std::string(shader));
+  dev.stream().dispatch_raw(k, std::span<const gpu::Arg>(args), &push, sizeof(Push), dev.stream().groups_for(k, push.count));
+}
+
 }  // namespace
 
 void sgd_step(const Tensor& param, const Tensor& grad, SgdState& st, const SgdOptions& o) {
@@ -66,7 +91,7 @@ void sgd_step(const Tensor& param, const Tensor& grad, SgdState& st, const SgdOp
   Tensor buf = state_buffer(st.momentum_buffer, param, o.momentum != 0, &first);
   for_chunks(param, {&param, &grad, &buf}, [&](uint32_t n, const std::vector<Tensor>& t) {
     SgdPush push{n, o.lr, o.momentum, o.dampening, o.weight_decay, o.nesterov, first};
-    detail::launch(param, "optim/sgd", {t[0].span(), t[1].span(), t[2].span()}, push, n);
+    step(param, "optim/sgd", n, t, {0, 2}, push);
   });
 }
 
@@ -77,7 +102,7 @@ void rmsprop_step(const Tensor& param, const Tensor& grad, RmspropState& st, con
   Tensor b = state_buffer(st.momentum_buffer, param, o.momentum > 0);
   for_chunks(param, {&param, &grad, &v, &m, &b}, [&](uint32_t n, const std::vector<Tensor>& t) {
     RmspropPush push{n, o.lr, o.alpha, o.eps, o.weight_decay, o.momentum, o.centered};
-    detail::launch(param, "optim/rmsprop", {t[0].span(), t[1].span(), t[2].span(), t[3].span(), t[4].span()}, push, n);
+    step(param, "optim/rmsprop", n, t, {0, 2, 3, 4}, push);
   });
 }
 
@@ -93,7 +118,7 @@ void adam_step(const Tensor& param, const Tensor& grad, AdamState& st, const Ada
   for_chunks(param, {&param, &grad, &m, &v, &x}, [&](uint32_t n, const std::vector<Tensor>& t) {
     AdamPush push{n, o.lr, o.beta1, o.beta2, o.eps, o.weight_decay, float(step_size), float(bc2_sqrt), o.amsgrad,
                   o.decoupled};
-    detail::launch(param, "optim/adam", {t[0].span(), t[1].span(), t[2].span(), t[3].span(), t[4].span()}, push, n);
+    step(param, "optim/adam", n, t, {0, 2, 3, 4}, push);
   });
 }
 

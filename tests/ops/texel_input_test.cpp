@@ -11,6 +11,7 @@
 #include "heatnet/ops/activation.hpp"
 #include "heatnet/ops/batchnorm.hpp"
 #include "heatnet/ops/elementwise.hpp"
+#include "heatnet/ops/optim.hpp"
 #include "heatnet/ops/pooling.hpp"
 #include "heatnet/ops/resize.hpp"
 #include "small_chunks.hpp"
@@ -95,4 +96,64 @@ TEST_CASE("elementwise add, sub, mul and affine through texel views keep their b
         return joined({ops::add(a, b), ops::sub(a, b), ops::mul(a, b), ops::scale(a, 0.3f), ops::add_scalar(a, -1.7f)});
       }));
     }
+}
+
+TEST_CASE("activations through texel views keep their bits") {
+  uint32_t seed = 1600;
+  for (int chunks : {0, 1})
+    for (Shape s : {Shape{2, 3, 8, 12}, Shape{3, 5, 7}, Shape{1, 2, 1, 4}, Shape{2, 4, 5, 4}}) {
+      INFO("shape " << shape_string(s) << " small chunks " << chunks);
+      const uint64_t plane = uint64_t(shape_numel(s) / (s[0] * s[1]));
+      SmallChunks small(chunks ? plane * 5 / 2 : 0);  // windows of two and a half planes
+      std::vector<float> xv = random_floats(size_t(shape_numel(s)), seed++);
+      xv[0] = 0.0f, xv[1] = -0.0f;  // the x > 0 edge
+      Tensor x = Tensor::from<float>(s, xv);
+      Tensor dy = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
+      Tensor wc = Tensor::from<float>({s[1]}, random_floats(size_t(s[1]), seed++));
+      Tensor w1 = Tensor::from<float>({1}, {0.25f});
+      CHECK(same_bits([&] {
+        return joined({ops::relu(x), ops::relu_backward(dy, x), ops::leaky_relu(x, 0.1f),
+                       ops::leaky_relu_backward(dy, x, 0.1f), ops::prelu(x, wc), ops::prelu(x, w1),
+                       ops::prelu_backward(dy, x, wc).grad_input, ops::prelu_backward(dy, x, w1).grad_input});
+      }));
+    }
+}
+
+TEST_CASE("optimiser steps through texel views keep their bits") {
+  uint32_t seed = 1700;
+  for (int64_t n : {int64_t(4096), int64_t(37), int64_t(12)}) {
+    INFO("parameters " << n);
+    const std::vector<float> p0 = random_floats(size_t(n), seed++);
+    std::vector<std::vector<float>> gs;
+    for (int k = 0; k < 3; ++k) gs.push_back(random_floats(size_t(n), seed++));
+    // Three steps of each rule from the same start (the states' first and later steps).
+    auto steps = [&](auto&& one) {
+      Tensor p = Tensor::from<float>({n}, p0);
+      for (const auto& g : gs) one(p, Tensor::from<float>({n}, g));
+      return p.to_vector<float>();
+    };
+    CHECK(same_bits([&] {
+      std::vector<float> v;
+      auto add = [&](const std::vector<float>& part) { v.insert(v.end(), part.begin(), part.end()); };
+      for (const ops::SgdOptions& o : {ops::SgdOptions{0.1f, 0, 0, 0, false}, ops::SgdOptions{0.1f, 0.9f, 0.1f, 0.01f, false},
+                                        ops::SgdOptions{0.1f, 0.9f, 0, 0.01f, true}}) {
+        ops::SgdState st;
+        add(steps([&](Tensor& p, const Tensor& g) { ops::sgd_step(p, g, st, o); }));
+        if (st.momentum_buffer.defined()) add(st.momentum_buffer.to_vector<float>());
+      }
+      for (const ops::RmspropOptions& o : {ops::RmspropOptions{}, ops::RmspropOptions{0.01f, 0.9f, 1e-6f, 0.01f, 0.5f, true}}) {
+        ops::RmspropState st;
+        add(steps([&](Tensor& p, const Tensor& g) { ops::rmsprop_step(p, g, st, o); }));
+        add(st.square_avg.to_vector<float>());
+      }
+      for (const ops::AdamOptions& o : {ops::AdamOptions{}, ops::AdamOptions{1e-2f, 0.8f, 0.99f, 1e-6f, 0.1f, true, false},
+                                         ops::AdamOptions{1e-2f, 0.9f, 0.999f, 1e-8f, 0.05f, false, true}}) {
+        ops::AdamState st;
+        add(steps([&](Tensor& p, const Tensor& g) { ops::adam_step(p, g, st, o); }));
+        add(joined({st.exp_avg, st.exp_avg_sq}));
+        if (st.max_exp_avg_sq.defined()) add(st.max_exp_avg_sq.to_vector<float>());
+      }
+      return v;
+    }));
+  }
 }
