@@ -18,8 +18,19 @@
 #include "hn_index.glsl"
 #include "hn_channels.glsl"
 layout(local_size_x = 64) in;
+#ifdef TEXEL
+// -DTEXEL (QUAD CMAX): logits and labels through rgba32f / rgba32i storage texel views
+// (ops/texel_input.hpp: llvmpipe inlines imageLoad), the same values, so the same bits.
+layout(rgba32f, binding = 0) readonly uniform imageBuffer x_t;
+layout(rgba32i, binding = 1) readonly uniform iimageBuffer labels_t;
+#define X_AT(i) imageLoad(x_t, int(i))
+#define LABEL_AT(i) imageLoad(labels_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer X { HN_REAL x[]; };
 layout(std430, binding = 1) readonly buffer L { HN_INT labels[]; };
+#define X_AT(i) x[i]
+#define LABEL_AT(i) labels[i]
+#endif
 layout(std430, binding = 2) writeonly buffer Num { HN_REAL num[]; };
 layout(std430, binding = 3) writeonly buffer Den { HN_REAL den[]; };
 #ifdef WEIGHTED
@@ -32,7 +43,7 @@ void main() {
   if (q >= stride) return;
   uint pix = gl_GlobalInvocationID.y * stride + q;  // the lane's pixel quad
   uint base = gl_GlobalInvocationID.y * pc.C * stride + q;
-  HN_INT label = labels[pix];
+  HN_INT label = LABEL_AT(pix);
   bvec4 counted = bvec4(uvec4(notEqual(label, ivec4(pc.ignore_index))) & uvec4(greaterThanEqual(label, ivec4(0))) &
                         uvec4(lessThan(label, ivec4(pc.C))));
   HN_REAL weight = vec4(1.0);
@@ -45,7 +56,7 @@ void main() {
   // -DCMAX (C <= CMAX): the logits are read once and kept for the exp pass (registers: the
   // loops unroll); the same operations in the same order, so the same bits.
   vec4 xc[CMAX];
-  [[unroll]] for (uint c = 0; c < CMAX; ++c) xc[c] = c < pc.C ? x[base + c * stride] : vec4(0.0);
+  [[unroll]] for (uint c = 0; c < CMAX; ++c) xc[c] = c < pc.C ? X_AT(base + c * stride) : vec4(0.0);
   HN_REAL m = xc[0], s = vec4(0.0), xl = mix(vec4(0.0), m, equal(label, ivec4(0)));
   [[unroll]] for (uint c = 1; c < CMAX; ++c) {
     if (c < pc.C) {

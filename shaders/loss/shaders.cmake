@@ -24,3 +24,12 @@ heatnet_shader(NAME loss/ce_backward_quad_c12 SOURCE ce_backward.comp DEFINES QU
 heatnet_shader(NAME loss/ce_backward_quad_c16 SOURCE ce_backward.comp DEFINES QUAD CMAX=16)
 heatnet_shader(NAME loss/ce_backward_weighted_quad_c12 SOURCE ce_backward.comp DEFINES WEIGHTED QUAD CMAX=12)
 heatnet_shader(NAME loss/ce_backward_weighted_quad_c16 SOURCE ce_backward.comp DEFINES WEIGHTED QUAD CMAX=16)
+# -DTEXEL: the register-kept variants read logits and labels through texel views (loss.cpp; HEATNET_TEXEL_LEGACY=1 off).
+heatnet_shader(NAME loss/ce_pixel_quad_c12_texel SOURCE ce_pixel.comp DEFINES QUAD CMAX=12 TEXEL)
+heatnet_shader(NAME loss/ce_pixel_quad_c16_texel SOURCE ce_pixel.comp DEFINES QUAD CMAX=16 TEXEL)
+heatnet_shader(NAME loss/ce_pixel_weighted_quad_c12_texel SOURCE ce_pixel.comp DEFINES WEIGHTED QUAD CMAX=12 TEXEL)
+heatnet_shader(NAME loss/ce_pixel_weighted_quad_c16_texel SOURCE ce_pixel.comp DEFINES WEIGHTED QUAD CMAX=16 TEXEL)
+heatnet_shader(NAME loss/ce_backward_quad_c12_texel SOURCE ce_backward.comp DEFINES QUAD CMAX=12 TEXEL)
+heatnet_shader(NAME loss/ce_backward_quad_c16_texel SOURCE ce_backward.comp DEFINES QUAD CMAX=16 TEXEL)
+heatnet_shader(NAME loss/ce_backward_weighted_quad_c12_texel SOURCE ce_backward.comp DEFINES WEIGHTED QUAD CMAX=12 TEXEL)
+heatnet_shader(NAME loss/ce_backward_weighted_quad_c16_texel SOURCE ce_backward.comp DEFINES WEIGHTED QUAD CMAX=16 TEXEL)

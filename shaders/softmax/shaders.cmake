@@ -9,3 +9,8 @@ heatnet_shader(NAME softmax/softmax_quad_c12 SOURCE softmax.comp DEFINES QUAD CM
 heatnet_shader(NAME softmax/softmax_quad_c16 SOURCE softmax.comp DEFINES QUAD CMAX=16)
 heatnet_shader(NAME softmax/log_softmax_quad_c12 SOURCE softmax.comp DEFINES LOG QUAD CMAX=12)
 heatnet_shader(NAME softmax/log_softmax_quad_c16 SOURCE softmax.comp DEFINES LOG QUAD CMAX=16)
+# -DTEXEL: the register-kept variants' inputs through texel views (softmax.cpp; HEATNET_TEXEL_LEGACY=1 off).
+heatnet_shader(NAME softmax/softmax_quad_c12_texel SOURCE softmax.comp DEFINES QUAD CMAX=12 TEXEL)
+heatnet_shader(NAME softmax/softmax_quad_c16_texel SOURCE softmax.comp DEFINES QUAD CMAX=16 TEXEL)
+heatnet_shader(NAME softmax/log_softmax_quad_c12_texel SOURCE softmax.comp DEFINES LOG QUAD CMAX=12 TEXEL)
+heatnet_shader(NAME softmax/log_softmax_quad_c16_texel SOURCE softmax.comp DEFINES LOG QUAD CMAX=16 TEXEL)

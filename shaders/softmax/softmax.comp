@@ -11,7 +11,15 @@
 #include "hn_index.glsl"
 #include "hn_channels.glsl"
 layout(local_size_x = 64) in;
+#ifdef TEXEL
+// -DTEXEL (QUAD CMAX): the inputs through an rgba32f storage texel view (ops/texel_input.hpp:
+// llvmpipe inlines imageLoad), the same values, so the same bits.
+layout(rgba32f, binding = 0) readonly uniform imageBuffer x_t;
+#define X_AT(i) imageLoad(x_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer Src { HN_REAL x[]; };
+#define X_AT(i) x[i]
+#endif
 layout(std430, binding = 1) writeonly buffer Dst { HN_REAL y[]; };
 layout(push_constant) uniform Push { uint C; uint inner; uint pixels; } pc;
 void main() {
@@ -31,7 +39,7 @@ void main() {
   // softmax keeps their exps too instead of computing them again; the same operations in the
   // same order, so the same bits.
   vec4 xc[CMAX];
-  [[unroll]] for (uint c = 0; c < CMAX; ++c) xc[c] = c < pc.C ? x[base + c * stride] : vec4(0.0);
+  [[unroll]] for (uint c = 0; c < CMAX; ++c) xc[c] = c < pc.C ? X_AT(base + c * stride) : vec4(0.0);
   m = xc[0];
   [[unroll]] for (uint c = 1; c < CMAX; ++c)
     if (c < pc.C) m = max(m, xc[c]);

@@ -191,6 +191,16 @@ void Stream::dispatch_raw(const Kernel& k, std::span<const Arg> args, const void
   }
   if (groups.x == 0 || groups.y == 0 || groups.z == 0) return;
 
+  // Room in the texel-view cache for this dispatch's views, made before anything is recorded:
+  // views may be referenced by recorded work, so it is drained before the cache is dropped
+  // (dropping it halfway through the bindings would free the views already written and
+  // record the rest into a new command buffer).
+  size_t texel_args = 0;
+  for (const Arg& a : args) texel_args += a.texel_format != VK_FORMAT_UNDEFINED;
+  if (texel_args && views_.size() + texel_args > kMaxTexelViews) {
+    sync();
+    clear_texel_views();
+  }
   begin_if_needed();
   // Hazards: this dispatch's writes against everything touched since the last barrier, its
   // reads against what was written.
@@ -263,12 +273,6 @@ VkBufferView Stream::texel_view(const BufferSpan& s, VkFormat format) {
   auto key = std::tuple(s.buffer->handle(), s.buffer->offset() + s.offset, s.bytes, format);
   auto it = views_.find(key);
   if (it != views_.end()) return it->second;
-  if (views_.size() >= kMaxTexelViews) {
-    // Views may be referenced by recorded work: drain it before dropping the cache.
-    sync();
-    clear_texel_views();
-    begin_if_needed();
-  }
   VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
   info.buffer = s.buffer->handle();
   info.format = format;

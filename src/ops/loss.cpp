@@ -7,6 +7,7 @@
 #include "heatnet/ops/reduce.hpp"
 #include "launch.hpp"
 #include "env_switch.hpp"
+#include "texel_input.hpp"
 
 namespace heatnet::ops {
 namespace {
@@ -61,15 +62,19 @@ std::pair<Tensor, Tensor> hard_pixels(const Tensor& logits, const Tensor& labels
     const detail::ChannelLayout lay{push.C, push.inner, push.pixels};
     const bool quad = detail::quad_pixels(lay);  // four pixels a lane, the same bits
     const std::string cached = cached_channels(push.C);
+    // The register-kept quad kernels read logits and labels through texel views where allowed.
+    const bool texel = quad && !cached.empty() && detail::texel_views_ok({xs.span(), ls.span()}, 16);
+    const gpu::Arg xa = texel ? detail::vec4_texels(xs.span()) : gpu::Arg(xs.span());
+    const gpu::Arg la = texel ? gpu::texel(ls.span(), VK_FORMAT_R32G32B32A32_SINT) : gpu::Arg(ls.span());
+    const std::string tail = cached + (texel ? "_texel" : "");
     if (weights.defined() && quad)
-      detail::launch_quads(logits, ("loss/ce_pixel_weighted_quad" + cached).c_str(),
-                           {xs.span(), ls.span(), ns.span(), ds.span(), ws.span()}, push, lay);
+      detail::launch_quads(logits, ("loss/ce_pixel_weighted_quad" + tail).c_str(), {xa, la, ns.span(), ds.span(), ws.span()},
+                           push, lay);
     else if (weights.defined())
       detail::launch(logits, "loss/ce_pixel_weighted", {xs.span(), ls.span(), ns.span(), ds.span(), ws.span()}, push,
                      push.pixels);
     else if (quad)
-      detail::launch_quads(logits, ("loss/ce_pixel_quad" + cached).c_str(), {xs.span(), ls.span(), ns.span(), ds.span()},
-                           push, lay);
+      detail::launch_quads(logits, ("loss/ce_pixel_quad" + tail).c_str(), {xa, la, ns.span(), ds.span()}, push, lay);
     else
       detail::launch(logits, "loss/ce_pixel", {xs.span(), ls.span(), ns.span(), ds.span()}, push, push.pixels);
   });
@@ -140,15 +145,19 @@ Tensor cross_entropy_backward(const Tensor& grad_loss, const Tensor& logits, con
     const detail::ChannelLayout lay{push.C, push.inner, push.pixels};
     const bool quad = detail::quad_pixels(lay);  // four pixels a lane, the same bits
     const std::string cached = cached_channels(push.C);
+    const bool texel = quad && !cached.empty() && detail::texel_views_ok({xs.span(), ls.span()}, 16);
+    const gpu::Arg xa = texel ? detail::vec4_texels(xs.span()) : gpu::Arg(xs.span());
+    const gpu::Arg la = texel ? gpu::texel(ls.span(), VK_FORMAT_R32G32B32A32_SINT) : gpu::Arg(ls.span());
+    const std::string tail = cached + (texel ? "_texel" : "");
     if (weights.defined() && quad)
-      detail::launch_quads(logits, ("loss/ce_backward_weighted_quad" + cached).c_str(),
-                           {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span(), ws.span()}, push, lay);
+      detail::launch_quads(logits, ("loss/ce_backward_weighted_quad" + tail).c_str(),
+                           {xa, la, grad_loss.span(), d.span(), gs.span(), ws.span()}, push, lay);
     else if (weights.defined())
       detail::launch(logits, "loss/ce_backward_weighted",
                      {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span(), ws.span()}, push, push.pixels);
     else if (quad)
-      detail::launch_quads(logits, ("loss/ce_backward_quad" + cached).c_str(),
-                           {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span()}, push, lay);
+      detail::launch_quads(logits, ("loss/ce_backward_quad" + tail).c_str(),
+                           {xa, la, grad_loss.span(), d.span(), gs.span()}, push, lay);
     else
       detail::launch(logits, "loss/ce_backward", {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span()}, push,
                      push.pixels);

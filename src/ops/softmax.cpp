@@ -4,6 +4,7 @@
 
 #include "launch.hpp"
 #include "env_switch.hpp"
+#include "texel_input.hpp"
 
 namespace heatnet::ops {
 namespace {
@@ -24,8 +25,12 @@ Tensor forward(const Tensor& x, const char* shader, const char* quad, const char
   detail::for_pieces(x.dim(0), detail::batch_rows(op, {&x}), [&](int64_t b, int64_t e) {
     Tensor xs = x.slice_rows(b, e), ys = y.slice_rows(b, e);
     auto lay = detail::channel_layout(xs, op, "input");
-    if (lay.C && detail::quad_pixels(lay))
-      detail::launch_quads(x, (quad + cached_channels(lay.C)).c_str(), {xs.span(), ys.span()}, lay, lay);
+    const std::string cached = lay.C ? cached_channels(lay.C) : "";
+    // The register-kept quad kernels read x through a texel view where its window allows one.
+    if (lay.C && detail::quad_pixels(lay) && !cached.empty() && detail::texel_views_ok({xs.span()}, 16))
+      detail::launch_quads(x, (quad + cached + "_texel").c_str(), {detail::vec4_texels(xs.span()), ys.span()}, lay, lay);
+    else if (lay.C && detail::quad_pixels(lay))
+      detail::launch_quads(x, (quad + cached).c_str(), {xs.span(), ys.span()}, lay, lay);
     else if (lay.C)
       detail::launch(x, shader, {xs.span(), ys.span()}, lay, lay.pixels);
   });

@@ -11,9 +11,11 @@
 #include "heatnet/ops/activation.hpp"
 #include "heatnet/ops/batchnorm.hpp"
 #include "heatnet/ops/elementwise.hpp"
+#include "heatnet/ops/loss.hpp"
 #include "heatnet/ops/optim.hpp"
 #include "heatnet/ops/pooling.hpp"
 #include "heatnet/ops/resize.hpp"
+#include "heatnet/ops/softmax.hpp"
 #include "small_chunks.hpp"
 #include "support/op_check.hpp"
 #include "support/test_helpers.hpp"
@@ -156,4 +158,57 @@ TEST_CASE("optimiser steps through texel views keep their bits") {
       return v;
     }));
   }
+}
+
+TEST_CASE("softmax and cross entropy through texel views keep their bits") {
+  uint32_t seed = 1800;
+  // C <= 12 and <= 16 take the register-kept quad kernels; odd inner and C = 17 the others.
+  for (Shape s : {Shape{2, 9, 4, 12}, Shape{1, 14, 8, 4}, Shape{2, 3, 5, 7}, Shape{1, 17, 2, 4}}) {
+    INFO("shape " << shape_string(s));
+    const int64_t pixels = s[0] * s[2] * s[3];
+    std::vector<float> xv = random_floats(size_t(shape_numel(s)), seed++);
+    for (float& v : xv) v *= 6.0f;
+    Tensor x = Tensor::from<float>(s, xv);
+    std::vector<int32_t> lv(static_cast<size_t>(pixels));
+    for (size_t i = 0; i < lv.size(); ++i) lv[i] = i % 7 == 3 ? 255 : int32_t((i * 5) % size_t(s[1]));
+    Tensor labels = Tensor::from<int32_t>({s[0], s[2], s[3]}, lv);
+    std::vector<float> wv = random_floats(size_t(pixels), seed++);
+    for (float& v : wv) v = 1.0f + 0.5f * v;
+    Tensor w = Tensor::from<float>({s[0], s[2], s[3]}, wv);
+    Tensor g = Tensor::from<float>({1}, {0.7f});
+    CHECK(same_bits([&] {
+      std::vector<float> v = joined({ops::softmax(x), ops::log_softmax(x)});
+      for (ops::CeNormalize mode : {ops::CeNormalize::Weights, ops::CeNormalize::Counted, ops::CeNormalize::All}) {
+        ops::CrossEntropyOptions o;
+        o.normalize = mode;
+        std::vector<float> part = joined({ops::cross_entropy(x, labels, o), ops::cross_entropy(x, labels, o, w),
+                                          ops::cross_entropy_backward(g, x, labels, o),
+                                          ops::cross_entropy_backward(g, x, labels, o, w)});
+        v.insert(v.end(), part.begin(), part.end());
+      }
+      return v;
+    }));
+  }
+}
+
+TEST_CASE("many texel views in multi-view dispatches keep their bits") {
+  // 1200 live parameters of 16 floats with their gradients and states make 4800 views: the
+  // stream drops its view cache (4096) between dispatches, never inside one.
+  std::vector<std::vector<float>> p0, g0;
+  for (uint32_t i = 0; i < 1200; ++i) p0.push_back(random_floats(16, 1900 + i)), g0.push_back(random_floats(16, 3900 + i));
+  CHECK(same_bits([&] {
+    std::vector<Tensor> ps, gs;
+    std::vector<ops::AdamState> states(p0.size());
+    for (size_t i = 0; i < p0.size(); ++i) {
+      ps.push_back(Tensor::from<float>({16}, p0[i]));
+      gs.push_back(Tensor::from<float>({16}, g0[i]));
+      ops::adam_step(ps.back(), gs.back(), states[i], {});
+    }
+    std::vector<float> v;
+    for (const Tensor& p : ps) {
+      auto part = p.to_vector<float>();
+      v.insert(v.end(), part.begin(), part.end());
+    }
+    return v;
+  }));
 }
