@@ -13,7 +13,15 @@
 // every lane when the bulk kernel held them too.
 #include "hn_index.glsl"
 layout(local_size_x = 256) in;
+#ifdef TEXEL
+// -DTEXEL: the source through an r32f storage texel view (ops/texel_input.hpp: llvmpipe
+// inlines imageLoad), the same values in the same sums, so the same bits.
+layout(r32f, binding = 0) readonly uniform imageBuffer src_t;
+#define SRC(i) imageLoad(src_t, int(i)).x
+#else
 layout(std430, binding = 0) readonly buffer Src { float src[]; };
+#define SRC(i) src[i]
+#endif
 layout(std430, binding = 1) writeonly buffer Part { float part[]; };
 layout(push_constant) uniform Push { uint count; uint square; float scale; } pc;
 void main() {
@@ -26,7 +34,7 @@ void main() {
   for (uint k = 0u; k < 8u; ++k) {
     uint j = base + k * 256u;
     if (j < pc.count) {
-      float v = src[j];
+      float v = SRC(j);
       acc += pc.square != 0u ? v * v : v;
     }
   }
@@ -39,7 +47,7 @@ void main() {
     if (gj < pc.count / 2048u) {
       float acc = 0.0;
       for (uint k = 0u; k < 8u; ++k) {
-        float v = src[gj * 2048u + k * 256u + lane];
+        float v = SRC(gj * 2048u + k * 256u + lane);
         acc += pc.square != 0u ? v * v : v;
       }
       part[gj * 256u + lane] = acc;
@@ -49,7 +57,7 @@ void main() {
   if (g >= pc.count / 2048u) return;
   float acc = 0.0;
   for (uint k = 0u; k < 8u; ++k) {
-    float v = src[g * 2048u + k * 256u + lane];
+    float v = SRC(g * 2048u + k * 256u + lane);
     acc += pc.square != 0u ? v * v : v;
   }
   part[i] = acc;

@@ -7,6 +7,7 @@
 
 #include "launch.hpp"
 #include "env_switch.hpp"
+#include "texel_input.hpp"
 
 namespace heatnet::ops {
 namespace {
@@ -69,12 +70,17 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
       FlatPush push{u32(e - b), first && square, last ? float(scale) : 1.0f};
       gpu::BufferSpan src = flat_range(cur, b, e).span(), strands = part.slice_rows(g0 * 256, g1 * 256).span();
       const uint64_t full = uint64_t(e - b) / kFlatPerGroup;  // whole groups; at most one partial after them
+      // The -DGROUPS and tail kernels read the source through an r32f texel view where it allows one.
+      const bool texel = !legacy && texel_views_ok({src}, 4);
+      const gpu::Arg in = texel ? float_texels(src) : gpu::Arg(src);
       if (full && legacy)
         launch(x, "reduce/flat_strands", {src, strands}, push, full * 256);
       else if (full)
-        launch(x, "reduce/flat_strands_g4", {src, strands}, push, (full + kStrandGroups - 1) / kStrandGroups * 256);
+        launch(x, texel ? "reduce/flat_strands_g4_texel" : "reduce/flat_strands_g4", {in, strands}, push,
+               (full + kStrandGroups - 1) / kStrandGroups * 256);
       if (uint64_t(e - b) % kFlatPerGroup)
-        launch(x, "reduce/flat_strands_tail", {src, part.slice_rows((g0 + int64_t(full)) * 256, g1 * 256).span()}, push, 256);
+        launch(x, texel ? "reduce/flat_strands_tail_texel" : "reduce/flat_strands_tail",
+               {in, part.slice_rows((g0 + int64_t(full)) * 256, g1 * 256).span()}, push, 256);
       push.count = u32(g1 - g0);
       launch(x, "reduce/flat_tree", {strands, out.slice_rows(g0, g1).span()}, push, uint64_t(g1 - g0));
     });

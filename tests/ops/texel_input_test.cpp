@@ -14,6 +14,7 @@
 #include "heatnet/ops/loss.hpp"
 #include "heatnet/ops/optim.hpp"
 #include "heatnet/ops/pooling.hpp"
+#include "heatnet/ops/reduce.hpp"
 #include "heatnet/ops/resize.hpp"
 #include "heatnet/ops/softmax.hpp"
 #include "small_chunks.hpp"
@@ -211,4 +212,14 @@ TEST_CASE("many texel views in multi-view dispatches keep their bits") {
     }
     return v;
   }));
+}
+
+TEST_CASE("flat sums through texel views keep their bits") {
+  uint32_t seed = 5200;
+  // Whole groups (2048), a partial one alone and after whole ones, several tree levels.
+  for (int64_t n : {int64_t(2048 * 5), int64_t(37), int64_t(2048 * 3 + 5), int64_t(2048 * 2049 + 1)}) {
+    INFO("elements " << n);
+    Tensor x = Tensor::from<float>({n}, random_floats(size_t(n), seed++));
+    CHECK(same_bits([&] { return joined({ops::sum(x), ops::mean(x), ops::sum_squares(x)}); }));
+  }
 }
