@@ -125,7 +125,7 @@ void add_calib_experiment_command(CLI::App& app) {
       "--help (names or stage lists).");
   auto data = std::make_shared<std::vector<std::string>>();
   auto truth_path = std::make_shared<std::string>(),
-       depth = std::make_shared<std::string>("stereo"), schedule = std::make_shared<std::string>("paper"),
+       depth = std::make_shared<std::string>("stereo"), schedule = std::make_shared<std::string>("auto"),
        json_out = std::make_shared<std::string>();
   auto iterations = std::make_shared<int>(0), pairs = std::make_shared<int>(600), batch = std::make_shared<int>(10);
   auto seed = std::make_shared<uint64_t>(1);
@@ -143,11 +143,12 @@ void add_calib_experiment_command(CLI::App& app) {
   cmd->add_option("--blur-taps", *taps, "Taps of the loss's Gaussian (odd; default 51, the paper's)");
   auto scan = std::make_shared<bool>(false);
   cmd->add_flag("--scan", *scan, "Only print where the double-precision loss is lowest along ten axes through the truth");
-  auto edge_scale = std::make_shared<std::string>("fixed");
-  cmd->add_option("--edge-scale", *edge_scale, "fixed (default, the paper's), matched or centred: how the thermal edges are scaled (calib/loss.hpp)")
+  auto edge_scale = std::make_shared<std::string>("centred");
+  cmd->add_option("--edge-scale", *edge_scale, "centred (default), matched or fixed (the paper's): how the thermal edges are scaled (calib/loss.hpp)")
       ->check(CLI::IsMember({"matched", "fixed", "centred"}));
-  auto occlusion = std::make_shared<bool>(false);
-  cmd->add_flag("--occlusion", *occlusion, "Leave out the RGB pixels the thermal camera cannot see (re-found at every stage)");
+  auto occlusion = std::make_shared<bool>(true);
+  cmd->add_flag("--occlusion,!--no-occlusion", *occlusion,
+                "Leave out the RGB pixels the thermal camera cannot see, re-found at every stage (default on)");
   auto fixed_support = std::make_shared<bool>(false);
   cmd->add_flag("--fixed-support", *fixed_support,
                 "Sum the loss over the pixels landing inside the thermal image at each stage's start (renewed at every halving)");
@@ -158,7 +159,7 @@ void add_calib_experiment_command(CLI::App& app) {
   cmd->add_option("--data", *data, "Synthetic drive folders (or folders of drives)")->required()->type_name("DIR");
   cmd->add_option("--truth", *truth_path, "The world's calibration.json")->required()->type_name("TRUTH");
   cmd->add_option("--depth", *depth, "stereo (default) or files")->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", *schedule, "paper (default), pyramid, pyramid-fine, pyramid-lbfgs, pyramid-newton, pyramid2, or a stage list (below)");
+  cmd->add_option("--schedule", *schedule, "auto (default), paper, pyramid, pyramid-fine, pyramid-lbfgs, pyramid-newton, pyramid2, or a stage list (below)");
   cmd->add_option("--iterations", *iterations, "Total iterations (default: the schedule's)");
   cmd->add_option("--pairs", *pairs, "Pairs (default 600, or all the drive has)");
   cmd->add_option("--batch", *batch, "Batch (default 10)");
@@ -168,7 +169,6 @@ void add_calib_experiment_command(CLI::App& app) {
   cmd->add_option("--time-only", *bench, "Only time loss + gradient for a batch of --batch images of W H (RGB = thermal size)")
       ->expected(2);
   cmd->callback([=] {
-    const std::vector<calib::Stage> stages = calib::named_schedule(*schedule, *iterations);  // before any loading
     if (!bench->empty()) {
       const int W = (*bench)[0], H = (*bench)[1];
       calib::LossConfig cfg;
@@ -211,6 +211,7 @@ void add_calib_experiment_command(CLI::App& app) {
       return;
     }
     const synth::Rig rig = synth::read_rig_json(*truth_path);
+    const std::vector<calib::Stage> stages = calib::named_schedule(*schedule, rig.thermal.width, *iterations);  // before any loading
     calib::ThermalParams truth;
     truth.xi = calib::log_se3(rig.thermal_from_left);
     truth.fx = rig.thermal.fx;

@@ -16,8 +16,8 @@ namespace fs = std::filesystem;
 namespace {
 
 struct CalibrateArgs {
-  std::string data, rig, out, depth = "stereo", schedule = "paper", edge_scale = "fixed";
-  bool occlusion = false, fixed_support = false, axis_coordinates = false;
+  std::string data, rig, out, depth = "stereo", schedule = "auto", edge_scale = "centred";
+  bool occlusion = true, fixed_support = false, axis_coordinates = false;
   int iterations = 0, batch = 10, pairs = 600;
   uint64_t seed = 1;
   bool small_angle = false, quiet = false;
@@ -38,7 +38,7 @@ void run(const CalibrateArgs& a) {
   calib::ThermalParams init = rig.initial;
   if (a.small_angle) init.form = calib::ExpForm::SmallAngle;
   calib::CalibOptions o;
-  o.stages = calib::named_schedule(a.schedule, a.iterations);  // a bad schedule stops before the loading
+  o.stages = calib::named_schedule(a.schedule, rig.thermal_width, a.iterations);  // a bad schedule stops before the loading
   std::vector<std::string> keys;
   const std::vector<calib::LossPair> pairs = calib::load_pairs({a.data}, rig, depth, a.pairs, a.seed, &keys);
   o.batch = a.batch;
@@ -82,26 +82,29 @@ void add_calibrate_command(CLI::App& app) {
       "width, height (thermal) and focal_mm + pixel_pitch_mm or K_thermal (the initial guess).\n"
       "Writes CALIB.json (K_thermal, dist_thermal, T_thermal_from_rgb, K_rgb, baseline_m, final_loss, iterations)\n"
       "and beside it <stem>_camchain.yaml, <stem>_loss.png, <stem>_before.png, <stem>_after.png.\n"
-      "Schedules: paper (8000 iterations at full resolution, step halved every 500), pyramid (1/4, 1/2, 1/1\n"
+      "Schedules: auto (the default: coarse to fine, as deep as the thermal image is wide; at 640 wide: Adam on\n"
+      "1/16, 1/8 and 1/4 resolution, 1750 iterations, then Newton-scaled L-BFGS on 1/4, 1/2 and full resolution\n"
+      "with blurs of sigma 0.5-1, on at most 160 pairs; at 160 wide it is pyramid-newton), paper (the paper's: 8000\n"
+      "iterations at full resolution with the sigma-3 blur, step halved every 500; on the synthetic rig its loss\n"
+      "has its minimum 0.4-0.5 px from the truth at 640x512, so it cannot end closer), pyramid (1/4, 1/2, 1/1\n"
       "resolution, 1250 iterations), pyramid-fine (pyramid, then 1000 at full resolution with a sigma-1 blur),\n"
       "pyramid-lbfgs (pyramid, 500 at sigma 1, then 40 L-BFGS steps on all pairs at sigma 0.5), pyramid-newton\n"
-      "(the same, its L-BFGS in variables scaled by the Hessian measured first), pyramid2 (1/2,\n"
-      "1/1, 900 iterations), or a stage list: comma-separated L:ITERS:HALVE:LR[:SIGMA:TAPS] (Adam at pyramid\n"
-      "level L, step halved every HALVE, from LR times the base step), lbfgs:L:STEPS[:SIGMA:TAPS] (L-BFGS on\n"
-      "all pairs) or newton:L:STEPS[:SIGMA:TAPS] (the same in variables scaled by the Hessian measured first);\n"
-      "--iterations rescales any. Most accurate on the synthetic rig: --schedule pyramid-newton --edge-scale\n"
-      "centred --occlusion (0.14-0.17 px there with SGBM depth; the paper's sigma-3 loss has its own minimum\n"
-      "0.4-0.5 px from the truth at 640x512, so the default schedule cannot end closer).");
+      "(the same, its L-BFGS in variables scaled by the Hessian measured first), pyramid2 (1/2, 1/1, 900\n"
+      "iterations), or a stage list: comma-separated L:ITERS:HALVE:LR[:SIGMA:TAPS] (Adam at pyramid level L,\n"
+      "step halved every HALVE, from LR times the base step), lbfgs:L:STEPS[:SIGMA:TAPS] (L-BFGS on all pairs)\n"
+      "or newton:L:STEPS[:SIGMA:TAPS] (the same in variables scaled by the Hessian measured first); --iterations\n"
+      "rescales any. The paper's own set-up: --schedule paper --edge-scale fixed --no-occlusion.");
   auto a = std::make_shared<CalibrateArgs>();
   cmd->add_option("--data", a->data, "Drive folder (or a folder of drives: all of them)")->required()->type_name("DIR");
   cmd->add_option("--rig", a->rig, "Rig file (JSON)")->required()->type_name("RIG.json");
   cmd->add_option("--out", a->out, "Calibration output (JSON)")->required()->type_name("CALIB.json");
   cmd->add_option("--depth", a->depth, "stereo (OpenCV SGBM on fl_rgb/fr_rgb, default) or files")
       ->check(CLI::IsMember({"stereo", "files"}));
-  cmd->add_option("--schedule", a->schedule, "paper (default), pyramid, pyramid-fine, pyramid-lbfgs, pyramid-newton, pyramid2, or a stage list (below)");
-  cmd->add_option("--edge-scale", a->edge_scale, "fixed (default, the paper's), matched or centred (calib/loss.hpp)")
+  cmd->add_option("--schedule", a->schedule, "auto (default), paper, pyramid, pyramid-fine, pyramid-lbfgs, pyramid-newton, pyramid2, or a stage list (below)");
+  cmd->add_option("--edge-scale", a->edge_scale, "centred (default), matched or fixed (the paper's): how the thermal edges are scaled (calib/loss.hpp)")
       ->check(CLI::IsMember({"fixed", "matched", "centred"}));
-  cmd->add_flag("--occlusion", a->occlusion, "Leave out the RGB pixels the thermal camera cannot see (re-found at every stage)");
+  cmd->add_flag("--occlusion,!--no-occlusion", a->occlusion,
+                "Leave out the RGB pixels the thermal camera cannot see, re-found at every stage (default on)");
   cmd->add_flag("--fixed-support", a->fixed_support,
                 "Sum the loss over the pixels landing inside the thermal image at each stage's start (renewed at every halving)");
   cmd->add_flag("--axis-coordinates", a->axis_coordinates,

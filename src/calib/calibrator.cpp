@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <exception>
 #include <random>
+#include <span>
 #include <sstream>
 #include <thread>
 
@@ -27,6 +28,10 @@ namespace {
 // the stage's thermal pixels: the loss wants its four neighbours sampled too, and the estimate
 // moves a little before the support is rebuilt.
 constexpr double kSupportMargin = 2.0;
+
+// The pairs of auto's newton stages: all of a 160-pair small rig; at 640x512 a level-0 pass
+// over them takes about half a minute on lavapipe.
+constexpr int kNewtonPairs = 160;
 
 // Stages separated by commas: "level:iterations:halve_every:lr_scale[:sigma:taps]" (Adam),
 // "lbfgs:level:steps[:sigma:taps]" or "newton:level:steps[:sigma:taps]".
@@ -74,7 +79,7 @@ void to_full_resolution(ParamVec& g, double s) {
 
 // An L-BFGS stage in the variables x / base_lr (x: the search coordinates), so that a unit in
 // each is one Adam step.
-ParamVec lbfgs_stage(GpuLoss& loss, const std::vector<LossPair>& lp, ExpForm form, double s, const Stage& st,
+ParamVec lbfgs_stage(GpuLoss& loss, std::span<const LossPair> lp, ExpForm form, double s, const Stage& st,
                      int batch, const double* base_lr, const AxisCoordinates& ax, const ParamVec& x,
                      const std::function<void(double)>& on_step) {
   ParamVec z0;
@@ -104,12 +109,40 @@ ParamVec lbfgs_stage(GpuLoss& loss, const std::vector<LossPair>& lp, ExpForm for
   return out;
 }
 
+// The "auto" schedule (calibrator.hpp). Its stages were measured on the synthetic rig: the
+// 160-pixel one (pyramid-newton, session 8) and the 640-pixel one (the finer levels' newton
+// stages, which at full resolution cost all of their pairs' pixels at every step).
+std::vector<Stage> auto_schedule(int thermal_width) {
+  if (thermal_width < 1) throw UsageError("schedule auto: the thermal width must be known (got " +
+                                          std::to_string(thermal_width) + ")");
+  const int top = std::clamp(int(std::lround(std::log2(thermal_width / 40.0))), 0, 4);
+  const int fine = std::max(0, top - 2);  // the finest Adam level
+  const Stage adam[3] = {Stage{0, 600, 200, 1.0}, Stage{0, 500, 170, 0.5}, Stage{0, 150, 50, 0.25}};
+  std::vector<Stage> s;
+  for (int l = top; l >= fine; --l) {
+    s.push_back(adam[top - l]);
+    s.back().level = l;
+  }
+  s.push_back(Stage{fine, 500, 125, 0.5, 1.0, 7});
+  const auto newton = [&](int level, int steps, double sigma, int taps) {
+    Stage st{level, steps, 1, 1.0, sigma, taps, true, true};
+    st.max_pairs = kNewtonPairs;
+    s.push_back(st);
+  };
+  newton(fine, fine == 0 ? 40 : 20, 0.5, 5);
+  if (fine == 2) newton(1, 10, 0.75, 5), newton(0, 6, 1.0, 11);
+  if (fine == 1) newton(0, 10, 0.75, 5);
+  return s;
+}
+
 }  // namespace
 
-std::vector<Stage> named_schedule(const std::string& name, int iterations) {
+std::vector<Stage> named_schedule(const std::string& name, int thermal_width, int iterations) {
   std::vector<Stage> s;
   if (name.find(':') != std::string::npos) {
     s = parse_stage_list(name);
+  } else if (name == "auto") {
+    s = auto_schedule(thermal_width);
   } else if (name == "paper") {
     s = {Stage{0, 8000, 500, 1.0}};
   } else if (name == "pyramid") {
@@ -126,7 +159,7 @@ std::vector<Stage> named_schedule(const std::string& name, int iterations) {
     s = {Stage{1, 600, 200, 1.0}, Stage{0, 300, 100, 0.5}};
   } else {
     throw UsageError("unknown schedule '" + name +
-                     "' (paper, pyramid, pyramid-fine, pyramid-lbfgs, pyramid-newton, pyramid2 or a stage list L:ITERS:HALVE:LR[:SIGMA:TAPS],...)");
+                     "' (auto, paper, pyramid, pyramid-fine, pyramid-lbfgs, pyramid-newton, pyramid2 or a stage list L:ITERS:HALVE:LR[:SIGMA:TAPS],...)");
   }
   if (iterations > 0) {
     int total = 0;
@@ -208,12 +241,13 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     cfg.K_rgb = scale_pinhole(o.loss.K_rgb, s);
     if (st.blur_sigma > 0) cfg.blur_sigma = st.blur_sigma, cfg.blur_taps = st.blur_taps;
     if (st.lbfgs) {
+      const std::span<const LossPair> used(lp.data(), st.max_pairs > 0 ? std::min(lp.size(), size_t(st.max_pairs)) : lp.size());
       // As many pairs a pass as fit in about 1 GiB of loss planes (16 floats a pixel): with all
       // of them resident, a pass uploads nothing and G*A is blurred once for the stage.
       const uint64_t per_pair = uint64_t(lp[0].width) * lp[0].height * 16 * sizeof(float);
-      const int chunk = int(std::clamp<uint64_t>((uint64_t(1) << 30) / per_pair, uint64_t(batch), lp.size()));
+      const int chunk = int(std::clamp<uint64_t>((uint64_t(1) << 30) / per_pair, uint64_t(std::min<size_t>(batch, used.size())), used.size()));
       GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, chunk, cfg);
-      x = lbfgs_stage(loss, lp, init.form, s, st, chunk, base_lr, ax, x, [&](double L) {
+      x = lbfgs_stage(loss, used, init.form, s, st, chunk, base_lr, ax, x, [&](double L) {
         ++t;
         run.loss_curve.push_back(L);
         if (o.progress) o.progress(int(t), total, L);

@@ -343,7 +343,7 @@ double GpuLoss::evaluate(const ThermalParams& params, ParamVec* grad) {
   return L;
 }
 
-double loss_over_pairs(GpuLoss& loss, const std::vector<LossPair>& pairs, int max_batch, const ThermalParams& params,
+double loss_over_pairs(GpuLoss& loss, std::span<const LossPair> pairs, int max_batch, const ThermalParams& params,
                        ParamVec* grad) {
   if (pairs.empty() || max_batch < 1) throw Error("loss_over_pairs: no pairs or an empty batch");
   double total = 0;

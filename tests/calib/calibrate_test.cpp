@@ -143,6 +143,24 @@ TEST_CASE("calibrator: a newton stage through the GPU loss recovers the smooth s
   for (size_t i = 1; i < n.loss_curve.size(); ++i) CHECK(n.loss_curve[i] <= n.loss_curve[i - 1]);
 }
 
+TEST_CASE("calibrator: an L-BFGS stage with max_pairs uses the first pairs only") {
+  const SmoothScene sc = smooth_scene();
+  CalibOptions o;
+  o.batch = 4;
+  o.loss.K_rgb = sc.K;
+  o.loss.blur_taps = 21;
+  o.stages[0] = Stage{0, 4, 1, 1.0};
+  o.stages[0].lbfgs = true;
+  o.stages[0].max_pairs = 3;
+  const CalibRun capped = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
+  const std::vector<LossPair> first(sc.pairs.begin(), sc.pairs.begin() + 3);
+  o.stages[0].max_pairs = 0;
+  const CalibRun on_first = calibrate(gpu::Device::global(), first, sc.init, o);
+  const CalibRun on_all = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
+  CHECK(capped.params.to_vector() == on_first.params.to_vector());  // deterministic: the same bits
+  CHECK(capped.params.to_vector() != on_all.params.to_vector());
+}
+
 namespace {
 
 // 240 Adam iterations on the smooth scene, halved every 80, with one option set by `with`;

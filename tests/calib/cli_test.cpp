@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "heatnet/calib/calibrator.hpp"
 #include "heatnet/calib/camera_model.hpp"
 #include "heatnet/io/image.hpp"
 #include "heatnet/io/npy.hpp"
@@ -68,7 +69,7 @@ TEST_CASE("calibrate: a few iterations with depth files write CALIB.json, camcha
   World& w = world();
   const fs::path out = w.tmp.path / "res" / "calib.json";
   auto r = test::run_command(cli() + " calibrate --data " + w.drive.string() + " --rig " + w.rig.string() + " --out " +
-                             out.string() + " --depth files --iterations 4 --batch 2 --quiet");
+                             out.string() + " --depth files --schedule paper --iterations 4 --batch 2 --quiet");
   INFO(r.output);
   REQUIRE(r.status == 0);
   const calib::CalibResult c = calib::read_calib_json(out);
@@ -104,7 +105,7 @@ TEST_CASE("calibrate: stereo depth from fl_rgb and fr_rgb") {
   World& w = world();
   const fs::path out = w.tmp.path / "stereo.json";
   auto r = test::run_command(cli() + " calibrate --data " + w.drive.string() + " --rig " + w.rig.string() + " --out " +
-                             out.string() + " --iterations 2 --batch 1 --quiet");
+                             out.string() + " --schedule paper --iterations 2 --batch 1 --quiet");
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK(calib::read_calib_json(out).iterations.value_or(0) == 2);
@@ -169,4 +170,18 @@ TEST_CASE("calibrate: a stage-list schedule (Adam, then L-BFGS) with occlusion m
   CHECK(lines(r.output) == 1);
   CHECK(r.output.find("'1:3:2'") != std::string::npos);
   CHECK_FALSE(fs::exists(bad));
+}
+
+TEST_CASE("calibrate: the default schedule is auto, sized to the rig's thermal width, with occlusion masking") {
+  World& w = world();
+  const fs::path out = w.tmp.path / "auto.json";
+  auto r = test::run_command(cli() + " calibrate --data " + w.drive.string() + " --rig " + w.rig.string() + " --out " +
+                             out.string() + " --depth files --iterations 12 --batch 2 --quiet");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  int expected = 0;
+  for (const calib::Stage& st : calib::named_schedule("auto", synth::read_rig_json(w.tmp.path / "synth" / "calibration.json").thermal.width, 12))
+    expected += st.iterations;
+  CHECK(calib::read_calib_json(out).iterations.value_or(0) == expected);
+  CHECK(r.output.find("(auto)") != std::string::npos);
 }

@@ -1,7 +1,9 @@
-// The calibrator's L-BFGS on functions with known minima, and the stage-list schedule syntax.
+// The calibrator's L-BFGS on functions with known minima, the stage-list schedule syntax and the
+// auto schedule.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <sstream>
 
 #include "heatnet/calib/curvature.hpp"
 #include "heatnet/calib/lbfgs.hpp"
@@ -87,19 +89,19 @@ TEST_CASE("lbfgs: a flat function takes no step") {
 }
 
 TEST_CASE("calibrator: schedules as stage lists, L-BFGS stages among them, and bad lists refused") {
-  const auto s = named_schedule("2:600:200:1,0:100:50:0.25:1:7,lbfgs:0:30:0.5:5");
+  const auto s = named_schedule("2:600:200:1,0:100:50:0.25:1:7,lbfgs:0:30:0.5:5", 640);
   REQUIRE(s.size() == 3);
   CHECK((s[0].level == 2 && s[0].iterations == 600 && s[0].halve_every == 200 && s[0].lr_scale == 1 && !s[0].lbfgs));
   CHECK((s[1].blur_sigma == 1 && s[1].blur_taps == 7 && s[1].lr_scale == 0.25));
   CHECK((s[2].lbfgs && s[2].level == 0 && s[2].iterations == 30 && s[2].blur_sigma == 0.5 && s[2].blur_taps == 5));
-  CHECK(named_schedule("lbfgs:1:20")[0].blur_sigma == 0);  // the loss config's blur
-  const auto named = named_schedule("pyramid-lbfgs");
+  CHECK(named_schedule("lbfgs:1:20", 640)[0].blur_sigma == 0);  // the loss config's blur
+  const auto named = named_schedule("pyramid-lbfgs", 640);
   REQUIRE(named.size() == 5);
   CHECK((named.back().lbfgs && named.back().level == 0 && named.back().blur_sigma == 0.5 && named.back().blur_taps == 5));
   CHECK((!named[3].lbfgs && named[3].blur_sigma == 1 && named[3].blur_taps == 7));
   for (const char* bad : {"2:600:200", "2:600:x:1", "2:600:200:1:1", "0:10:5:1:1:6", "lbfgs:0", "lbfgs:0:0", "-1:5:5:1",
                           "0:10:5:0", "fast"})
-    CHECK_THROWS_AS(named_schedule(bad), UsageError);
+    CHECK_THROWS_AS(named_schedule(bad, 640), UsageError);
 }
 
 TEST_CASE("Newton-scaled L-BFGS crosses a narrow valley in a few steps where plain L-BFGS crawls") {
@@ -144,7 +146,7 @@ TEST_CASE("Newton-scaled L-BFGS crosses a narrow valley in a few steps where pla
 }
 
 TEST_CASE("newton stages parse like lbfgs stages") {
-  const auto s = named_schedule("newton:1:20:0.5:5,lbfgs:0:4");
+  const auto s = named_schedule("newton:1:20:0.5:5,lbfgs:0:4", 640);
   REQUIRE(s.size() == 2);
   CHECK(s[0].lbfgs);
   CHECK(s[0].newton);
@@ -153,9 +155,48 @@ TEST_CASE("newton stages parse like lbfgs stages") {
   CHECK(s[0].blur_taps == 5);
   CHECK(s[1].lbfgs);
   CHECK_FALSE(s[1].newton);
-  CHECK_THROWS_AS(named_schedule("newton:1"), UsageError);
-  const auto pn = named_schedule("pyramid-newton"), pl = named_schedule("pyramid-lbfgs");
+  CHECK_THROWS_AS(named_schedule("newton:1", 640), UsageError);
+  const auto pn = named_schedule("pyramid-newton", 640), pl = named_schedule("pyramid-lbfgs", 640);
   REQUIRE(pn.size() == pl.size());
   CHECK((pn.back().newton && pn.back().lbfgs && !pl.back().newton));
   CHECK((pn.back().iterations == pl.back().iterations && pn.back().blur_sigma == pl.back().blur_sigma));
+}
+
+namespace {
+
+// "L:ITERS:HALVE:LR[:SIGMA:TAPS]" / "newton:L:STEPS:SIGMA:TAPS" of a stage, to compare schedules as text.
+std::string stage_text(const Stage& st) {
+  std::ostringstream o;
+  if (st.newton) o << "newton:" << st.level << ':' << st.iterations;
+  else o << st.level << ':' << st.iterations << ':' << st.halve_every << ':' << st.lr_scale;
+  if (st.blur_sigma > 0) o << ':' << st.blur_sigma << ':' << st.blur_taps;
+  return o.str();
+}
+
+std::string schedule_text(const std::vector<Stage>& s) {
+  std::string out;
+  for (const Stage& st : s) out += (out.empty() ? "" : ",") + stage_text(st);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the auto schedule: pyramid-newton on a 160-pixel camera, two levels deeper on a 640-pixel one") {
+  const auto small = named_schedule("auto", 160);
+  CHECK(schedule_text(small) == schedule_text(named_schedule("pyramid-newton", 160)));
+  CHECK(schedule_text(small) == "2:600:200:1,1:500:170:0.5,0:150:50:0.25,0:500:125:0.5:1:7,newton:0:40:0.5:5");
+  // The stages measured at 640x512 (ARCHITECTURE.md, calibration).
+  const auto full = named_schedule("auto", 640);
+  CHECK(schedule_text(full) ==
+        "4:600:200:1,3:500:170:0.5,2:150:50:0.25,2:500:125:0.5:1:7,newton:2:20:0.5:5,newton:1:10:0.75:5,newton:0:6:1:11");
+  for (const Stage& st : full) CHECK(st.max_pairs == (st.newton ? 160 : 0));
+  CHECK(named_schedule("auto", 320).front().level == 3);
+  CHECK(named_schedule("auto", 320).back().level == 0);
+  CHECK(named_schedule("auto", 40).front().level == 0);
+  CHECK(named_schedule("auto", 4000).front().level == 4);  // the deepest level a stage may have
+  int total = 0;
+  const auto rescaled = named_schedule("auto", 640, 200);
+  for (const Stage& st : rescaled) total += st.iterations;
+  CHECK(std::abs(total - 200) <= int(rescaled.size()));  // --iterations rescales it like any other (each stage rounded)
+  CHECK_THROWS_AS(named_schedule("auto", 0), UsageError);
 }

@@ -37,10 +37,15 @@ struct Stage {
   // start and run L-BFGS in Newton-scaled variables (calib/curvature.hpp; 14 more
   // evaluations), so that its first steps follow the objective's valleys.
   bool newton = false;
+  // With lbfgs: > 0 runs the stage on the first `max_pairs` pairs only (the pairs are a seeded
+  // random draw already): each of its steps costs all the pairs it uses, and at 640x512 the
+  // paper's 600 would make a full-resolution Newton stage cost hours.
+  int max_pairs = 0;
 };
 
 struct CalibOptions {
-  std::vector<Stage> stages{Stage{}};  // the paper's schedule: one full-resolution stage
+  // The paper's schedule: one full-resolution stage (calibrate's own default is named_schedule("auto", ...)).
+  std::vector<Stage> stages{Stage{}};
   int batch = 10;
   uint64_t seed = 1;
   LossConfig loss;                     // K_rgb of the finest level; blur 51 taps, sigma 3
@@ -60,20 +65,32 @@ struct CalibOptions {
   std::function<void(int, int, double)> progress;
 };
 
-// Named schedules: "paper" (8000 iterations at full resolution, halved every 500) and
-// "pyramid" (1/4 resolution 600 iterations halved every 200, 1/2 resolution 500 halved every
-// 170 from half the step, full resolution 150 halved every 50 from a quarter), "pyramid2"
-// (1/2 resolution 600 halved every 200, full resolution 300 halved every 100 from half the
-// step: the 1/4 level of a small rig is smaller than the blur's aperture), "pyramid-fine"
-// (pyramid, then 1000 full-resolution iterations with a sigma-1, 7-tap blur from half the
-// step: the wide blur's minimum is pulled by unrelated edges nearby, see calib/loss.hpp),
-// "pyramid-lbfgs" (pyramid, 500 iterations at sigma 1, then 40 L-BFGS steps on all pairs at
-// sigma 0.5, 5 taps: the batch noise hides the objective's valleys from Adam),
-// "pyramid-newton" (the same with the last stage a newton one: the most accurate). A name with
-// ':' is a stage list: "L:ITERS:HALVE:LR[:SIGMA:TAPS]" (Adam), "lbfgs:L:STEPS[:SIGMA:TAPS]" or
-// "newton:L:STEPS[:SIGMA:TAPS]" (L-BFGS in Newton-scaled variables), comma-separated; a bad one is a UsageError naming the stage. `iterations`
-// > 0 rescales the iteration counts (and halving periods) to that total.
-std::vector<Stage> named_schedule(const std::string& name, int iterations = 0);
+// Named schedules. "auto" (the default): coarse to fine, as deep as the thermal image is
+// wide, so that its coarsest level is about 40 thermal pixels across (level 2 of a 160-pixel
+// camera, level 4 of a 640-pixel one): Adam on three levels from there (600 iterations halved
+// every 200, 500 halved every 170 from half the step, 150 halved every 50 from a quarter),
+// 500 more on the third at sigma 1 (7 taps) from half the step, a newton stage at sigma 0.5
+// (5 taps; 40 steps on level 0, else 20), then one short newton stage on each finer level
+// (10 steps at sigma 0.75, 5 taps; then 6 at sigma 1, 11 taps), every newton stage on at most
+// 160 pairs. On a 160-pixel camera that is "pyramid-newton". Why not the paper's schedule:
+// the paper's sigma-3 loss has its own minimum 0.4-0.5 px from the truth at 640x512 on the
+// synthetic world (ARCHITECTURE.md, calibration), so no optimiser ends closer on it.
+// "paper": 8000 iterations at full resolution, halved every 500, at the loss config's blur
+// (the paper's sigma 3). "pyramid" (1/4 resolution 600 iterations halved every 200, 1/2
+// resolution 500 halved every 170 from half the step, full resolution 150 halved every 50
+// from a quarter), "pyramid2" (1/2 resolution 600 halved every 200, full resolution 300
+// halved every 100 from half the step: the 1/4 level of a small rig is smaller than the
+// blur's aperture), "pyramid-fine" (pyramid, then 1000 full-resolution iterations with a
+// sigma-1, 7-tap blur from half the step: the wide blur's minimum is pulled by unrelated
+// edges nearby, see calib/loss.hpp), "pyramid-lbfgs" (pyramid, 500 iterations at sigma 1,
+// then 40 L-BFGS steps on all pairs at sigma 0.5, 5 taps: the batch noise hides the
+// objective's valleys from Adam), "pyramid-newton" (the same with the last stage a newton
+// one). A name with ':' is a stage list: "L:ITERS:HALVE:LR[:SIGMA:TAPS]" (Adam),
+// "lbfgs:L:STEPS[:SIGMA:TAPS]" or "newton:L:STEPS[:SIGMA:TAPS]" (L-BFGS in Newton-scaled
+// variables), comma-separated; a bad one is a UsageError naming the stage. `thermal_width`
+// (pixels, > 0) sizes "auto"; `iterations` > 0 rescales the iteration counts (and halving
+// periods) to that total.
+std::vector<Stage> named_schedule(const std::string& name, int thermal_width, int iterations = 0);
 
 struct CalibRun {
   ThermalParams params;

@@ -22,6 +22,7 @@
 // Loss: L = (1 / (B H W)) sum over the batch and pixels of (G * E)^2, G the 51-tap sigma-3
 // Gaussian (cv::getGaussianKernel) applied separably with a zero border.
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -119,7 +120,7 @@ class GpuLoss {
 // The loss over all of `pairs` (each batch of up to loss's max_batch weighted by its size) and,
 // if grad is given, its gradient: for checks of the whole objective and L-BFGS stages. With
 // all pairs in one batch, repeated calls upload nothing.
-double loss_over_pairs(GpuLoss& loss, const std::vector<LossPair>& pairs, int max_batch, const ThermalParams& params,
+double loss_over_pairs(GpuLoss& loss, std::span<const LossPair> pairs, int max_batch, const ThermalParams& params,
                        ParamVec* grad = nullptr);
 
 }  // namespace heatnet::calib
