@@ -45,8 +45,9 @@ struct LossPair {
 };
 
 // How the sampled thermal edge map S is scaled against the RGB one A (E = A - k S):
-// Fixed (default, the paper's): k = 1, only the constant normalisation above. Matched: per
-// image, k = |G*A| / |G*S| at the current parameters, so the blurred maps have equal energy
+// Fixed (LossConfig's default, the paper's; calibrate defaults to Centred): k = 1, only the
+// constant normalisation above. Matched: per image, k = |G*A| / |G*S| at the current
+// parameters, so the blurred maps have equal energy
 // and an image's loss is 2 |G*A|^2 (1 - cos(G*A, G*S)). Centred: the same over G*A and G*S
 // less their image means (2 |G*A - mean|^2 (1 - correlation)). With k fixed the energy
 // |G*S|^2 depends on the parameters (how much thermal texture the RGB view covers, how far
