@@ -47,13 +47,15 @@ void main() {
   if (plane >= pc.planes) return;
 #ifdef RADIUS
   const int r = RADIUS;
+#define UNROLL_TAPS [[unroll]]
 #else
   const int r = pc.radius;
+#define UNROLL_TAPS  // a loop over a push-constant count cannot unroll
 #endif
   int p0 = int(seg) * OUT;
   float acc[OUT];
   for (int k = 0; k < OUT; ++k) acc[k] = 0.0;
-  [[unroll]] for (int t = 0; t < OUT + 2 * r; ++t) {
+  UNROLL_TAPS for (int t = 0; t < OUT + 2 * r; ++t) {
     int pos = p0 - r + t;
     float v = pos >= 0 && pos < L ? SRC(base + uint(pos * stride)) : 0.0;
     // Output p0 + k takes input p0 - r + t with tap w[t - k] = wpad[t - k + OUT - 1].
