@@ -178,36 +178,43 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
   if (pairs.empty()) throw InputError("calibrate: no image pairs");
   if (o.batch < 1) throw UsageError("calibrate: batch must be at least 1");
   const auto t0 = std::chrono::steady_clock::now();
-  int max_level = 0, total = 0;
+  int total = 0;
   for (const Stage& st : o.stages) {
     if (st.level < 0 || st.iterations < 0 || st.halve_every < 1) throw UsageError("calibrate: bad schedule stage");
-    max_level = std::max(max_level, st.level);
     total += st.iterations;
   }
-  // The pyramid: levels[l][i] is pair i halved l times. The occluded pixels and the fixed
-  // support follow the estimate: with either, the levels up to a stage's are rebuilt at its
-  // start (and, with the support, at every halving of its step).
+  // The pyramid, one level at a time: pair i halved `level` times, from the full-resolution
+  // pair with its occluded pixels left out (and, with the fixed support, within the view).
+  // Only the level a stage works on is kept, and only the pairs it uses: at 640x512 a pair's
+  // planes take 16 MB at full resolution, and a newton stage uses 160 of the paper's 600.
+  // The occluded pixels and the fixed support follow the estimate: with either, a stage's
+  // level is rebuilt at its start (and, with the support, at every halving of its step).
   const double focal_ratio = o.loss.K_rgb.fx / init.fx;
   const bool follows_estimate = o.mask_occlusion || o.fixed_support;
-  std::vector<std::vector<LossPair>> levels(size_t(max_level) + 1);
-  const auto build_levels = [&](const ThermalParams& at, int top) {
-    for (int l = 0; l <= top; ++l) levels[size_t(l)].assign(pairs.size(), LossPair{});
+  std::vector<LossPair> level_pairs;
+  int built_level = -1;
+  const auto build_level = [&](const ThermalParams& at, int level, size_t count) {
+    level_pairs.resize(count);  // the same count keeps the addresses (forget_uploads then)
+    built_level = level;
     // Pairs are independent: one thread per core (the occlusion search is the costly part).
-    const size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, pairs.size());
+    const size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, count);
     std::vector<std::thread> pool;
     std::vector<std::exception_ptr> failed(threads);
     for (size_t k = 0; k < threads; ++k)
       pool.emplace_back([&, k] {
         try {
-          for (size_t i = k; i < pairs.size(); i += threads) {
-            levels[0][i] = o.mask_occlusion ? without_occluded(pairs[i], o.loss.K_rgb, at) : pairs[i];
-            for (int l = 1; l <= top; ++l) levels[size_t(l)][i] = downsample(levels[size_t(l) - 1][i], focal_ratio);
+          for (size_t i = k; i < count; i += threads) {
+            LossPair p;
+            const LossPair* at_level = &pairs[i];
+            if (o.mask_occlusion) p = without_occluded(pairs[i], o.loss.K_rgb, at), at_level = &p;
+            for (int l = 1; l <= level; ++l) p = downsample(*at_level, focal_ratio), at_level = &p;
             if (o.fixed_support) {
               // The margin is in the stage's own thermal pixels.
-              const double s = std::ldexp(1.0, -top);
-              LossPair& p = levels[size_t(top)][i];
-              p = within_view(p, scale_pinhole(o.loss.K_rgb, s), scale_params(at, s), kSupportMargin);
+              const double s = std::ldexp(1.0, -level);
+              p = within_view(*at_level, scale_pinhole(o.loss.K_rgb, s), scale_params(at, s), kSupportMargin);
+              at_level = &p;
             }
+            level_pairs[i] = at_level == &pairs[i] ? pairs[i] : std::move(p);
           }
         } catch (...) {
           failed[k] = std::current_exception();
@@ -217,7 +224,13 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     for (const auto& e : failed)
       if (e) std::rethrow_exception(e);
   };
-  if (!follows_estimate) build_levels(init, max_level);
+  // A stage's pairs at its level: the input pairs themselves where nothing is left out.
+  const auto stage_pairs = [&](const Stage& st, const ThermalParams& at) -> std::span<const LossPair> {
+    const size_t count = st.lbfgs && st.max_pairs > 0 ? std::min(pairs.size(), size_t(st.max_pairs)) : pairs.size();
+    if (st.level == 0 && !follows_estimate) return {pairs.data(), count};
+    if (follows_estimate || built_level != st.level || level_pairs.size() < count) build_level(at, st.level, count);
+    return {level_pairs.data(), count};
+  };
 
   const double px = pairs[0].thermal_width / 640.0;
   const double base_lr[kNumParams] = {2e-4, 2e-4, 2e-4, 5e-4, 5e-4, 5e-4, 0.5 * px, 0.5 * px, 0.5 * px, 0.5 * px,
@@ -234,20 +247,18 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
   const int batch = std::min<int>(o.batch, int(pairs.size()));
   for (const Stage& st : o.stages) {
     if (st.iterations == 0) continue;
-    if (follows_estimate) build_levels(estimate(), st.level);
+    const std::span<const LossPair> lp = stage_pairs(st, estimate());
     const double s = std::ldexp(1.0, -st.level);
-    const auto& lp = levels[size_t(st.level)];
     LossConfig cfg = o.loss;
     cfg.K_rgb = scale_pinhole(o.loss.K_rgb, s);
     if (st.blur_sigma > 0) cfg.blur_sigma = st.blur_sigma, cfg.blur_taps = st.blur_taps;
     if (st.lbfgs) {
-      const std::span<const LossPair> used(lp.data(), st.max_pairs > 0 ? std::min(lp.size(), size_t(st.max_pairs)) : lp.size());
       // As many pairs a pass as fit in about 1 GiB of loss planes (16 floats a pixel): with all
       // of them resident, a pass uploads nothing and G*A is blurred once for the stage.
       const uint64_t per_pair = uint64_t(lp[0].width) * lp[0].height * 16 * sizeof(float);
-      const int chunk = int(std::clamp<uint64_t>((uint64_t(1) << 30) / per_pair, uint64_t(std::min<size_t>(batch, used.size())), used.size()));
+      const int chunk = int(std::clamp<uint64_t>((uint64_t(1) << 30) / per_pair, uint64_t(std::min<size_t>(batch, lp.size())), lp.size()));
       GpuLoss loss(device, lp[0].width, lp[0].height, lp[0].thermal_width, lp[0].thermal_height, chunk, cfg);
-      x = lbfgs_stage(loss, used, init.form, s, st, chunk, base_lr, ax, x, [&](double L) {
+      x = lbfgs_stage(loss, lp, init.form, s, st, chunk, base_lr, ax, x, [&](double L) {
         ++t;
         run.loss_curve.push_back(L);
         if (o.progress) o.progress(int(t), total, L);
@@ -258,7 +269,7 @@ CalibRun calibrate(gpu::Device& device, const std::vector<LossPair>& pairs, cons
     std::vector<size_t> order(lp.size());
     for (int it = 0; it < st.iterations; ++it) {
       if (o.fixed_support && it > 0 && it % st.halve_every == 0) {
-        build_levels(estimate(), st.level);
+        build_level(estimate(), st.level, lp.size());
         loss.forget_uploads();  // the pairs changed in place, at the same addresses
       }
       // A batch without repeats: the first `batch` of a fresh partial shuffle.
