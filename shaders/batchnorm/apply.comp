@@ -21,7 +21,19 @@ layout(std430, binding = 3) readonly buffer Bias { float bias[]; };
 layout(std430, binding = 4) writeonly buffer Y { ELEM y[]; };
 layout(push_constant) uniform Push { uint count, x_off, y_off, mean_off, bias_off, base, inner, channels; } pc;
 void main() {
-#ifdef GROUP_CHANNEL
+#if defined(PLANE_GRID)
+  // Grid (4096-float block of a plane, channel, sample): the channel is the group's y, so no
+  // lane divides at all (GROUP_CHANNEL's two divisions of a uniform value are still 8 scalar
+  // divisions a SIMD vector on llvmpipe). Lane l takes vec4s l, l + 256, l + 512, l + 768 of
+  // the block, as GROUP_CHANNEL: the same formula.
+  const uint c = gl_WorkGroupID.y;
+  const uint i0 = (gl_WorkGroupID.z * pc.channels + c) * (pc.inner / 4u) + gl_WorkGroupID.x * 1024u + gl_LocalInvocationID.x;
+  const float m = mean[pc.mean_off + c], k = scale[c], b = bias[pc.bias_off + c];
+  [[unroll]] for (uint r = 0u; r < 4u; ++r) {
+    const uint i = i0 + 256u * r;
+    y[pc.y_off + i] = (XE(pc.x_off + i) - m) * k + b;
+  }
+#elif defined(GROUP_CHANNEL)
   // Each group: 4 x 256 vec4s inside one channel (the host checks), lane l taking vec4s
   // l, l + 256, l + 512, l + 768 (neighbouring lanes still read neighbouring vec4s). The
   // channel's parameters are loaded once for the four, and no lane divides: the same formula.

@@ -24,7 +24,17 @@ layout(std430, binding = 3) readonly buffer Coef { vec4 coef[]; };
 layout(std430, binding = 4) writeonly buffer DX { ELEM dx[]; };
 layout(push_constant) uniform Push { uint count, dy_off, x_off, dx_off, mean_off, base, inner, channels; } pc;
 void main() {
-#ifdef GROUP_CHANNEL
+#if defined(PLANE_GRID)
+  // As apply.comp's PLANE_GRID: grid (block of a plane, channel, sample), no division.
+  const uint c = gl_WorkGroupID.y;
+  const uint i0 = (gl_WorkGroupID.z * pc.channels + c) * (pc.inner / 4u) + gl_WorkGroupID.x * 1024u + gl_LocalInvocationID.x;
+  const vec4 k = coef[c];
+  const float m = mean[pc.mean_off + c];
+  [[unroll]] for (uint r = 0u; r < 4u; ++r) {
+    const uint i = i0 + 256u * r;
+    dx[pc.dx_off + i] = k.x * (DYE(pc.dy_off + i) - k.y - (XE(pc.x_off + i) - m) * k.z);
+  }
+#elif defined(GROUP_CHANNEL)
   // As apply.comp's GROUP_CHANNEL: four vec4s a lane, 256 apart, of the group's channel.
   const uint g = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, i0 = g * 1024u + gl_LocalInvocationID.x;
   if (i0 >= pc.count) return;

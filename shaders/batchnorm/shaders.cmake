@@ -10,3 +10,7 @@ heatnet_shader(NAME batchnorm/backward_apply_vec4_group SOURCE backward_apply.co
 # -DTEXEL: the vec4 inputs through rgba32f texel views (ops/texel_input.hpp; HEATNET_TEXEL_LEGACY=1 off).
 heatnet_shader(NAME batchnorm/apply_vec4_group_texel SOURCE apply.comp DEFINES VEC4 GROUP_CHANNEL TEXEL)
 heatnet_shader(NAME batchnorm/backward_apply_vec4_group_texel SOURCE backward_apply.comp DEFINES VEC4 GROUP_CHANNEL TEXEL)
+# PLANE_GRID: grid (block, channel, sample) over whole samples, no division (batchnorm.cpp;
+# HEATNET_TEXEL_ROUND6_LEGACY=1 keeps the channel-group kernels).
+heatnet_shader(NAME batchnorm/apply_vec4_plane_texel SOURCE apply.comp DEFINES VEC4 PLANE_GRID TEXEL)
+heatnet_shader(NAME batchnorm/backward_apply_vec4_plane_texel SOURCE backward_apply.comp DEFINES VEC4 PLANE_GRID TEXEL)

@@ -28,3 +28,10 @@ heatnet_shader(NAME elementwise/add_vec4_texel SOURCE binary.comp DEFINES OP_ADD
 heatnet_shader(NAME elementwise/sub_vec4_texel SOURCE binary.comp DEFINES OP_SUB VEC4 TEXEL)
 heatnet_shader(NAME elementwise/mul_vec4_texel SOURCE binary.comp DEFINES OP_MUL VEC4 TEXEL)
 heatnet_shader(NAME elementwise/affine_vec4_texel SOURCE affine.comp DEFINES VEC4 TEXEL)
+# Four strands a lane from rgba32f texel views (channel_reduce.cpp, CPU devices, inner % 4 == 0;
+# HEATNET_TEXEL_LEGACY=1 off); sum_dotdev: batch norm backward's two sums from one read of dy.
+heatnet_shader(NAME elementwise/channel_sum_quad SOURCE channel_reduce_quad.comp DEFINES SUM)
+heatnet_shader(NAME elementwise/channel_sqdev_quad SOURCE channel_reduce_quad.comp DEFINES SQDEV)
+heatnet_shader(NAME elementwise/channel_dotdev_quad SOURCE channel_reduce_quad.comp DEFINES DOTDEV)
+heatnet_shader(NAME elementwise/channel_prelu_grad_quad SOURCE channel_reduce_quad.comp DEFINES PRELU_GRAD)
+heatnet_shader(NAME elementwise/channel_sum_dotdev_quad SOURCE channel_reduce_quad.comp DEFINES SUM_DOTDEV)

@@ -2,6 +2,7 @@
 // centred sum of squares, which stays accurate when |mean| >> std), then one elementwise pass.
 #include "heatnet/ops/batchnorm.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -55,6 +56,27 @@ Tensor param_or(const Tensor& x, const Tensor& p, uint64_t c, float value, const
   return t;
 }
 
+// Samples one dispatch of the (block, channel, sample) grid kernels (apply.comp's PLANE_GRID)
+// may take: whole samples whose windows fit a binding, 4096-float blocks; 0 where it does not
+// fit (then the channel-group kernels run).
+uint64_t plane_grid_samples(const gpu::Device& dev, NCInner d) {
+  const auto& lim = dev.profile().max_workgroup_count;
+  if (texel_round6_legacy() || d.inner % 4096 || d.inner / 4096 > lim[0] || d.c > lim[1]) return 0;
+  return std::min<uint64_t>(window_limit(dev) / (d.c * d.inner * 4), lim[2]);
+}
+
+// Calls f(first, count, grid) (in elements) over chunks of whole samples for the PLANE_GRID
+// kernels; false (and no call) where they do not apply.
+template <class F>
+bool for_each_sample_grid(const gpu::Device& dev, NCInner d, bool group, F&& f) {
+  const uint64_t per = group ? plane_grid_samples(dev, d) : 0;
+  if (!per) return false;
+  for_each_chunk(d.n, per, [&](uint64_t n0, uint64_t nn) {
+    f(n0 * d.c * d.inner, nn * d.c * d.inner, gpu::Groups{uint32_t(d.inner / 4096), uint32_t(d.c), uint32_t(nn)});
+  });
+  return true;
+}
+
 // y = (x - mean) * scale + bias, chunked.
 Tensor apply(const Tensor& x, const Tensor& mean, const Tensor& scale_c, const Tensor& bias, NCInner d) {
   gpu::Device& dev = device_of(x);
@@ -65,16 +87,22 @@ Tensor apply(const Tensor& x, const Tensor& mean, const Tensor& scale_c, const T
   gpu::Kernel& kt = dev.kernels().get("batchnorm/apply_vec4_group_texel");
   gpu::Stream& s = dev.stream();
   Window wm = window(mean), wb = window(bias);
-  for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
+  gpu::Kernel& kp = dev.kernels().get("batchnorm/apply_vec4_plane_texel");
+  auto chunk = [&](uint64_t first, uint64_t count, const gpu::Groups* grid) {
     Window wx = window(x, first, count), wy = window(y, first, count);
     const uint32_t n = uint32_t(count / lanes);
     ApplyPush p{n, wx.offset / lanes, wy.offset / lanes, wm.offset, wb.offset, uint32_t(first), uint32_t(d.inner),
                 uint32_t(d.c)};
-    if (group && texel_views_ok({wx.span}, 16))
+    const bool tx = group && texel_views_ok({wx.span}, 16);
+    if (tx && grid)
+      s.dispatch(kp, {vec4_texels(wx.span), wm.span, scale_c.span(), wb.span, wy.span}, p, *grid);
+    else if (tx)
       s.dispatch(kt, {vec4_texels(wx.span), wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, n / 4));
     else
       s.dispatch(k, {wx.span, wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, group ? n / 4 : n));
-  });
+  };
+  if (!for_each_sample_grid(dev, d, group, [&](uint64_t first, uint64_t count, gpu::Groups grid) { chunk(first, count, &grid); }))
+    for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) { chunk(first, count, nullptr); });
   return y;
 }
 
@@ -161,8 +189,7 @@ BatchNormGrads batch_norm_backward(const Tensor& grad_out, const Tensor& x, cons
   gpu::Device& dev = device_of(x);
   gpu::Stream& s = dev.stream();
   const uint64_t count = d.n * d.inner;
-  Tensor sum_dy = channel_reduce(ChannelSum::Sum, grad_out, {}, {}, 1.0f, op);
-  Tensor sum_dot = channel_reduce(ChannelSum::DotDev, x, grad_out, saved_mean, 1.0f, op);
+  auto [sum_dy, sum_dot] = channel_sum_and_dotdev(x, grad_out, saved_mean, op);
   Tensor dw(dev, {int64_t(d.c)}), db(dev, {int64_t(d.c)}), coef(dev, {int64_t(d.c), 4});
   Window wi = window(saved_invstd), ww = window(w);
   gpu::Kernel& fk = dev.kernels().get("batchnorm/backward_finalize");
@@ -176,17 +203,23 @@ BatchNormGrads batch_norm_backward(const Tensor& grad_out, const Tensor& x, cons
                                      : lanes == 4 ? "batchnorm/backward_apply_vec4"
                                                   : "batchnorm/backward_apply");
   gpu::Kernel& kt = dev.kernels().get("batchnorm/backward_apply_vec4_group_texel");
+  gpu::Kernel& kp = dev.kernels().get("batchnorm/backward_apply_vec4_plane_texel");
   Window wm = window(saved_mean);
-  for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t len) {
+  auto chunk = [&](uint64_t first, uint64_t len, const gpu::Groups* grid) {
     Window wdy = window(grad_out, first, len), wx = window(x, first, len), wdx = window(dx, first, len);
     const uint32_t n = uint32_t(len / lanes);
     BackApplyPush p{n, wdy.offset / lanes, wx.offset / lanes, wdx.offset / lanes, wm.offset, uint32_t(first),
                     uint32_t(d.inner), uint32_t(d.c)};
-    if (group && texel_views_ok({wdy.span, wx.span}, 16))
+    const bool tx = group && texel_views_ok({wdy.span, wx.span}, 16);
+    if (tx && grid)
+      s.dispatch(kp, {vec4_texels(wdy.span), vec4_texels(wx.span), wm.span, coef.span(), wdx.span}, p, *grid);
+    else if (tx)
       s.dispatch(kt, {vec4_texels(wdy.span), vec4_texels(wx.span), wm.span, coef.span(), wdx.span}, p, s.groups_for(k, n / 4));
     else
       s.dispatch(k, {wdy.span, wx.span, wm.span, coef.span(), wdx.span}, p, s.groups_for(k, group ? n / 4 : n));
-  });
+  };
+  if (!for_each_sample_grid(dev, d, group, [&](uint64_t first, uint64_t len, gpu::Groups grid) { chunk(first, len, &grid); }))
+    for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t len) { chunk(first, len, nullptr); });
   return {dx, dw, db};
 }
 

@@ -18,4 +18,11 @@ enum class ChannelSum {
 Tensor channel_reduce(ChannelSum kind, const Tensor& x, const Tensor& dy, const Tensor& mean, float scale,
                       const char* op);
 
+// Batch norm backward's sum of dy and sum of dy * (x - mean[c]) per channel, the bits of the two
+// channel_reduce calls; on CPU devices with whole-vec4 planes from one read of dy.
+struct ChannelSums {
+  Tensor sum_dy, sum_dot;
+};
+ChannelSums channel_sum_and_dotdev(const Tensor& x, const Tensor& dy, const Tensor& mean, const char* op);
+
 }  // namespace heatnet::ops::detail

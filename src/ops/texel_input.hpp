@@ -19,6 +19,9 @@
 namespace heatnet::ops::detail {
 
 inline bool texel_legacy() { return env_switch("HEATNET_TEXEL_LEGACY"); }
+// HEATNET_TEXEL_ROUND6_LEGACY=1 keeps the fifth round's texel kernels where the sixth replaced
+// them (before/after runs within the texel path; read on every call).
+inline bool texel_round6_legacy() { return env_switch("HEATNET_TEXEL_ROUND6_LEGACY"); }
 
 // Whether `s` can be viewed as texels of `texel_bytes` (16: rgba32f, 4: r32f).
 inline bool texel_view_ok(const gpu::BufferSpan& s, uint64_t texel_bytes) {

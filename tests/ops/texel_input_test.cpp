@@ -37,7 +37,9 @@ bool same_bits(const std::function<std::vector<float>()>& run) { return same_bit
 }  // namespace
 
 TEST_CASE("per-channel sums through texel views keep their bits") {
-  const Shape shapes[] = {{3, 5, 7, 9}, {2, 4, 8, 16}, {1, 3, 64, 64}, {4, 2, 1, 5}};
+  // {2, 3, 64, 64}, {3, 2, 32, 128}: whole 4096-float planes, batch norm's (block, channel,
+  // sample) grid kernels (without small chunks) and the channel-group ones (with them).
+  const Shape shapes[] = {{3, 5, 7, 9}, {2, 4, 8, 16}, {1, 3, 64, 64}, {4, 2, 1, 5}, {2, 3, 64, 64}, {3, 2, 32, 128}};
   uint32_t seed = 1300;
   for (int chunks : {0, 1})
     for (const Shape& s : shapes) {
@@ -47,12 +49,17 @@ TEST_CASE("per-channel sums through texel views keep their bits") {
       Tensor dy = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
       Tensor w = Tensor::from<float>({s[1]}, random_floats(size_t(s[1]), seed++));
       Tensor b = Tensor::from<float>({s[1]}, random_floats(size_t(s[1]), seed++));
-      CHECK(same_bits([&] {
+      auto bn = [&] {
         ops::BatchNormResult r = ops::batch_norm_train(x, w, b, {}, {});
         ops::BatchNormGrads g = ops::batch_norm_backward(dy, x, w, r.saved_mean, r.saved_invstd);
         return joined({r.output, r.saved_mean, r.saved_invstd, g.grad_input, g.grad_weight, g.grad_bias});
-      }));
-      CHECK(same_bits([&] { return joined({ops::sum_per_channel(x), ops::prelu_backward(dy, x, w).grad_weight}); }));
+      };
+      auto sums = [&] { return joined({ops::sum_per_channel(x), ops::prelu_backward(dy, x, w).grad_weight}); };
+      CHECK(same_bits(bn));
+      CHECK(same_bits(sums));
+      // The sixth round's kernels (four strands a lane, one read of dy, the grid apply) against the fifth's.
+      CHECK(same_bits_as_legacy("HEATNET_TEXEL_ROUND6_LEGACY", bn));
+      CHECK(same_bits_as_legacy("HEATNET_TEXEL_ROUND6_LEGACY", sums));
     }
 }
 
@@ -80,9 +87,11 @@ TEST_CASE("max pooling and bilinear resize through texel views keep their bits")
       Tensor x = Tensor::from<float>(c.in, random_floats(size_t(shape_numel(c.in)), seed++));
       const Shape os{c.in[0], c.in[1], c.oh, c.ow};
       Tensor dy = Tensor::from<float>(os, random_floats(size_t(shape_numel(os)), seed++));
-      CHECK(same_bits([&] {
+      auto resize = [&] {
         return joined({ops::resize_bilinear(x, c.oh, c.ow, c.align), ops::resize_bilinear_backward(dy, c.in, c.align)});
-      }));
+      };
+      CHECK(same_bits(resize));
+      CHECK(same_bits_as_legacy("HEATNET_TEXEL_ROUND6_LEGACY", resize));
     }
   }
 }
