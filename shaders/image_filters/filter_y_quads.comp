@@ -42,9 +42,16 @@ void main() {
   [[unroll]] for (int j = 0; j < M - 1; ++j) win[j] = fetch(base, ya + j);
   for (int s = 0; s < pc.S; ++s) {  // window: rows ya + 4 s .. ya + 4 s + M + 2
     [[unroll]] for (int d = 0; d < 4; ++d) win[M - 1 + d] = fetch(base, ya + 4 * s + M - 1 + d);
+#ifdef CENTRAL
+    // -DCENTRAL: the taps {-0.5, 0, 0.5} (S = 1, the host checks) fixed, as filter_fused.comp's
+    // YT 3: 0.5 (c - a) is filter1d.comp's sum of -0.5 a, +-0 and 0.5 c for finite inputs (exact
+    // scalings by 0.5), with 2 vec4 operations an output instead of 4 multiply-adds.
+    [[unroll]] for (int m = 0; m < M; ++m) acc[m] = 0.5 * (win[m + 2] - win[m]);
+#else
     const vec4 k = kq[s];
     [[unroll]] for (int m = 0; m < M; ++m)
       [[unroll]] for (int d = 0; d < 4; ++d) acc[m] += k[d] * win[m + d];
+#endif
     [[unroll]] for (int j = 0; j < M - 1; ++j) win[j] = win[j + 4];
   }
   [[unroll]] for (int m = 0; m < M; ++m)

@@ -14,6 +14,10 @@ heatnet_shader(NAME image_filters/filter_x_quads_texel SOURCE filter_x_quads.com
 heatnet_shader(NAME image_filters/filter_x_quads_texel_border SOURCE filter_x_quads.comp DEFINES WT=8 BORDER TEXEL)
 heatnet_shader(NAME image_filters/filter_y_quads_texel SOURCE filter_y_quads.comp DEFINES M=16 TEXEL)
 heatnet_shader(NAME image_filters/filter_y_quads_texel_border SOURCE filter_y_quads.comp DEFINES M=16 BORDER TEXEL)
+# -DCENTRAL: central difference along y with its taps fixed (image_filters.cpp, texel inputs;
+# HEATNET_TEXEL_ROUND6_LEGACY=1 keeps the generic taps).
+heatnet_shader(NAME image_filters/filter_y_quads_central_texel SOURCE filter_y_quads.comp DEFINES M=16 TEXEL CENTRAL)
+heatnet_shader(NAME image_filters/filter_y_quads_central_texel_border SOURCE filter_y_quads.comp DEFINES M=16 BORDER TEXEL CENTRAL)
 # Fused separable filters in one pass (filter_fused.comp; image_filters.cpp): KX x KY taps,
 # WT output vec4s and M rows a lane; the interior without border code, border tiles and the
 # first and last block with -DBORDER.

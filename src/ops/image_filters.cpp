@@ -157,8 +157,11 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
     Tensor k = tap_quads(x, taps, 0);
     // Interior tiles: the first row read, t M - r, at least 0; the last, t M - r + M - 2 + 4 S, below H.
     const Split in = interior(int64_t(r), int64_t(H) + int64_t(r) + 1 - int64_t(kQuadRows) - 4 * int64_t(S), kQuadRows, tiles);
-    gpu::Kernel& inner = dev.kernels().get("image_filters/filter_y_quads" + tx);
-    gpu::Kernel& edge = dev.kernels().get("image_filters/filter_y_quads" + tx + "_border");
+    // Central difference with texel inputs: its taps fixed (filter_y_quads.comp's -DCENTRAL).
+    const bool central = texel && !detail::texel_round6_legacy() && taps == std::vector<float>{-0.5f, 0.0f, 0.5f};
+    const std::string variant = (central ? "_central" : "") + tx;
+    gpu::Kernel& inner = dev.kernels().get("image_filters/filter_y_quads" + variant);
+    gpu::Kernel& edge = dev.kernels().get("image_filters/filter_y_quads" + variant + "_border");
     detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
       Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
       const uint32_t np = detail::u32((e - b) * x.dim(1));
