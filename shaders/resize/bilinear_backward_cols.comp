@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 // Bilinear resize backward, first of two separable passes: t[plane][oh][w] = the sum over the
 // output columns ow that tap input column w, ascending, of their column weight times
 // dy[plane][oh][ow] (the inner sum of the one-pass gather this replaces, in its order).
@@ -51,7 +52,29 @@ void main() {
   candidates(pc.rw, w, pc.OW, lo, unused);
   candidates(pc.rw, w + 3u, pc.OW, unused, hi);
   for (uint r = 0u; r < 4u; ++r) s[r] = vec4(0.0);
-#ifdef VEC4
+#if defined(VEC4) && defined(COMPONENT_SKIP)
+  // Each candidate column reaches at most two of the quad's columns, and which it reaches is
+  // the same for the whole group (the taps depend on the column quad only), so the sums skip
+  // the others by uniform branches instead of adding mix()'s zeros to all four: a sum that
+  // starts at +0 is never -0, so adding +0 leaves its bits, and skipping it keeps them.
+  uint row = (pc.in_off + (plane * pc.OH + oh0) * pc.OW) / 4u, OW4 = pc.OW / 4u;
+  for (uint c = lo / 4u; 4u * c < hi; ++c) {
+    vec4 g[4];
+    [[unroll]] for (uint r = 0u; r < 4u; ++r) {
+      g[r] = vec4(0.0);
+      if (r < rows) g[r] = DY4(row + r * OW4 + c);
+    }
+    [[unroll]] for (uint k = 0u; k < 4u; ++k) {
+      vec4 tap;
+      bvec4 reach;
+      taps_on_quad(4u * c + k, w, tap, reach);
+      [[unroll]] for (uint e = 0u; e < 4u; ++e) {
+        if (!reach[e]) continue;
+        [[unroll]] for (uint r = 0u; r < 4u; ++r) s[r][e] += tap[e] * g[r][k];
+      }
+    }
+  }
+#elif defined(VEC4)
   uint row = (pc.in_off + (plane * pc.OH + oh0) * pc.OW) / 4u, OW4 = pc.OW / 4u;
   for (uint c = lo / 4u; 4u * c < hi; ++c) {
     vec4 g[4];

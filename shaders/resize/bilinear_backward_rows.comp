@@ -32,10 +32,30 @@ void main() {
   candidates(pc.rh, h, pc.OH, lo, hi);
   uint tb = pc.in_off / 4u + plane * pc.OH * W4 + q;
   vec4 s = vec4(0.0);
+#ifdef EXACT_RANGE
+  // The taps' rows rise with oh (i0 <= i1 <= i0 + 1), so the rows reaching h are one run: skip
+  // the candidates before it with the taps alone and stop after it. llvmpipe runs a branch
+  // as masks, not jumps, so a skipped candidate of the loop below still paid its load; here
+  // only the run loads (4 of 10 candidates at x2), and adds in the same order, so the same bits.
+  // h is the group's, so every lane leaves the loops together.
+  uint oh = lo;
+  for (; oh < hi; ++oh) {
+    uint i0, i1;
+    float l0, l1;
+    source_taps(pc.rh, oh, pc.H, i0, i1, l0, l1);
+    if (i1 >= h) break;
+  }
+  for (; oh < hi; ++oh) {
+    uint i0, i1;
+    float l0, l1;
+    source_taps(pc.rh, oh, pc.H, i0, i1, l0, l1);
+    if (i0 > h) break;
+#else
   for (uint oh = lo; oh < hi; ++oh) {
     uint i0, i1;
     float l0, l1;
     source_taps(pc.rh, oh, pc.H, i0, i1, l0, l1);
+#endif
     if (i0 != h && i1 != h) continue;
     float wh = (i0 == h ? l0 : 0.0) + (i1 == h ? l1 : 0.0);
     s += wh * T4(tb + oh * W4);

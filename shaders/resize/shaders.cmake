@@ -12,3 +12,8 @@ heatnet_shader(NAME resize/bilinear_forward_fused SOURCE bilinear_forward_fused.
 heatnet_shader(NAME resize/bilinear_forward_fused_texel SOURCE bilinear_forward_fused.comp DEFINES R=32u TEXEL)
 heatnet_shader(NAME resize/bilinear_backward_cols_vec4_texel SOURCE bilinear_backward_cols.comp DEFINES VEC4 TEXEL)
 heatnet_shader(NAME resize/bilinear_backward_rows_vec4_texel SOURCE bilinear_backward_rows.comp DEFINES VEC4 TEXEL)
+# COMPONENT_SKIP: the columns pass skips the quad columns a candidate does not reach by uniform
+# branches (resize.cpp; HEATNET_TEXEL_ROUND6_LEGACY=1 keeps the kernel above).
+heatnet_shader(NAME resize/bilinear_backward_cols_vec4_texel_skip SOURCE bilinear_backward_cols.comp DEFINES VEC4 TEXEL COMPONENT_SKIP)
+# EXACT_RANGE: the rows pass loads only the run of output rows that reach its input row.
+heatnet_shader(NAME resize/bilinear_backward_rows_vec4_texel_exact SOURCE bilinear_backward_rows.comp DEFINES VEC4 TEXEL EXACT_RANGE)

@@ -154,6 +154,10 @@ Tensor resize_bilinear_backward(const Tensor& grad_out, const Shape& input_shape
   gpu::Kernel* rows4 = vec4_rows ? &dev.kernels().get("resize/bilinear_backward_rows_vec4") : nullptr;
   gpu::Kernel* cols4t = vec4_rows ? &dev.kernels().get("resize/bilinear_backward_cols_vec4_texel") : nullptr;
   gpu::Kernel* rows4t = vec4_rows ? &dev.kernels().get("resize/bilinear_backward_rows_vec4_texel") : nullptr;
+  if (vec4_rows && !texel_round6_legacy()) {
+    cols4t = &dev.kernels().get("resize/bilinear_backward_cols_vec4_texel_skip");
+    rows4t = &dev.kernels().get("resize/bilinear_backward_rows_vec4_texel_exact");
+  }
   gpu::Stream& s = dev.stream();
   ResizePush g{0, 0, 0, uint32_t(input_shape[2]), uint32_t(input_shape[3]), uint32_t(oh), uint32_t(ow),
                align_corners ? 1u : 0u, source_scale(input_shape[2], oh, align_corners, scale_h),
