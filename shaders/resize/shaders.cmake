@@ -17,3 +17,5 @@ heatnet_shader(NAME resize/bilinear_backward_rows_vec4_texel SOURCE bilinear_bac
 heatnet_shader(NAME resize/bilinear_backward_cols_vec4_texel_skip SOURCE bilinear_backward_cols.comp DEFINES VEC4 TEXEL COMPONENT_SKIP)
 # EXACT_RANGE: the rows pass loads only the run of output rows that reach its input row.
 heatnet_shader(NAME resize/bilinear_backward_rows_vec4_texel_exact SOURCE bilinear_backward_rows.comp DEFINES VEC4 TEXEL EXACT_RANGE)
+# Exact x2 (rh = rw = 0.5): both passes in one, R input rows a lane (resize.cpp: kX2Rows).
+heatnet_shader(NAME resize/bilinear_backward_x2 SOURCE bilinear_backward_x2.comp DEFINES R=16u)

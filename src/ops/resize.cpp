@@ -22,6 +22,8 @@ namespace {
 
 // bilinear_forward_fused.comp's -DR: output rows a lane.
 constexpr uint64_t kFusedRows = 32;
+// bilinear_backward_x2.comp's -DR: input rows a lane.
+constexpr uint64_t kX2Rows = 16;
 
 struct ResizePush {
   uint32_t count, in_off, out_off, H, W, OH, OW, align_corners;
@@ -135,6 +137,44 @@ Tensor resize_bilinear_scale(const Tensor& x, double scale_h, double scale_w, bo
   return forward(x, oh, ow, align_corners, scale_h, scale_w);
 }
 
+namespace {
+
+// The backward of an exact x2 upsampling in one pass on CPU devices (bilinear_backward_x2.comp:
+// the two passes' sums without their column-sum buffer); false where it does not apply.
+bool backward_x2(const Tensor& grad_out, const Tensor& dx, const ResizePush& g, const char* op) {
+  if (g.align_corners || g.rh != 0.5f || g.rw != 0.5f || g.OH != 2 * g.H || g.OW != 2 * g.W || g.W % 4 != 0 ||
+      texel_round6_legacy())
+    return false;
+  gpu::Device& dev = device_of(grad_out);
+  const auto& limits = dev.profile().max_workgroup_count;
+  const uint64_t planes = uint64_t(dx.dim(0) * dx.dim(1)), in_plane = uint64_t(g.H) * g.W, out_plane = uint64_t(g.OH) * g.OW;
+  const uint64_t lanes = uint64_t(g.W / 4) * ((g.H + kX2Rows - 1) / kX2Rows);
+  if ((lanes + 63) / 64 > limits[0]) return false;
+  // Every window must take a texel view and start on a vec4, else the two passes run.
+  bool ok = true;
+  for_each_plane_chunk(dev, planes, out_plane, op, [&](uint64_t p0, uint64_t np) {
+    for_each_chunk(np, limits[2], [&](uint64_t q0, uint64_t nq) {
+      Window wd = window(grad_out, (p0 + q0) * out_plane, nq * out_plane), wx = window(dx, (p0 + q0) * in_plane, nq * in_plane);
+      ok = ok && wd.offset % 4 == 0 && wx.offset % 4 == 0 && texel_views_ok({wd.span}, 16);
+    });
+  });
+  if (!ok) return false;
+  gpu::Kernel& k = dev.kernels().get("resize/bilinear_backward_x2");
+  gpu::Stream& s = dev.stream();
+  for_each_plane_chunk(dev, planes, out_plane, op, [&](uint64_t p0, uint64_t np) {
+    for_each_chunk(np, limits[2], [&](uint64_t q0, uint64_t nq) {
+      Window wd = window(grad_out, (p0 + q0) * out_plane, nq * out_plane), wx = window(dx, (p0 + q0) * in_plane, nq * in_plane);
+      ResizePush push = g;
+      push.count = uint32_t(nq);  // planes
+      push.in_off = wd.offset, push.out_off = wx.offset;
+      s.dispatch(k, {vec4_texels(wd.span), wx.span}, push, {uint32_t((lanes + 63) / 64), 1, uint32_t(nq)});
+    });
+  });
+  return true;
+}
+
+}  // namespace
+
 Tensor resize_bilinear_backward(const Tensor& grad_out, const Shape& input_shape, bool align_corners,
                                 double scale_h, double scale_w) {
   const char* op = "resize_bilinear_backward";
@@ -162,6 +202,7 @@ Tensor resize_bilinear_backward(const Tensor& grad_out, const Shape& input_shape
   ResizePush g{0, 0, 0, uint32_t(input_shape[2]), uint32_t(input_shape[3]), uint32_t(oh), uint32_t(ow),
                align_corners ? 1u : 0u, source_scale(input_shape[2], oh, align_corners, scale_h),
                source_scale(input_shape[3], ow, align_corners, scale_w)};
+  if (backward_x2(grad_out, dx, g, op)) return dx;
   // Two separable passes (bilinear_backward_cols/rows.comp): a lane of the first visits the
   // candidate output columns of four input columns (`candidates`: 2 / scale + 6 a side for
   // one, 3 / scale more for the other three), a lane of the second the candidate output rows.
