@@ -33,6 +33,27 @@ float pick(vec4 a, vec4 b, uint j) {
 uint j0[4], j1[4];
 float b0[4], b1[4];
 
+#ifdef X2
+// -DX2: an exact x2 (rw = rh = 0.5, align_corners off; the host checks). Output quad q's taps lie
+// in input columns 2q - 1 .. 2q + 2, the window u: from vec4s q/2 - 1 and q/2 (q even) or q/2
+// and q/2 + 1 (q odd), so four parity selects, not 8 picks of 7 selects. The taps in u are
+// (0, 1), (1, 2), (1, 2), (2, 3), but (1, 2) for column 0 of quad 0 and (2, 2) for the last
+// column (source_taps' floor at 0 and clamp at W - 1); the weights b0, b1 are source_taps' own.
+vec4 row_term_x2(uint row, uint q) {
+  const uint W4 = pc.W / 4u, p = q / 2u;
+  const bool even = (q & 1u) == 0u;
+  const vec4 vb = X4(row + p), vo = X4(row + (even ? max(p, 1u) - 1u : min(p + 1u, W4 - 1u)));
+  const vec4 u = even ? vec4(vo.w, vb.x, vb.y, vb.z) : vec4(vb.y, vb.z, vb.w, vo.x);
+  const bool first = q == 0u, last = q == pc.OW / 4u - 1u;
+  vec4 t;
+  t[0] = b0[0] * (first ? u[1] : u[0]) + b1[0] * (first ? u[2] : u[1]);
+  t[1] = b0[1] * u[1] + b1[1] * u[2];
+  t[2] = b0[2] * u[1] + b1[2] * u[2];
+  t[3] = b0[3] * u[2] + b1[3] * (last ? u[2] : u[3]);
+  return t;
+}
+#endif
+
 // b0 x[h][w0] + b1 x[h][w1] of the four columns, from vec4s qa and qb of row h.
 vec4 row_term(uint row, uint qa, uint qb) {
   const vec4 va = X4(row + qa), vb = X4(row + qb);
@@ -51,6 +72,24 @@ void main() {
   [[unroll]] for (int c = 0; c < 4; ++c) j0[c] = w0[c] - 4u * qa, j1[c] = w1[c] - 4u * qa;
   const uint xp = pc.in_off / 4u + plane * pc.H * W4, yp = pc.out_off / 4u + plane * pc.OH * OW4 + q;
   const uint oh0 = band * R, oh1 = min(oh0 + R, pc.OH);
+#ifdef X2
+  // And along y: output rows 2m and 2m + 1 take input rows (m - 1, m) and (m, m + 1) (row 0:
+  // (0, 1); the last: (H - 1, H - 1), which the clamped next term gives), so one new row term
+  // a pair and no branch: llvmpipe runs both sides of a branch under masks, so the loop below
+  // makes a row term every row. The weights are source_taps' own, so the same bits.
+  vec4 P = row_term_x2(xp + (oh0 > 0u ? oh0 / 2u - 1u : 0u) * W4, q), C = row_term_x2(xp + oh0 / 2u * W4, q);
+  for (uint m = oh0 / 2u; 2u * m < oh1; ++m) {  // oh0, oh1 even
+    const vec4 N = row_term_x2(xp + min(m + 1u, pc.H - 1u) * W4, q);
+    uint h0, h1;
+    float a0, a1;
+    source_taps(pc.rh, 2u * m, pc.H, h0, h1, a0, a1);
+    const bool first = m == 0u;
+    y[yp + 2u * m * OW4] = a0 * (first ? C : P) + a1 * (first ? N : C);
+    source_taps(pc.rh, 2u * m + 1u, pc.H, h0, h1, a0, a1);
+    y[yp + (2u * m + 1u) * OW4] = a0 * C + a1 * N;
+    P = C, C = N;
+  }
+#else
   uint hc0, hc1;
   float a0, a1;
   source_taps(pc.rh, oh0, pc.H, hc0, hc1, a0, a1);
@@ -66,4 +105,5 @@ void main() {
     }
     y[yp + oh * OW4] = a0 * t0 + a1 * t1;
   }
+#endif
 }

@@ -19,3 +19,5 @@ heatnet_shader(NAME resize/bilinear_backward_cols_vec4_texel_skip SOURCE bilinea
 heatnet_shader(NAME resize/bilinear_backward_rows_vec4_texel_exact SOURCE bilinear_backward_rows.comp DEFINES VEC4 TEXEL EXACT_RANGE)
 # Exact x2 (rh = rw = 0.5): both passes in one, R input rows a lane (resize.cpp: kX2Rows).
 heatnet_shader(NAME resize/bilinear_backward_x2 SOURCE bilinear_backward_x2.comp DEFINES R=16u)
+# -DX2: the fused forward for an exact x2 (rw = rh = 0.5): parity selects, a row term a row pair.
+heatnet_shader(NAME resize/bilinear_forward_fused_texel_x2 SOURCE bilinear_forward_fused.comp DEFINES R=32u TEXEL X2)

@@ -65,7 +65,9 @@ Tensor forward(const Tensor& x, int64_t oh, int64_t ow, bool align, double sh, d
                      (x.storage()->offset() + x.offset()) % 16 == 0 && !detail::env_switch("HEATNET_RESIZE_LEGACY");
   if (fused) {
     gpu::Kernel& kf = dev.kernels().get("resize/bilinear_forward_fused");
-    gpu::Kernel& kft = dev.kernels().get("resize/bilinear_forward_fused_texel");
+    // An exact x2: row terms from parity selects, one a pair of output rows (-DX2).
+    const bool x2 = !align && g.rw == 0.5f && g.rh == 0.5f && g.OW == 2 * g.W && g.OH == 2 * g.H && !texel_round6_legacy();
+    gpu::Kernel& kft = dev.kernels().get(x2 ? "resize/bilinear_forward_fused_texel_x2" : "resize/bilinear_forward_fused_texel");
     const uint64_t lanes = uint64_t(g.OW / 4) * ((g.OH + kFusedRows - 1) / kFusedRows);
     if ((lanes + 63) / 64 > limits[0]) fail(op, "output " + std::to_string(g.OH) + "x" + std::to_string(g.OW) + " exceeds the device's workgroup count");
     for_each_plane_chunk(dev, uint64_t(x.dim(0) * x.dim(1)), std::max(in_plane, out_plane), op, [&](uint64_t p0, uint64_t np) {

@@ -81,7 +81,9 @@ TEST_CASE("max pooling and bilinear resize through texel views keep their bits")
     }
     struct Case { Shape in; int oh, ow; bool align; };
     for (const Case& c : {Case{{2, 3, 6, 8}, 12, 16, false}, Case{{1, 2, 17, 12}, 40, 36, true},
-                          Case{{1, 2, 5, 7}, 11, 13, false}, Case{{2, 2, 33, 16}, 66, 32, false}}) {
+                          Case{{1, 2, 5, 7}, 11, 13, false}, Case{{2, 2, 33, 16}, 66, 32, false},
+                          // exact x2 (the one-pass backward and forward kernels): one vec4 wide, one row high, wider
+                          Case{{1, 1, 1, 4}, 2, 8, false}, Case{{3, 2, 5, 4}, 10, 8, false}, Case{{1, 3, 16, 64}, 32, 128, false}}) {
       INFO("resize " << shape_string(c.in) << " -> " << c.oh << "x" << c.ow << " small chunks " << chunks);
       SmallChunks small(chunks ? uint64_t(c.oh * ((c.ow + 3) / 4 * 4)) * 5 / 2 : 0);
       Tensor x = Tensor::from<float>(c.in, random_floats(size_t(shape_numel(c.in)), seed++));
