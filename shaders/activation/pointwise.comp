@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 // ReLU, LeakyReLU and PReLU, forward (o = f(x)) and backward to the input (o = f'(x) * dy),
 // over one element chunk. PReLU reads its slope from w[0] (shared) or w[channel].
 // PyTorch: relu' and leaky' use x > 0; prelu(x) = x > 0 ? x : w * x. With VEC4, `count`
@@ -44,16 +45,12 @@ layout(push_constant) uniform Push {
   uint count, x_off, dy_off, w_off, o_off, base, inner, channels, per_channel;
   float slope;
 } pc;
-void main() {
-  uint i = hn_global_index();
-  if (i >= pc.count) return;
-  ELEM v = XE(pc.x_off + i);
-#if defined(PRELU)
-  uint c = pc.per_channel != 0u ? ((pc.base + i * LANES) / pc.inner) % pc.channels : 0u;
-  float a = WE(pc.w_off + c);
-#elif defined(LEAKY)
-  float a = pc.slope;
+#if defined(PRELU) || defined(LEAKY)
+void apply(uint i, float a) {
+#else
+void apply(uint i) {
 #endif
+  ELEM v = XE(pc.x_off + i);
 #if defined(BACKWARD)
   ELEM g = DYE(pc.dy_off + i);
 #else
@@ -63,5 +60,28 @@ void main() {
   o[pc.o_off + i] = mix(g * a, g, POSITIVE(v));
 #else
   o[pc.o_off + i] = mix(ELEM(0.0), g, POSITIVE(v));  // not g * 0: relu(-inf) is 0
+#endif
+}
+
+void main() {
+#if defined(PRELU) && defined(PLANE_GRID)
+  // -DPLANE_GRID (per-channel PReLU, VEC4): grid (4096-float block of a plane, channel,
+  // sample), the channel the group's y, so no lane divides (ops/sample_grid.hpp); lane l
+  // takes vec4s l, l + 256, l + 512, l + 768 of the block: the same formula.
+  const uint c = gl_WorkGroupID.y;
+  const uint i0 = (gl_WorkGroupID.z * pc.channels + c) * (pc.inner / 4u) + gl_WorkGroupID.x * 1024u + gl_LocalInvocationID.x;
+  const float a = WE(pc.w_off + c);
+  [[unroll]] for (uint r = 0u; r < 4u; ++r) apply(i0 + 256u * r, a);
+#else
+  uint i = hn_global_index();
+  if (i >= pc.count) return;
+#if defined(PRELU)
+  uint c = pc.per_channel != 0u ? ((pc.base + i * LANES) / pc.inner) % pc.channels : 0u;
+  apply(i, WE(pc.w_off + c));
+#elif defined(LEAKY)
+  apply(i, pc.slope);
+#else
+  apply(i);
+#endif
 #endif
 }

@@ -17,3 +17,7 @@ heatnet_shader(NAME activation/leaky_relu_vec4_texel SOURCE pointwise.comp DEFIN
 heatnet_shader(NAME activation/leaky_relu_backward_vec4_texel SOURCE pointwise.comp DEFINES LEAKY BACKWARD VEC4 TEXEL)
 heatnet_shader(NAME activation/prelu_vec4_texel SOURCE pointwise.comp DEFINES PRELU VEC4 TEXEL)
 heatnet_shader(NAME activation/prelu_backward_vec4_texel SOURCE pointwise.comp DEFINES PRELU BACKWARD VEC4 TEXEL)
+# -DPLANE_GRID: per-channel PReLU on the (block, channel, sample) grid (activation.cpp,
+# ops/sample_grid.hpp; HEATNET_TEXEL_ROUND6_LEGACY=1 keeps the kernels above).
+heatnet_shader(NAME activation/prelu_vec4_texel_grid SOURCE pointwise.comp DEFINES PRELU VEC4 TEXEL PLANE_GRID)
+heatnet_shader(NAME activation/prelu_backward_vec4_texel_grid SOURCE pointwise.comp DEFINES PRELU BACKWARD VEC4 TEXEL PLANE_GRID)

@@ -11,6 +11,7 @@
 #include "ops/channel_reduce.hpp"
 #include "ops/chunked_dispatch.hpp"
 #include "ops/op_checks.hpp"
+#include "ops/sample_grid.hpp"
 #include "ops/texel_input.hpp"
 
 namespace heatnet::ops {
@@ -33,7 +34,7 @@ Tensor pointwise(const char* kernel, const Tensor& x, const Tensor* dy, const Te
   gpu::Kernel& k = dev.kernels().get(std::string(kernel) + (lanes == 4 ? "_vec4" : ""));
   gpu::Stream& s = dev.stream();
   const Window ww = w.defined() ? window(w) : Window{};
-  for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) {
+  auto chunk = [&](uint64_t first, uint64_t count, const gpu::Groups* grid) {
     Window wx = window(x, first, count), wo = window(out, first, count);
     Window wd = dy ? window(*dy, first, count) : Window{};
     const uint32_t n = uint32_t(count / lanes);
@@ -42,7 +43,11 @@ Tensor pointwise(const char* kernel, const Tensor& x, const Tensor* dy, const Te
     // The vec4 kernels read x, dy and w through texel views where every window allows one.
     const bool texel = lanes == 4 && texel_views_ok({wx.span, dy ? wd.span : wx.span}, 16) &&
                        (!w.defined() || texel_views_ok({ww.span}, 4));
-    if (texel) {
+    if (texel && grid) {  // per-channel PReLU: see ops/sample_grid.hpp
+      gpu::Kernel& kg = dev.kernels().get(std::string(kernel) + "_vec4_texel_grid");
+      if (dy) s.dispatch(kg, {vec4_texels(wx.span), vec4_texels(wd.span), float_texels(ww.span), wo.span}, p, *grid);
+      else s.dispatch(kg, {vec4_texels(wx.span), float_texels(ww.span), wo.span}, p, *grid);
+    } else if (texel) {
       gpu::Kernel& kt = dev.kernels().get(std::string(kernel) + "_vec4_texel");
       const gpu::Arg xa = vec4_texels(wx.span);
       if (dy && w.defined()) s.dispatch(kt, {xa, vec4_texels(wd.span), float_texels(ww.span), wo.span}, p, s.groups_for(k, n));
@@ -53,7 +58,11 @@ Tensor pointwise(const char* kernel, const Tensor& x, const Tensor* dy, const Te
     else if (dy) s.dispatch(k, {wx.span, wd.span, wo.span}, p, s.groups_for(k, n));
     else if (w.defined()) s.dispatch(k, {wx.span, ww.span, wo.span}, p, s.groups_for(k, n));
     else s.dispatch(k, {wx.span, wo.span}, p, s.groups_for(k, n));
-  });
+  };
+  const bool grid = per_channel && lanes == 4 &&
+                    for_each_sample_grid(dev, d, [&](uint64_t first, uint64_t count, gpu::Groups g) { chunk(first, count, &g); });
+  if (!grid)
+    for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) { chunk(first, count, nullptr); });
   return out;
 }
 

@@ -2,7 +2,6 @@
 // centred sum of squares, which stays accurate when |mean| >> std), then one elementwise pass.
 #include "heatnet/ops/batchnorm.hpp"
 
-#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -12,6 +11,7 @@
 #include "ops/channel_reduce.hpp"
 #include "ops/chunked_dispatch.hpp"
 #include "ops/op_checks.hpp"
+#include "ops/sample_grid.hpp"
 #include "ops/texel_input.hpp"
 #include "env_switch.hpp"
 
@@ -56,27 +56,6 @@ Tensor param_or(const Tensor& x, const Tensor& p, uint64_t c, float value, const
   return t;
 }
 
-// Samples one dispatch of the (block, channel, sample) grid kernels (apply.comp's PLANE_GRID)
-// may take: whole samples whose windows fit a binding, 4096-float blocks; 0 where it does not
-// fit (then the channel-group kernels run).
-uint64_t plane_grid_samples(const gpu::Device& dev, NCInner d) {
-  const auto& lim = dev.profile().max_workgroup_count;
-  if (texel_round6_legacy() || d.inner % 4096 || d.inner / 4096 > lim[0] || d.c > lim[1]) return 0;
-  return std::min<uint64_t>(window_limit(dev) / (d.c * d.inner * 4), lim[2]);
-}
-
-// Calls f(first, count, grid) (in elements) over chunks of whole samples for the PLANE_GRID
-// kernels; false (and no call) where they do not apply.
-template <class F>
-bool for_each_sample_grid(const gpu::Device& dev, NCInner d, bool group, F&& f) {
-  const uint64_t per = group ? plane_grid_samples(dev, d) : 0;
-  if (!per) return false;
-  for_each_chunk(d.n, per, [&](uint64_t n0, uint64_t nn) {
-    f(n0 * d.c * d.inner, nn * d.c * d.inner, gpu::Groups{uint32_t(d.inner / 4096), uint32_t(d.c), uint32_t(nn)});
-  });
-  return true;
-}
-
 // y = (x - mean) * scale + bias, chunked.
 Tensor apply(const Tensor& x, const Tensor& mean, const Tensor& scale_c, const Tensor& bias, NCInner d) {
   gpu::Device& dev = device_of(x);
@@ -101,7 +80,7 @@ Tensor apply(const Tensor& x, const Tensor& mean, const Tensor& scale_c, const T
     else
       s.dispatch(k, {wx.span, wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, group ? n / 4 : n));
   };
-  if (!for_each_sample_grid(dev, d, group, [&](uint64_t first, uint64_t count, gpu::Groups grid) { chunk(first, count, &grid); }))
+  if (!(group && for_each_sample_grid(dev, d, [&](uint64_t first, uint64_t count, gpu::Groups grid) { chunk(first, count, &grid); })))
     for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) { chunk(first, count, nullptr); });
   return y;
 }
@@ -218,7 +197,7 @@ BatchNormGrads batch_norm_backward(const Tensor& grad_out, const Tensor& x, cons
     else
       s.dispatch(k, {wdy.span, wx.span, wm.span, coef.span(), wdx.span}, p, s.groups_for(k, group ? n / 4 : n));
   };
-  if (!for_each_sample_grid(dev, d, group, [&](uint64_t first, uint64_t len, gpu::Groups grid) { chunk(first, len, &grid); }))
+  if (!(group && for_each_sample_grid(dev, d, [&](uint64_t first, uint64_t len, gpu::Groups grid) { chunk(first, len, &grid); })))
     for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t len) { chunk(first, len, nullptr); });
   return {dx, dw, db};
 }

@@ -115,7 +115,8 @@ TEST_CASE("elementwise add, sub, mul and affine through texel views keep their b
 TEST_CASE("activations through texel views keep their bits") {
   uint32_t seed = 1600;
   for (int chunks : {0, 1})
-    for (Shape s : {Shape{2, 3, 8, 12}, Shape{3, 5, 7}, Shape{1, 2, 1, 4}, Shape{2, 4, 5, 4}}) {
+    // {2, 3, 64, 64}: per-channel PReLU's (block, channel, sample) grid (without small chunks).
+    for (Shape s : {Shape{2, 3, 8, 12}, Shape{3, 5, 7}, Shape{1, 2, 1, 4}, Shape{2, 4, 5, 4}, Shape{2, 3, 64, 64}}) {
       INFO("shape " << shape_string(s) << " small chunks " << chunks);
       const uint64_t plane = uint64_t(shape_numel(s) / (s[0] * s[1]));
       SmallChunks small(chunks ? plane * 5 / 2 : 0);  // windows of two and a half planes
@@ -125,11 +126,13 @@ TEST_CASE("activations through texel views keep their bits") {
       Tensor dy = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
       Tensor wc = Tensor::from<float>({s[1]}, random_floats(size_t(s[1]), seed++));
       Tensor w1 = Tensor::from<float>({1}, {0.25f});
-      CHECK(same_bits([&] {
+      auto run = [&] {
         return joined({ops::relu(x), ops::relu_backward(dy, x), ops::leaky_relu(x, 0.1f),
                        ops::leaky_relu_backward(dy, x, 0.1f), ops::prelu(x, wc), ops::prelu(x, w1),
                        ops::prelu_backward(dy, x, wc).grad_input, ops::prelu_backward(dy, x, w1).grad_input});
-      }));
+      };
+      CHECK(same_bits(run));
+      CHECK(same_bits_as_legacy("HEATNET_TEXEL_ROUND6_LEGACY", run));
     }
 }
 
