@@ -13,7 +13,14 @@
 // every lane when the bulk kernel held them too.
 #include "hn_index.glsl"
 layout(local_size_x = 256) in;
-#ifdef TEXEL
+#ifdef QUAD
+// -DQUAD: four strands a lane (4u .. 4u + 3 of a group) from one rgba32f texel a step: component
+// e sums elements g * 2048 + k * 256 + 4u + e for k = 0..7 in order, strand 4u + e's sum, so
+// the same bits (with texel views four floats cost about one; the storage-buffer vec4 loads
+// this comment's first paragraph measured stay per-lane gathers).
+layout(rgba32f, binding = 0) readonly uniform imageBuffer src4_t;
+layout(std430, binding = 1) writeonly buffer Part { vec4 part4[]; };
+#elif defined(TEXEL)
 // -DTEXEL: the source through an r32f storage texel view (ops/texel_input.hpp: llvmpipe
 // inlines imageLoad), the same values in the same sums, so the same bits.
 layout(r32f, binding = 0) readonly uniform imageBuffer src_t;
@@ -22,12 +29,26 @@ layout(r32f, binding = 0) readonly uniform imageBuffer src_t;
 layout(std430, binding = 0) readonly buffer Src { float src[]; };
 #define SRC(i) src[i]
 #endif
+#ifndef QUAD
 layout(std430, binding = 1) writeonly buffer Part { float part[]; };
+#endif
 layout(push_constant) uniform Push { uint count; uint square; float scale; } pc;
 void main() {
   uint i = hn_global_index();
+#ifdef QUAD
+  const uint g = i >> 6u, u = i & 63u;
+  if (g >= pc.count / 2048u) return;
+  vec4 acc = vec4(0.0);
+  for (uint k = 0u; k < 8u; ++k) {
+    vec4 v = imageLoad(src4_t, int(g * 512u + k * 64u + u));
+    acc += pc.square != 0u ? v * v : v;
+  }
+  part4[g * 64u + u] = acc;
+#else
   uint g = i >> 8u, lane = i & 255u;
-#ifdef TAIL
+#endif
+#if defined(QUAD)
+#elif defined(TAIL)
   if (g > 0u) return;
   uint base = pc.count / 2048u * 2048u + lane;
   float acc = 0.0;

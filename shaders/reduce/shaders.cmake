@@ -6,3 +6,6 @@ heatnet_shader(NAME reduce/flat_strands_g4 SOURCE reduce_flat_strands.comp DEFIN
 # -DTEXEL: the source through an r32f texel view (reduce.cpp; HEATNET_TEXEL_LEGACY=1 off).
 heatnet_shader(NAME reduce/flat_strands_tail_texel SOURCE reduce_flat_strands.comp DEFINES TAIL TEXEL)
 heatnet_shader(NAME reduce/flat_strands_g4_texel SOURCE reduce_flat_strands.comp DEFINES GROUPS=4u TEXEL)
+# -DQUAD: four strands a lane from an rgba32f view (reduce.cpp; HEATNET_TEXEL_ROUND6_LEGACY=1
+# keeps the kernels above).
+heatnet_shader(NAME reduce/flat_strands_quad SOURCE reduce_flat_strands.comp DEFINES QUAD)

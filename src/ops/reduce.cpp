@@ -73,8 +73,12 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
       // The -DGROUPS and tail kernels read the source through an r32f texel view where it allows one.
       const bool texel = !legacy && texel_views_ok({src}, 4);
       const gpu::Arg in = texel ? float_texels(src) : gpu::Arg(src);
+      // Sixth round: four strands a lane from an rgba32f view where the whole window takes one.
+      const bool quad = texel && !texel_round6_legacy() && uint64_t(e - b) % 4 == 0 && texel_views_ok({src}, 16);
       if (full && legacy)
         launch(x, "reduce/flat_strands", {src, strands}, push, full * 256);
+      else if (full && quad)
+        launch(x, "reduce/flat_strands_quad", {vec4_texels(src), strands}, push, full * 64);
       else if (full)
         launch(x, texel ? "reduce/flat_strands_g4_texel" : "reduce/flat_strands_g4", {in, strands}, push,
                (full + kStrandGroups - 1) / kStrandGroups * 256);

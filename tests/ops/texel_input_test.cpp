@@ -231,9 +231,13 @@ TEST_CASE("many texel views in multi-view dispatches keep their bits") {
 TEST_CASE("flat sums through texel views keep their bits") {
   uint32_t seed = 5200;
   // Whole groups (2048), a partial one alone and after whole ones, several tree levels.
-  for (int64_t n : {int64_t(2048 * 5), int64_t(37), int64_t(2048 * 3 + 5), int64_t(2048 * 2049 + 1)}) {
+  // 2048 * 3 + 8, 2048 * 2049 + 4: whole vec4s, the four-strands-a-lane kernel with a tail.
+  for (int64_t n : {int64_t(2048 * 5), int64_t(37), int64_t(2048 * 3 + 5), int64_t(2048 * 2049 + 1),
+                    int64_t(2048 * 3 + 8), int64_t(2048 * 2049 + 4)}) {
     INFO("elements " << n);
     Tensor x = Tensor::from<float>({n}, random_floats(size_t(n), seed++));
-    CHECK(same_bits([&] { return joined({ops::sum(x), ops::mean(x), ops::sum_squares(x)}); }));
+    auto sums = [&] { return joined({ops::sum(x), ops::mean(x), ops::sum_squares(x)}); };
+    CHECK(same_bits(sums));
+    CHECK(same_bits_as_legacy("HEATNET_TEXEL_ROUND6_LEGACY", sums));
   }
 }
