@@ -5,7 +5,11 @@
 // VEC4: four floats of one channel a lane (hn_lanes.glsl); GROUP_CHANNEL: see below.
 #include "hn_index.glsl"
 #include "hn_lanes.glsl"
+#ifdef PLANE_ROWS
+layout(local_size_x = 64) in;
+#else
 layout(local_size_x = 256) in;
+#endif
 // -DTEXEL (with VEC4): the vec4 inputs through rgba32f storage texel views
 // (ops/texel_input.hpp: llvmpipe inlines imageLoad), the same values.
 #ifdef TEXEL
@@ -21,7 +25,14 @@ layout(std430, binding = 3) readonly buffer Bias { float bias[]; };
 layout(std430, binding = 4) writeonly buffer Y { ELEM y[]; };
 layout(push_constant) uniform Push { uint count, x_off, y_off, mean_off, bias_off, base, inner, channels; } pc;
 void main() {
-#if defined(PLANE_GRID)
+#if defined(PLANE_ROWS)
+  // -DPLANE_ROWS: grid (64-vec4 run of a plane, channel, sample) for planes under 4096
+  // floats, one vec4 a lane: the channel is the group's y, so no lane divides.
+  const uint c = gl_WorkGroupID.y, p4 = pc.inner / 4u, j = gl_WorkGroupID.x * 64u + gl_LocalInvocationID.x;
+  if (j >= p4) return;
+  const uint i = (gl_WorkGroupID.z * pc.channels + c) * p4 + j;
+  y[pc.y_off + i] = (XE(pc.x_off + i) - mean[pc.mean_off + c]) * scale[c] + bias[pc.bias_off + c];
+#elif defined(PLANE_GRID)
   // Grid (4096-float block of a plane, channel, sample): the channel is the group's y, so no
   // lane divides at all (GROUP_CHANNEL's two divisions of a uniform value are still 8 scalar
   // divisions a SIMD vector on llvmpipe). Lane l takes vec4s l, l + 256, l + 512, l + 768 of

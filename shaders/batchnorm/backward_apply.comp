@@ -5,7 +5,11 @@
 // VEC4: four floats of one channel a lane (hn_lanes.glsl); GROUP_CHANNEL: see below.
 #include "hn_index.glsl"
 #include "hn_lanes.glsl"
+#ifdef PLANE_ROWS
+layout(local_size_x = 64) in;
+#else
 layout(local_size_x = 256) in;
+#endif
 // -DTEXEL (with VEC4): the vec4 inputs through rgba32f storage texel views
 // (ops/texel_input.hpp: llvmpipe inlines imageLoad), the same values.
 #ifdef TEXEL
@@ -24,7 +28,14 @@ layout(std430, binding = 3) readonly buffer Coef { vec4 coef[]; };
 layout(std430, binding = 4) writeonly buffer DX { ELEM dx[]; };
 layout(push_constant) uniform Push { uint count, dy_off, x_off, dx_off, mean_off, base, inner, channels; } pc;
 void main() {
-#if defined(PLANE_GRID)
+#if defined(PLANE_ROWS)
+  // As apply.comp's PLANE_ROWS.
+  const uint c = gl_WorkGroupID.y, p4 = pc.inner / 4u, j = gl_WorkGroupID.x * 64u + gl_LocalInvocationID.x;
+  if (j >= p4) return;
+  const uint i = (gl_WorkGroupID.z * pc.channels + c) * p4 + j;
+  const vec4 k = coef[c];
+  dx[pc.dx_off + i] = k.x * (DYE(pc.dy_off + i) - k.y - (XE(pc.x_off + i) - mean[pc.mean_off + c]) * k.z);
+#elif defined(PLANE_GRID)
   // As apply.comp's PLANE_GRID: grid (block of a plane, channel, sample), no division.
   const uint c = gl_WorkGroupID.y;
   const uint i0 = (gl_WorkGroupID.z * pc.channels + c) * (pc.inner / 4u) + gl_WorkGroupID.x * 1024u + gl_LocalInvocationID.x;

@@ -14,3 +14,6 @@ heatnet_shader(NAME batchnorm/backward_apply_vec4_group_texel SOURCE backward_ap
 # HEATNET_TEXEL_ROUND6_LEGACY=1 keeps the channel-group kernels).
 heatnet_shader(NAME batchnorm/apply_vec4_plane_texel SOURCE apply.comp DEFINES VEC4 PLANE_GRID TEXEL)
 heatnet_shader(NAME batchnorm/backward_apply_vec4_plane_texel SOURCE backward_apply.comp DEFINES VEC4 PLANE_GRID TEXEL)
+# PLANE_ROWS: the same grid for planes under 4096 floats (whole vec4s), 64 vec4s a group.
+heatnet_shader(NAME batchnorm/apply_vec4_rows_texel SOURCE apply.comp DEFINES VEC4 PLANE_ROWS TEXEL)
+heatnet_shader(NAME batchnorm/backward_apply_vec4_rows_texel SOURCE backward_apply.comp DEFINES VEC4 PLANE_ROWS TEXEL)

@@ -66,21 +66,22 @@ Tensor apply(const Tensor& x, const Tensor& mean, const Tensor& scale_c, const T
   gpu::Kernel& kt = dev.kernels().get("batchnorm/apply_vec4_group_texel");
   gpu::Stream& s = dev.stream();
   Window wm = window(mean), wb = window(bias);
-  gpu::Kernel& kp = dev.kernels().get("batchnorm/apply_vec4_plane_texel");
+  gpu::Kernel& kp = dev.kernels().get(group ? "batchnorm/apply_vec4_plane_texel" : "batchnorm/apply_vec4_rows_texel");
   auto chunk = [&](uint64_t first, uint64_t count, const gpu::Groups* grid) {
     Window wx = window(x, first, count), wy = window(y, first, count);
     const uint32_t n = uint32_t(count / lanes);
     ApplyPush p{n, wx.offset / lanes, wy.offset / lanes, wm.offset, wb.offset, uint32_t(first), uint32_t(d.inner),
                 uint32_t(d.c)};
-    const bool tx = group && texel_views_ok({wx.span}, 16);
+    const bool tx = lanes == 4 && texel_views_ok({wx.span}, 16);
     if (tx && grid)
       s.dispatch(kp, {vec4_texels(wx.span), wm.span, scale_c.span(), wb.span, wy.span}, p, *grid);
-    else if (tx)
+    else if (tx && group)
       s.dispatch(kt, {vec4_texels(wx.span), wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, n / 4));
     else
       s.dispatch(k, {wx.span, wm.span, scale_c.span(), wb.span, wy.span}, p, s.groups_for(k, group ? n / 4 : n));
   };
-  if (!(group && for_each_sample_grid(dev, d, [&](uint64_t first, uint64_t count, gpu::Groups grid) { chunk(first, count, &grid); })))
+  auto gridded = [&](uint64_t first, uint64_t count, gpu::Groups grid) { chunk(first, count, &grid); };
+  if (!(lanes == 4 && (group ? for_each_sample_grid(dev, d, gridded) : for_each_sample_rows(dev, d, gridded))))
     for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t count) { chunk(first, count, nullptr); });
   return y;
 }
@@ -182,22 +183,23 @@ BatchNormGrads batch_norm_backward(const Tensor& grad_out, const Tensor& x, cons
                                      : lanes == 4 ? "batchnorm/backward_apply_vec4"
                                                   : "batchnorm/backward_apply");
   gpu::Kernel& kt = dev.kernels().get("batchnorm/backward_apply_vec4_group_texel");
-  gpu::Kernel& kp = dev.kernels().get("batchnorm/backward_apply_vec4_plane_texel");
+  gpu::Kernel& kp = dev.kernels().get(group ? "batchnorm/backward_apply_vec4_plane_texel" : "batchnorm/backward_apply_vec4_rows_texel");
   Window wm = window(saved_mean);
   auto chunk = [&](uint64_t first, uint64_t len, const gpu::Groups* grid) {
     Window wdy = window(grad_out, first, len), wx = window(x, first, len), wdx = window(dx, first, len);
     const uint32_t n = uint32_t(len / lanes);
     BackApplyPush p{n, wdy.offset / lanes, wx.offset / lanes, wdx.offset / lanes, wm.offset, uint32_t(first),
                     uint32_t(d.inner), uint32_t(d.c)};
-    const bool tx = group && texel_views_ok({wdy.span, wx.span}, 16);
+    const bool tx = lanes == 4 && texel_views_ok({wdy.span, wx.span}, 16);
     if (tx && grid)
       s.dispatch(kp, {vec4_texels(wdy.span), vec4_texels(wx.span), wm.span, coef.span(), wdx.span}, p, *grid);
-    else if (tx)
+    else if (tx && group)
       s.dispatch(kt, {vec4_texels(wdy.span), vec4_texels(wx.span), wm.span, coef.span(), wdx.span}, p, s.groups_for(k, n / 4));
     else
       s.dispatch(k, {wdy.span, wx.span, wm.span, coef.span(), wdx.span}, p, s.groups_for(k, group ? n / 4 : n));
   };
-  if (!(group && for_each_sample_grid(dev, d, [&](uint64_t first, uint64_t len, gpu::Groups grid) { chunk(first, len, &grid); })))
+  auto gridded = [&](uint64_t first, uint64_t len, gpu::Groups grid) { chunk(first, len, &grid); };
+  if (!(lanes == 4 && (group ? for_each_sample_grid(dev, d, gridded) : for_each_sample_rows(dev, d, gridded))))
     for_each_chunk(uint64_t(x.numel()), chunk_elements(dev), [&](uint64_t first, uint64_t len) { chunk(first, len, nullptr); });
   return {dx, dw, db};
 }

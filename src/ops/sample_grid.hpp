@@ -34,4 +34,21 @@ bool for_each_sample_grid(const gpu::Device& dev, NCInner d, F&& f) {
   return true;
 }
 
+// The same over planes of whole vec4s (those the grid above does not take: under or not a
+// multiple of 4096 floats), for the -DPLANE_ROWS kernels: 64 vec4s a group, grid
+// (ceil(inner / 256), C, samples).
+template <class F>
+bool for_each_sample_rows(const gpu::Device& dev, NCInner d, F&& f) {
+  const auto& lim = dev.profile().max_workgroup_count;
+  if (texel_round6_legacy() || d.c == 0 || d.inner == 0 || d.inner % 4 || (d.inner + 255) / 256 > lim[0] ||
+      d.c > lim[1])
+    return false;
+  const uint64_t per = std::min<uint64_t>(window_limit(dev) / (d.c * d.inner * 4), lim[2]);
+  if (!per) return false;
+  for_each_chunk(d.n, per, [&](uint64_t n0, uint64_t nn) {
+    f(n0 * d.c * d.inner, nn * d.c * d.inner, gpu::Groups{uint32_t((d.inner + 255) / 256), uint32_t(d.c), uint32_t(nn)});
+  });
+  return true;
+}
+
 }  // namespace heatnet::ops::detail

@@ -38,8 +38,11 @@ bool same_bits(const std::function<std::vector<float>()>& run) { return same_bit
 
 TEST_CASE("per-channel sums through texel views keep their bits") {
   // {2, 3, 64, 64}, {3, 2, 32, 128}: whole 4096-float planes, batch norm's (block, channel,
-  // sample) grid kernels (without small chunks) and the channel-group ones (with them).
-  const Shape shapes[] = {{3, 5, 7, 9}, {2, 4, 8, 16}, {1, 3, 64, 64}, {4, 2, 1, 5}, {2, 3, 64, 64}, {3, 2, 32, 128}};
+  // sample) grid kernels (without small chunks) and the channel-group ones (with them);
+  // {2, 4, 8, 16}, {2, 3, 12, 20}, {2, 2, 48, 100}: planes of whole vec4s under or past 4096
+  // floats, its 64-vec4 rows grid.
+  const Shape shapes[] = {{3, 5, 7, 9},    {2, 4, 8, 16},    {1, 3, 64, 64},   {4, 2, 1, 5},
+                          {2, 3, 64, 64},  {3, 2, 32, 128},  {2, 3, 12, 20},   {2, 2, 48, 100}};
   uint32_t seed = 1300;
   for (int chunks : {0, 1})
     for (const Shape& s : shapes) {
