@@ -2,7 +2,8 @@
 // Per-channel elementwise kernels on a (4096-float block of a plane, channel, sample) grid:
 // the channel is the workgroup's y, so no lane divides (llvmpipe runs a lane's integer
 // division, even of a uniform value, as 8 scalar divisions a SIMD vector). Used by batch
-// norm's apply kernels and PReLU (-DPLANE_GRID); CPU devices' texel-view kernels only.
+// norm's apply kernels (-DPLANE_GRID, -DPLANE_ROWS) and PReLU (-DPLANE_GRID); the host picks
+// the grid kernels only where texel views apply (CPU devices), else chunks by samples.
 #include <algorithm>
 #include <cstdint>
 
