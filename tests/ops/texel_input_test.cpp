@@ -37,7 +37,12 @@ bool same_bits(const std::function<std::vector<float>()>& run) { return same_bit
 }  // namespace
 
 TEST_CASE("per-channel sums through texel views keep their bits") {
-  const Shape shapes[] = {{3, 5, 7, 9}, {2, 4, 8, 16}, {1, 3, 64, 64}, {4, 2, 1, 5}};
+  // {2, 3, 64, 64}, {3, 2, 32, 128}: whole 4096-float planes, batch norm's (block, channel,
+  // sample) grid kernels (without small chunks) and the channel-group ones (with them);
+  // {2, 4, 8, 16}, {2, 3, 12, 20}, {2, 2, 48, 100}: planes of whole vec4s under or past 4096
+  // floats, its 64-vec4 rows grid.
+  const Shape shapes[] = {{3, 5, 7, 9},    {2, 4, 8, 16},    {1, 3, 64, 64},   {4, 2, 1, 5},
+                          {2, 3, 64, 64},  {3, 2, 32, 128},  {2, 3, 12, 20},   {2, 2, 48, 100}};
   uint32_t seed = 1300;
   for (int chunks : {0, 1})
     for (const Shape& s : shapes) {
@@ -47,12 +52,17 @@ TEST_CASE("per-channel sums through texel views keep their bits") {
       Tensor dy = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
       Tensor w = Tensor::from<float>({s[1]}, random_floats(size_t(s[1]), seed++));
       Tensor b = Tensor::from<float>({s[1]}, random_floats(size_t(s[1]), seed++));
-      CHECK(same_bits([&] {
+      auto bn = [&] {
         ops::BatchNormResult r = ops::batch_norm_train(x, w, b, {}, {});
         ops::BatchNormGrads g = ops::batch_norm_backward(dy, x, w, r.saved_mean, r.saved_invstd);
         return joined({r.output, r.saved_mean, r.saved_invstd, g.grad_input, g.grad_weight, g.grad_bias});
-      }));
-      CHECK(same_bits([&] { return joined({ops::sum_per_channel(x), ops::prelu_backward(dy, x, w).grad_weight}); }));
+      };
+      auto sums = [&] { return joined({ops::sum_per_channel(x), ops::prelu_backward(dy, x, w).grad_weight}); };
+      CHECK(same_bits(bn));
+      CHECK(same_bits(sums));
+      // The sixth round's kernels (four strands a lane, one read of dy, the grid apply) against the fifth's.
+      CHECK(same_bits_as_legacy("HEATNET_TEXEL_ROUND6_LEGACY", bn));
+      CHECK(same_bits_as_legacy("HEATNET_TEXEL_ROUND6_LEGACY", sums));
     }
 }
 
@@ -74,15 +84,19 @@ TEST_CASE("max pooling and bilinear resize through texel views keep their bits")
     }
     struct Case { Shape in; int oh, ow; bool align; };
     for (const Case& c : {Case{{2, 3, 6, 8}, 12, 16, false}, Case{{1, 2, 17, 12}, 40, 36, true},
-                          Case{{1, 2, 5, 7}, 11, 13, false}, Case{{2, 2, 33, 16}, 66, 32, false}}) {
+                          Case{{1, 2, 5, 7}, 11, 13, false}, Case{{2, 2, 33, 16}, 66, 32, false},
+                          // exact x2 (the one-pass backward and forward kernels): one vec4 wide, one row high, wider
+                          Case{{1, 1, 1, 4}, 2, 8, false}, Case{{3, 2, 5, 4}, 10, 8, false}, Case{{1, 3, 16, 64}, 32, 128, false}}) {
       INFO("resize " << shape_string(c.in) << " -> " << c.oh << "x" << c.ow << " small chunks " << chunks);
       SmallChunks small(chunks ? uint64_t(c.oh * ((c.ow + 3) / 4 * 4)) * 5 / 2 : 0);
       Tensor x = Tensor::from<float>(c.in, random_floats(size_t(shape_numel(c.in)), seed++));
       const Shape os{c.in[0], c.in[1], c.oh, c.ow};
       Tensor dy = Tensor::from<float>(os, random_floats(size_t(shape_numel(os)), seed++));
-      CHECK(same_bits([&] {
+      auto resize = [&] {
         return joined({ops::resize_bilinear(x, c.oh, c.ow, c.align), ops::resize_bilinear_backward(dy, c.in, c.align)});
-      }));
+      };
+      CHECK(same_bits(resize));
+      CHECK(same_bits_as_legacy("HEATNET_TEXEL_ROUND6_LEGACY", resize));
     }
   }
 }
@@ -104,7 +118,8 @@ TEST_CASE("elementwise add, sub, mul and affine through texel views keep their b
 TEST_CASE("activations through texel views keep their bits") {
   uint32_t seed = 1600;
   for (int chunks : {0, 1})
-    for (Shape s : {Shape{2, 3, 8, 12}, Shape{3, 5, 7}, Shape{1, 2, 1, 4}, Shape{2, 4, 5, 4}}) {
+    // {2, 3, 64, 64}: per-channel PReLU's (block, channel, sample) grid (without small chunks).
+    for (Shape s : {Shape{2, 3, 8, 12}, Shape{3, 5, 7}, Shape{1, 2, 1, 4}, Shape{2, 4, 5, 4}, Shape{2, 3, 64, 64}}) {
       INFO("shape " << shape_string(s) << " small chunks " << chunks);
       const uint64_t plane = uint64_t(shape_numel(s) / (s[0] * s[1]));
       SmallChunks small(chunks ? plane * 5 / 2 : 0);  // windows of two and a half planes
@@ -114,11 +129,13 @@ TEST_CASE("activations through texel views keep their bits") {
       Tensor dy = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
       Tensor wc = Tensor::from<float>({s[1]}, random_floats(size_t(s[1]), seed++));
       Tensor w1 = Tensor::from<float>({1}, {0.25f});
-      CHECK(same_bits([&] {
+      auto run = [&] {
         return joined({ops::relu(x), ops::relu_backward(dy, x), ops::leaky_relu(x, 0.1f),
                        ops::leaky_relu_backward(dy, x, 0.1f), ops::prelu(x, wc), ops::prelu(x, w1),
                        ops::prelu_backward(dy, x, wc).grad_input, ops::prelu_backward(dy, x, w1).grad_input});
-      }));
+      };
+      CHECK(same_bits(run));
+      CHECK(same_bits_as_legacy("HEATNET_TEXEL_ROUND6_LEGACY", run));
     }
 }
 
@@ -217,9 +234,13 @@ TEST_CASE("many texel views in multi-view dispatches keep their bits") {
 TEST_CASE("flat sums through texel views keep their bits") {
   uint32_t seed = 5200;
   // Whole groups (2048), a partial one alone and after whole ones, several tree levels.
-  for (int64_t n : {int64_t(2048 * 5), int64_t(37), int64_t(2048 * 3 + 5), int64_t(2048 * 2049 + 1)}) {
+  // 2048 * 3 + 8, 2048 * 2049 + 4: whole vec4s, the four-strands-a-lane kernel with a tail.
+  for (int64_t n : {int64_t(2048 * 5), int64_t(37), int64_t(2048 * 3 + 5), int64_t(2048 * 2049 + 1),
+                    int64_t(2048 * 3 + 8), int64_t(2048 * 2049 + 4)}) {
     INFO("elements " << n);
     Tensor x = Tensor::from<float>({n}, random_floats(size_t(n), seed++));
-    CHECK(same_bits([&] { return joined({ops::sum(x), ops::mean(x), ops::sum_squares(x)}); }));
+    auto sums = [&] { return joined({ops::sum(x), ops::mean(x), ops::sum_squares(x)}); };
+    CHECK(same_bits(sums));
+    CHECK(same_bits_as_legacy("HEATNET_TEXEL_ROUND6_LEGACY", sums));
   }
 }
