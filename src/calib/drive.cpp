@@ -221,7 +221,6 @@ std::vector<LossPair> load_pairs(const std::vector<fs::path>& dirs, const RigFil
     FrameData d = load_frame(f, rig, depth);
     if (!out.empty() && (d.width != out[0].width || d.height != out[0].height))
       throw InputError(f.rgb_left.string() + ": RGB image size differs from the drive's first frame");
-    if (depth == DepthSource::Files) keep_stereo_range(d.depth, rig.K_rgb.fx, rig.baseline_m);  // stereo's is already
     fill_depth_rows(d.depth, d.width, d.height);  // the loss wants depth where the RGB has no texture too
     out.push_back(make_loss_pair(d.grey, d.depth, d.width, d.height, d.thermal, d.thermal_width, d.thermal_height, ratio));
     if (keys) keys->push_back(f.key);

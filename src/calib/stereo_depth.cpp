@@ -13,11 +13,6 @@
 
 namespace heatnet::calib {
 
-namespace {
-// Matches of less disparity are dropped (far, and the matcher's least reliable).
-constexpr int kMinDisparityPx = 2;
-}  // namespace
-
 std::vector<float> stereo_depth(const std::vector<uint8_t>& left, const std::vector<uint8_t>& right, int W, int H,
                                 double f, double baseline) {
   if (left.size() != size_t(W) * H || right.size() != left.size()) throw Error("stereo_depth: image sizes differ");
@@ -34,19 +29,13 @@ std::vector<float> stereo_depth(const std::vector<uint8_t>& left, const std::vec
   // pixels had no true depth at all).
   cv::Mat valid(H, W, CV_8U);
   for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) valid.at<uint8_t>(y, x) = disp.at<int16_t>(y, x) >= kMinDisparityPx * 16 ? 255 : 0;
+    for (int x = 0; x < W; ++x) valid.at<uint8_t>(y, x) = disp.at<int16_t>(y, x) >= 2 * 16 ? 255 : 0;
   cv::erode(valid, valid, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5)));
   std::vector<float> depth(size_t(W) * H, 0.0f);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
       if (valid.at<uint8_t>(y, x)) depth[size_t(y) * W + x] = float(f * baseline / (disp.at<int16_t>(y, x) / 16.0));
   return depth;
-}
-
-void keep_stereo_range(std::vector<float>& depth, double f, double baseline) {
-  const float far = float(f * baseline / kMinDisparityPx);
-  for (float& d : depth)
-    if (d > far) d = 0;
 }
 
 void fill_depth_rows(std::vector<float>& depth, int W, int H) {

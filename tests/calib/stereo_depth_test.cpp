@@ -65,10 +65,3 @@ TEST_CASE("fill_depth_rows: a gap gets the farther of its ends, leading and trai
   std::vector<float> bad(5);
   CHECK_THROWS(fill_depth_rows(bad, W, H));
 }
-
-TEST_CASE("keep_stereo_range: depth beyond f b / 2 (under 2 px of disparity) is left out, nearer depth kept") {
-  const double f = 250, b = 0.5;  // the range ends at 62.5 m
-  std::vector<float> d = {0.0f, 3.0f, 62.0f, 62.5f, 63.0f, 400.0f};
-  keep_stereo_range(d, f, b);
-  CHECK(d == std::vector<float>{0.0f, 3.0f, 62.0f, 62.5f, 0.0f, 0.0f});
-}

@@ -50,12 +50,6 @@ FrameData load_frame(const DriveFrame& f, const RigFile& rig, DepthSource depth,
 // cv::StereoSGBM: depth = f baseline / disparity, 0 where the matcher found none.
 std::vector<float> stereo_depth(const std::vector<uint8_t>& left, const std::vector<uint8_t>& right, int width,
                                 int height, double focal_px, double baseline_m);
-// Leaves out (sets to 0) depth beyond the stereo matcher's range, f baseline / 2 (less than
-// 2 px of disparity, where stereo_depth drops its matches). load_pairs applies it to depth
-// files too, so that the loss sees the same pixel set from either source: on the synthetic
-// rig the far points cost true depth accuracy (seeds 1 / 2 / 3 with the auto schedule: 0.182 /
-// 0.215 / 0.154 px and rotation 0.17 / 0.43 / 0.62 deg with them; ARCHITECTURE.md, calib).
-void keep_stereo_range(std::vector<float>& depth, double focal_px, double baseline_m);
 // Fills the holes of a depth map along its rows: a gap between two depths gets the farther
 // of them (holes in stereo are mostly occluded background), a row's leading and trailing gaps
 // its nearest depth; rows without any depth stay empty. load_pairs fills the depth of every
@@ -75,8 +69,7 @@ namespace heatnet::calib {
 std::vector<std::filesystem::path> find_drives(const std::vector<std::filesystem::path>& dirs);
 
 // Up to `max_pairs` frames of the drives under `dirs` (a seeded random choice when there are
-// more), loaded, their depth held to the stereo range (keep_stereo_range) and filled
-// (fill_depth_rows) and prepared for the loss (focal ratio
+// more), loaded, their depth filled (fill_depth_rows) and prepared for the loss (focal ratio
 // from rig.K_rgb and rig.initial).
 // `keys` gets the chosen frames' keys (drive path / key).
 std::vector<LossPair> load_pairs(const std::vector<std::filesystem::path>& dirs, const RigFile& rig, DepthSource depth, int max_pairs,
