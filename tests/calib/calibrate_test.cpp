@@ -75,6 +75,18 @@ SmoothScene smooth_scene() {
   return sc;
 }
 
+// One L-BFGS stage of `steps` on the smooth scene: 4 pairs a pass (6 pairs: chunks of 4 and 2,
+// weighted by their sizes), a 21-tap blur (an image of 96 columns).
+CalibOptions lbfgs_on_smooth_scene(const SmoothScene& sc, int steps) {
+  CalibOptions o;
+  o.stages = {Stage{0, steps, 1, 1.0}};
+  o.stages[0].lbfgs = true;
+  o.batch = 4;
+  o.loss.K_rgb = sc.K;
+  o.loss.blur_taps = 21;
+  return o;
+}
+
 }  // namespace
 
 TEST_CASE("calibrator: Adam on the GPU loss recovers a perturbed calibration of a smooth scene") {
@@ -101,13 +113,7 @@ TEST_CASE("calibrator: Adam on the GPU loss recovers a perturbed calibration of 
 
 TEST_CASE("calibrator: an L-BFGS stage on all pairs recovers the smooth scene's calibration in few steps") {
   const SmoothScene sc = smooth_scene();
-  CalibOptions o;
-  Stage st{0, 25, 1, 1.0};
-  st.lbfgs = true;
-  o.stages = {st};
-  o.batch = 4;  // 6 pairs: chunks of 4 and 2, weighted by their sizes
-  o.loss.K_rgb = sc.K;
-  o.loss.blur_taps = 21;
+  const CalibOptions o = lbfgs_on_smooth_scene(sc, 25);
   const CalibRun r = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
   const double before = mean_reprojection(sc.init, sc.truth, sc.K, sc.pairs);
   const double after = mean_reprojection(r.params, sc.truth, sc.K, sc.pairs);
@@ -121,12 +127,7 @@ TEST_CASE("calibrator: an L-BFGS stage on all pairs recovers the smooth scene's 
 
 TEST_CASE("calibrator: a newton stage through the GPU loss recovers the smooth scene in 8 steps") {
   const SmoothScene sc = smooth_scene();
-  CalibOptions o;
-  o.batch = 4;
-  o.loss.K_rgb = sc.K;
-  o.loss.blur_taps = 21;
-  o.stages[0] = Stage{0, 8, 1, 1.0};
-  o.stages[0].lbfgs = true;
+  CalibOptions o = lbfgs_on_smooth_scene(sc, 8);
   const CalibRun l = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
   o.stages[0].newton = true;
   const CalibRun n = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
@@ -145,12 +146,7 @@ TEST_CASE("calibrator: a newton stage through the GPU loss recovers the smooth s
 
 TEST_CASE("calibrator: an L-BFGS stage with max_pairs uses the first pairs only") {
   const SmoothScene sc = smooth_scene();
-  CalibOptions o;
-  o.batch = 4;
-  o.loss.K_rgb = sc.K;
-  o.loss.blur_taps = 21;
-  o.stages[0] = Stage{0, 4, 1, 1.0};
-  o.stages[0].lbfgs = true;
+  CalibOptions o = lbfgs_on_smooth_scene(sc, 4);
   o.stages[0].max_pairs = 3;
   const CalibRun capped = calibrate(gpu::Device::global(), sc.pairs, sc.init, o);
   const std::vector<LossPair> first(sc.pairs.begin(), sc.pairs.begin() + 3);
