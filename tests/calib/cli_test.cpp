@@ -172,7 +172,7 @@ TEST_CASE("calibrate: a stage-list schedule (Adam, then L-BFGS) with occlusion m
   CHECK_FALSE(fs::exists(bad));
 }
 
-TEST_CASE("calibrate: the default schedule is auto, sized to the rig's thermal width, with occlusion masking") {
+TEST_CASE("calibrate: the default schedule is auto, sized to the rig's thermal width") {
   World& w = world();
   const fs::path out = w.tmp.path / "auto.json";
   auto r = test::run_command(cli() + " calibrate --data " + w.drive.string() + " --rig " + w.rig.string() + " --out " +
