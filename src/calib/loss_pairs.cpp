@@ -18,6 +18,20 @@ std::vector<float> edge_magnitude(const std::vector<float>& img, int W, int H) {
   return out;
 }
 
+void keep_edges_inside_depth(LossPair& p) {
+  const int W = p.width, H = p.height;
+  if (p.depth.size() != size_t(W) * H || p.rgb_edge.size() != p.depth.size())
+    throw Error("keep_edges_inside_depth: depth and edges do not match the image");
+  const auto has = [&](size_t i) { return p.depth[i] > 0; };
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t i = size_t(y) * W + x;
+      const bool inside = x > 0 && y > 0 && x + 1 < W && y + 1 < H && has(i) && has(i - 1) && has(i + 1) &&
+                          has(i - W) && has(i + W);
+      if (!inside) p.rgb_edge[i] = 0.0f;
+    }
+}
+
 LossPair make_loss_pair(const std::vector<float>& grey, const std::vector<float>& depth, int W, int H,
                         const std::vector<float>& thermal_raw, int Wt, int Ht, double focal_ratio) {
   if (grey.size() != size_t(W) * H || depth.size() != grey.size() || thermal_raw.size() != size_t(Wt) * Ht)
@@ -30,13 +44,14 @@ LossPair make_loss_pair(const std::vector<float>& grey, const std::vector<float>
   p.grey = grey;
   p.depth = depth;
   p.rgb_edge = edge_magnitude(grey, W, H);
+  keep_edges_inside_depth(p);
   double sum = 0;
   size_t count = 0;
-  for (size_t i = 0; i < p.rgb_edge.size(); ++i)
-    if (depth[i] > 0 && p.rgb_edge[i] > 0) sum += p.rgb_edge[i], ++count;
+  for (float e : p.rgb_edge)
+    if (e > 0) sum += e, ++count;
   const double rgb_mean = count && sum > 0 ? sum / double(count) : 1.0;
-  // A of the loss: 0 where there is no depth (edge_diff and the matched scale's G*A use it as is).
-  for (size_t i = 0; i < p.rgb_edge.size(); ++i) p.rgb_edge[i] = depth[i] > 0 ? float(p.rgb_edge[i] / rgb_mean) : 0.0f;
+  // A of the loss (edge_diff and the matched scale's G*A use it as is).
+  for (float& e : p.rgb_edge) e = float(e / rgb_mean);
   double tmean = 0;
   for (float v : thermal_raw) tmean += v;
   tmean /= double(thermal_raw.size());

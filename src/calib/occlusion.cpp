@@ -99,7 +99,8 @@ LossPair without_occluded(const LossPair& pair, const Pinhole& K, const ThermalP
       occluded_pixels(pair.depth, pair.width, pair.height, K, params, pair.thermal_width, pair.thermal_height);
   LossPair p = pair;
   for (size_t i = 0; i < m.size(); ++i)
-    if (m[i]) p.depth[i] = 0, p.rgb_edge[i] = 0;
+    if (m[i]) p.depth[i] = 0;
+  keep_edges_inside_depth(p);
   return p;
 }
 

@@ -16,8 +16,9 @@ LossPair within_view(const LossPair& pair, const Pinhole& K, const ThermalParams
       glm::dvec2 q;
       const bool inside = project(params, back_project(K, x, y, p.depth[i]), q) && q.x >= margin && q.y >= margin &&
                           q.x <= x_max && q.y <= y_max;
-      if (!inside) p.depth[i] = 0, p.rgb_edge[i] = 0;
+      if (!inside) p.depth[i] = 0;
     }
+  keep_edges_inside_depth(p);
   return p;
 }
 

@@ -165,3 +165,66 @@ TEST_CASE("calib loss: the fast kernels (texel reads, row layout, the blur unrol
     WARN(taps << " taps, fast vs flat kernels: loss " << L_fast << " vs " << L_generic << (L_fast == L_generic ? " (same bits)" : ""));
   }
 }
+
+TEST_CASE("calib loss pairs: RGB edges are kept only where the pixel and its four neighbours have depth") {
+  const Scene s = make_scene(40, 30, 30, 24, 1, 7);
+  const LossPair& p = s.pairs[0];
+  const int W = p.width, H = p.height;
+  size_t kept = 0, rim = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t i = size_t(y) * W + x;
+      const auto has = [&](size_t j) { return p.depth[j] > 0; };
+      const bool inside = x > 0 && y > 0 && x + 1 < W && y + 1 < H && has(i) && has(i - 1) && has(i + 1) &&
+                          has(i - W) && has(i + W);
+      INFO("x " << x << " y " << y);
+      if (inside) {
+        CHECK(p.rgb_edge[i] > 0);
+        ++kept;
+      } else {
+        CHECK(p.rgb_edge[i] == 0);
+        rim += has(i) && x > 0 && y > 0 && x + 1 < W && y + 1 < H;
+      }
+    }
+  CHECK(kept > size_t(W * H) / 2);
+  CHECK(rim > 20);  // the holes' rims: pixels with depth whose edge is left out
+}
+
+// A skyline: depth only below it, the thermal camera a copy of the RGB one. The edges match
+// exactly at the truth, so the truth must be the loss's minimum. An RGB edge left on the rim
+// of the depth (against the sky) has no thermal counterpart and moves the minimum up.
+TEST_CASE("calib loss: at a depth rim the truth is the minimum (no one-sided RGB edge)") {
+  const int W = 48, H = 40;
+  LossConfig cfg;
+  cfg.K_rgb = {40, 40, (W - 1) / 2.0, (H - 1) / 2.0};
+  cfg.edge_scale = EdgeScale::Centred;
+  cfg.blur_taps = 11;
+  cfg.blur_sigma = 2;
+  ThermalParams truth;
+  truth.fx = truth.fy = 40;
+  truth.cx = (W - 1) / 2.0;
+  truth.cy = (H - 1) / 2.0;
+  truth.xi = {0, 0, 0, 0, 0, 0};
+  truth.dist = {0, 0, 0, 0};
+  std::vector<float> grey(size_t(W) * H), depth(grey.size()), th(grey.size());
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t i = size_t(y) * W + x;
+      const bool sky = y < 14 + 3 * std::sin(0.3 * x);
+      depth[i] = sky ? 0.0f : 5.0f;
+      grey[i] = float(sky ? 0.1 : 0.6 + 0.1 * std::sin(0.4 * x) * std::cos(0.35 * y));
+      th[i] = 22000 + 1000 * grey[i];
+    }
+  const LossPair pair = make_loss_pair(grey, depth, W, H, th, W, H, 1.0);
+  const std::vector<const LossPair*> pairs = {&pair};
+  const double at_truth = loss_reference(pairs, truth, cfg);
+  for (double d : {-0.3, 0.3}) {
+    ThermalParams up = truth, side = truth;
+    up.cy += d;
+    side.cx += d;
+    INFO("offset " << d << ": truth " << at_truth << " cy " << loss_reference(pairs, up, cfg) << " cx "
+                   << loss_reference(pairs, side, cfg));
+    CHECK(at_truth < 1e-3 * loss_reference(pairs, up, cfg));
+    CHECK(at_truth < 1e-3 * loss_reference(pairs, side, cfg));
+  }
+}

@@ -104,7 +104,12 @@ TEST_CASE("occlusion: without_occluded clears depth and RGB edges of the hidden 
       CHECK(q.rgb_edge[i] == 0);
     } else {
       CHECK(q.depth[i] == p.depth[i]);
-      CHECK(q.rgb_edge[i] == p.rgb_edge[i]);
+      // An edge is kept where its four neighbours kept their depth too (the image border
+      // has no edges).
+      const size_t x = i % W, y = i / W;
+      const bool rim = x == 0 || y == 0 || x + 1 == size_t(W) || y + 1 == size_t(H) ||
+                       !(q.depth[i - 1] > 0 && q.depth[i + 1] > 0 && q.depth[i - W] > 0 && q.depth[i + W] > 0);
+      CHECK(q.rgb_edge[i] == (rim ? 0.0f : p.rgb_edge[i]));
     }
   }
   CHECK(hidden > 0);

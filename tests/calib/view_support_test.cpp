@@ -60,7 +60,10 @@ TEST_CASE("view support: keeps exactly the pixels landing at least the margin in
         const bool inside = q.x >= margin && q.y >= margin && q.x <= Wt - 1 - margin && q.y <= Ht - 1 - margin;
         if (inside) {
           CHECK(s.depth[i] == pair.depth[i]);
-          CHECK(s.rgb_edge[i] == pair.rgb_edge[i]);
+          // An edge is kept where its four neighbours kept their depth too.
+          const bool rim = x == 0 || y == 0 || x + 1 == W || y + 1 == H ||
+                           !(s.depth[i - 1] > 0 && s.depth[i + 1] > 0 && s.depth[i - W] > 0 && s.depth[i + W] > 0);
+          CHECK(s.rgb_edge[i] == (rim ? 0.0f : pair.rgb_edge[i]));
           ++kept;
         } else {
           CHECK(s.depth[i] == 0.0f);

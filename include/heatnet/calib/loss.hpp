@@ -12,10 +12,10 @@
 // so the loss compares gradient magnitudes: E(p) = |grad R|(p) - |grad S|(p) where p and its
 // four neighbours have M0 = 1; E(p) = |grad R|(p) where p has depth but not all five are
 // sampled (else pushing RGB pixels out of the thermal image would lower the loss: with a
-// constant-N mean it did, and focal lengths grew 10-30% on the synthetic rig); E = 0 without
-// depth and on the image border.
+// constant-N mean it did, and focal lengths grew 10-30% on the synthetic rig); E = 0 unless p
+// and its four neighbours have depth (keep_edges_inside_depth), and on the image border.
 // Normalisation (constants, independent of the parameters): R is grey in [0, 1] divided by
-// the mean |grad R| over the pixels with depth; the thermal image (raw counts less their mean)
+// the mean |grad R| over the pixels A keeps; the thermal image (raw counts less their mean)
 // is multiplied by (f_rgb / f_thermal_initial) / mean |grad T| (on the thermal grid): one RGB
 // pixel spans about f_thermal / f_rgb thermal pixels, so both edge maps have mean about 1 per
 // RGB pixel.
@@ -39,7 +39,7 @@ struct LossPair {
   int width = 0, height = 0;            // RGB grid
   std::vector<float> grey;              // RGB as grey in [0, 1] (kept for the pyramid)
   std::vector<float> depth;             // metres, 0 = none
-  std::vector<float> rgb_edge;          // |grad R| normalised, 0 on the border and without depth
+  std::vector<float> rgb_edge;          // |grad R| normalised, 0 unless it and its 4 neighbours have depth
   int thermal_width = 0, thermal_height = 0;
   std::vector<float> thermal;           // normalised thermal values
 };
@@ -76,6 +76,13 @@ struct LossConfig {
 
 // |grad| of an image by central differences (0 on the one-pixel border), sqrt(gx^2+gy^2+1e-6).
 std::vector<float> edge_magnitude(const std::vector<float>& img, int width, int height);
+// Zeroes the RGB edges A except where the pixel and its four neighbours have depth. The
+// thermal edge |grad S| needs all five sampled, so an RGB edge on the rim of the depth (the
+// skyline, a masked occlusion) has no thermal counterpart by construction and drags the
+// thermal edges outward: with true depth that bias held fy 0.7% short and ty 2 cm off on the
+// small synthetic rig. SGBM depth hid it (its support spills a few pixels past a silhouette).
+// The rim is fixed by the depth, not by the parameters, so A stays constant for a stage.
+void keep_edges_inside_depth(LossPair& p);
 // Builds a LossPair from grey RGB in [0, 1], depth in metres and raw thermal counts.
 // `focal_ratio` is f_rgb / f_thermal of the initial guess (the scale of the thermal edges).
 LossPair make_loss_pair(const std::vector<float>& grey, const std::vector<float>& depth, int width, int height,
