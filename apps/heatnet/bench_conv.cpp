@@ -69,7 +69,7 @@ Against time_against(const std::string& spec, int repeats, const std::function<v
 
 void run_conv_benchmarks(gpu::Device& dev, const FmaPeak& peak, const std::vector<std::string>& paths,
                          const std::vector<int>& batches, const std::string& only, int repeats, nlohmann::json& results,
-                         const std::string& against) {
+                         const std::string& against, const std::string& pass_only) {
   gpu::Stream& stream = dev.stream();
   const bool cpu = dev.profile().is_cpu;
   for (int n : batches) {
@@ -101,6 +101,7 @@ void run_conv_benchmarks(gpu::Device& dev, const FmaPeak& peak, const std::vecto
                                                stream.sync();
                                              }});
         for (const Pass& pass : passes) {
+          if (std::string(pass.name).find(pass_only) == std::string::npos) continue;
           if (!against.empty()) {
             const Against a = time_against(against, reps, pass.run);
             const double po = flops / a.old_cpu / 1e9 / peak.gflops_per_cpu_second;
@@ -142,6 +143,8 @@ void add_bench_conv(CLI::App& bench) {
   cmd->add_option("--paths", *paths, "Paths to measure: reference, cpu-device, gpu (default cpu-device)")
       ->check(CLI::IsMember({"reference", "cpu-device", "gpu"}));
   cmd->add_option("--batch", *batches, "Batch sizes (default 4 1)")->check(CLI::Range(1, 64));
+  auto pass_only = std::make_shared<std::string>();
+  cmd->add_option("--pass", *pass_only, "Only passes whose name contains this text (forward, grad-input, grad-weight)");
   auto against = std::make_shared<std::string>();
   cmd->add_option("--against", *against,
                   "Also time each pass with this environment switch (NAME: set to 1; or NAME=VALUE) set, the two "
@@ -158,7 +161,7 @@ void add_bench_conv(CLI::App& bench) {
       std::printf("\n");
     }
     nlohmann::json results = nlohmann::json::array();
-    run_conv_benchmarks(dev, peak, *paths, *batches, *only, *repeats, results, *against);
+    run_conv_benchmarks(dev, peak, *paths, *batches, *only, *repeats, results, *against, *pass_only);
     if (!dev.stream().timings().empty()) {  // HEATNET_PROFILE=1: device time by kernel, all runs
       std::printf("\ndevice time by kernel (HEATNET_PROFILE, every run above):\n");
       for (const auto& [name, t] : dev.stream().timings())

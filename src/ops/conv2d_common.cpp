@@ -7,6 +7,7 @@
 #include "heatnet/error.hpp"
 #include "ops/chunked_dispatch.hpp"
 #include "ops/conv2d_internal.hpp"
+#include "ops/env_switch.hpp"
 
 namespace heatnet::ops::conv {
 
@@ -97,11 +98,21 @@ void split_k(const Tensor& out, int64_t N, int64_t chunk, int64_t splits, int64_
       int64_t n0 = c * chunk, nb = std::min(chunk, N - n0);
       fn(n0, nb, pb, pb.off + u32((c - g0) * splits * slice), u32(splits));
     }
-    gpu::Kernel& k = dev.kernels().get(g0 == 0 ? "conv2d/reduce_splits" : "conv2d/reduce_splits_add");
     check_loop_trips(dev, gc * splits, "the split reduction");
     ConvPush push{};
     push.off0 = pb.off, push.off1 = ob.off, push.splits = u32(gc * splits), push.count = u32(slice);
-    dev.stream().dispatch(k, {pb.span, ob.span}, push, dev.stream().groups_for(k, uint64_t(slice)));
+    // A vec4 a lane where the slices are whole vec4s (the same sums in the same order: the
+    // same bits); HEATNET_CONV_RSPLIT_LEGACY=1 brings back the float kernel.
+    const bool vec = slice % 4 == 0 && pb.off % 4 == 0 && ob.off % 4 == 0 &&
+                     !detail::env_switch("HEATNET_CONV_RSPLIT_LEGACY");
+    if (vec) {
+      gpu::Kernel& k = dev.kernels().get(g0 == 0 ? "conv2d/reduce_splits_vec" : "conv2d/reduce_splits_vec_add");
+      dev.stream().dispatch(k, {gpu::texel(pb.span, VK_FORMAT_R32G32B32A32_SFLOAT), ob.span}, push,
+                            dev.stream().groups_for(k, uint64_t(slice / 4)));
+    } else {
+      gpu::Kernel& k = dev.kernels().get(g0 == 0 ? "conv2d/reduce_splits" : "conv2d/reduce_splits_add");
+      dev.stream().dispatch(k, {pb.span, ob.span}, push, dev.stream().groups_for(k, uint64_t(slice)));
+    }
   }
 }
 

@@ -1,0 +1,72 @@
+// conv2d grad-weight on the cpu-device path, seventh round (issue 3): each new kernel against
+// the one its switch brings back, bit for bit where the adds are the same, else against the
+// double-precision CPU reference.
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+#include "heatnet/ops/conv2d.hpp"
+#include "small_chunks.hpp"
+#include "support/op_check.hpp"
+#include "support/reference_conv.hpp"
+#include "support/test_helpers.hpp"
+
+using namespace heatnet;
+using heatnet::ops::ConvPath;
+using heatnet::test::ConvShape;
+
+namespace {
+
+// Several grad-weight splits (rows / 8 > 1), 1x1 and 3x3, odd and even column vec4 counts,
+// channel counts that leave ragged tiles, the RGB stem's C = 3 at stride 2.
+const std::vector<ConvShape> kShapes = {
+    {2, 8, 16, 20, 12, 3, 3, 1, 1, 1, 1, 1, 1},
+    {2, 12, 16, 16, 20, 3, 3, 1, 1, 1, 1, 1, 1},
+    {1, 16, 32, 32, 16, 1, 1, 1, 1, 0, 0, 1, 1},
+    {1, 40, 8, 8, 36, 1, 1, 1, 1, 0, 0, 1, 1},
+    {2, 3, 30, 32, 10, 7, 7, 2, 2, 3, 3, 1, 1},
+    {1, 7, 12, 12, 33, 3, 3, 1, 1, 2, 2, 2, 2},
+};
+
+ops::Conv2dParams params_of(const ConvShape& s) { return {s.sh, s.sw, s.ph, s.pw, s.dh, s.dw}; }
+
+struct Problem {
+  ConvShape s;
+  Tensor x, w, dy;
+  explicit Problem(const ConvShape& shape, uint32_t seed)
+      : s(shape),
+        x(Tensor::from({s.N, s.C, s.H, s.W}, test::random_floats(s.x_size(), seed))),
+        w(Tensor::from({s.K, s.C, s.R, s.S}, test::random_floats(s.w_size(), seed + 1))),
+        dy(Tensor::from({s.N, s.K, s.P(), s.Q()}, test::random_floats(s.y_size(), seed + 2))) {}
+  std::vector<float> grad_weight() const {
+    return ops::conv2d_backward(dy, x, w, false, true, false, params_of(s), ConvPath::CpuDevice)
+        .grad_weight.to_vector<float>();
+  }
+  std::vector<float> grad_bias() const {
+    return ops::conv2d_backward(dy, x, w, false, false, true, params_of(s), ConvPath::CpuDevice)
+        .grad_bias.to_vector<float>();
+  }
+};
+
+std::string describe(const ConvShape& s) {
+  return std::to_string(s.N) + "x" + std::to_string(s.C) + "x" + std::to_string(s.H) + "x" + std::to_string(s.W) +
+         " K=" + std::to_string(s.K) + " " + std::to_string(s.R) + "x" + std::to_string(s.S);
+}
+
+}  // namespace
+
+// The split partials summed a vec4 a lane: the same sums in the same order as the float kernel.
+TEST_CASE("conv2d grad-weight split sums by vec4s give the float kernel's bits") {
+  uint32_t seed = 900;
+  for (const ConvShape& s : kShapes) {
+    INFO(describe(s));
+    Problem p(s, seed += 10);
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_RSPLIT_LEGACY", [&] { return p.grad_weight(); }));
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_RSPLIT_LEGACY", [&] { return p.grad_bias(); }));
+  }
+  // Bindings of 8192 floats: one image a chunk, groups of chunks added to the last (ACCUMULATE).
+  test::SmallChunks small(8192);
+  Problem p({6, 8, 12, 12, 32, 3, 3, 1, 1, 1, 1, 1, 1}, 77);
+  CHECK(test::same_bits_as_legacy("HEATNET_CONV_RSPLIT_LEGACY", [&] { return p.grad_weight(); }));
+}
