@@ -36,6 +36,7 @@ static nlohmann::json to_json(const gpu::DeviceProfile& d, uint32_t index) {
         {"float_atomic_add", d.float_atomic_add},
         {"fp16_arithmetic", d.fp16_arithmetic},
         {"storage_16bit", d.storage_16bit},
+        {"int64", d.int64},
         {"cooperative_matrix", d.cooperative_matrix},
         {"buffer_device_address", d.buffer_device_address}}},
   };

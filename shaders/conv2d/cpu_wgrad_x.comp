@@ -1,6 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
+#ifdef STORE64
+#extension GL_ARB_gpu_shader_int64 : require
+#endif
 // CPU-device (lavapipe) grad-weight over the shifted pack (tap_push.glsl):
 //   dw[k][c][r][s] = sum over (n, p, q) of dy[n][k][p][q] * xs[n][c][s][p*sh + r*dh][q],
 // a GEMM whose reduction runs along aligned vec4s of q (Q % 4 == 0): no bounds checks in
@@ -23,7 +26,16 @@ layout(rgba32f, binding = 1) readonly uniform imageBuffer xs;  // shifted pack o
 #ifdef VEC_PART
 // C*R*S % 4 == 0 and off2 % 4 == 0 (the host checks): each 4 columns stored as one vec4
 // (every per-lane store is a scatter in llvmpipe; short reductions spend much on them).
+#ifdef STORE64
+// ... as two 64-bit halves: llvmpipe stores a lane's vector one component at a time, each with
+// its own bounds check, so 4 floats in 2 components cost about half as much (shaderInt64).
+layout(std430, binding = 2) writeonly buffer Part4 { u64vec2 part4[]; };
+#define HN_PART4(a, b, c, d) \
+  u64vec2(packUint2x32(uvec2(floatBitsToUint(a), floatBitsToUint(b))), packUint2x32(uvec2(floatBitsToUint(c), floatBitsToUint(d))))
+#else
 layout(std430, binding = 2) writeonly buffer Part4 { vec4 part4[]; };
+#define HN_PART4(a, b, c, d) vec4(a, b, c, d)
+#endif
 #else
 layout(std430, binding = 2) writeonly buffer Part { float part[]; };
 #endif
@@ -166,7 +178,7 @@ void main() {
     [[unroll]] for (int j = 0; j < TC; j += 4)
       if (col0 + uint(j) < crs)
         part4[(base + (k0 + uint(t)) * crs + col0 + uint(j)) / 4u] =
-            vec4(HN_SUM(acc[t][j]), HN_SUM(acc[t][j + 1]), HN_SUM(acc[t][j + 2]), HN_SUM(acc[t][j + 3]));
+            HN_PART4(HN_SUM(acc[t][j]), HN_SUM(acc[t][j + 1]), HN_SUM(acc[t][j + 2]), HN_SUM(acc[t][j + 3]));
   }
 #else
   [[unroll]] for (int t = 0; t < TK; t++) {

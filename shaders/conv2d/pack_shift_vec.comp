@@ -1,6 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
+#ifdef STORE64
+#extension GL_ARB_gpu_shader_int64 : require
+#endif
 // pack_shift_grid.comp's shifted pack (the same values) read by vec4s, for sources whose rows
 // are whole vec4s (W % 4 == 0, off0 % 4 == 0) and column strides SW = 1 or 2: an output vec4
 // takes its 4 columns w = q*SW + s*dw - pw out of the 2 (SW = 1) or 3 (SW = 2) aligned source
@@ -13,7 +16,15 @@
 #endif
 layout(local_size_x = 64) in;
 layout(rgba32f, binding = 0) readonly uniform imageBuffer src;
+#ifdef STORE64
+// Each vec4 stored as two 64-bit halves (shaderInt64): llvmpipe stores a lane's vector one
+// component at a time, each with its own bounds check, so 2 components cost about half of 4.
+layout(std430, binding = 1) writeonly buffer Dst { u64vec2 dst[]; };
+#define HN_OUT(v) u64vec2(packUint2x32(floatBitsToUint(v.xy)), packUint2x32(floatBitsToUint(v.zw)))
+#else
 layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
+#define HN_OUT(v) (v)
+#endif
 void main() {
   const uint q4 = gl_WorkGroupID.x * 8u + (gl_LocalInvocationID.x & 7u), plane = gl_WorkGroupID.z;
   if (q4 >= pc.Q4v) return;
@@ -52,6 +63,6 @@ void main() {
 #endif
       [[unroll]] for (int j = 0; j < 4; j++) v[j] = in_row[j] ? v[j] : 0.0;
     }
-    dst[(plane * pc.Hp + row) * pc.Q4v + q4] = v;
+    dst[(plane * pc.Hp + row) * pc.Q4v + q4] = HN_OUT(v);
   }
 }

@@ -194,7 +194,7 @@ void Device::create_logical_device() {
   }
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
   features.pNext = &f11;
-  features.features.shaderInt64 = VK_FALSE;
+  features.features.shaderInt64 = profile_.int64;
 
   float priority = 1.0f;
   VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};

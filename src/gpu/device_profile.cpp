@@ -130,6 +130,7 @@ DeviceProfile read_profile(VkPhysicalDevice physical, bool force_staging) {
   d.float_atomic_add = has_atomic_float && atomic_float.shaderBufferFloat32AtomicAdd;
   d.fp16_arithmetic = f12.shaderFloat16;
   d.storage_16bit = f11.storageBuffer16BitAccess;
+  d.int64 = features.features.shaderInt64;
   d.cooperative_matrix = has(extensions, "VK_KHR_cooperative_matrix") ||
                          has(extensions, "VK_NV_cooperative_matrix");
   d.buffer_device_address = f12.bufferDeviceAddress;

@@ -77,6 +77,10 @@ bool vpack_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV
 // HEATNET_CONV_RAWW_LEGACY=1 brings back the pack_taps_1x1 pass.
 bool raww_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_RAWW_LEGACY"); }
 
+// Grad-weight's and pack_shift_vec's vec4 stores made as two 64-bit halves (cpu_wgrad_*v64,
+// pack_shift_vec*_64: the same values); HEATNET_CONV_STORE64_LEGACY=1 brings back vec4 stores.
+bool store64_legacy() { return detail::env_switch("HEATNET_CONV_STORE64_LEGACY"); }
+
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
 // A convolution as the kernels see it (tap_push.glsl): source C x H x W, output K x P x Q.
@@ -134,8 +138,10 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
   if (!taps_legacy() && out.b.off == 0 && planes <= 65535 && pr.Hp() <= 8 * kMaxLoopTrips) {
     // pack_shift_vec: vec4 loads where the source rows are whole vec4s (the same values).
     const bool vec = !vpack_legacy() && pr.W % 4 == 0 && sb.off % 4 == 0 && (pr.sw == 1 || pr.sw == 2);
-    gpu::Kernel& k = dev.kernels().get(vec ? (pr.sw == 1 ? "conv2d/pack_shift_vec1" : "conv2d/pack_shift_vec2")
-                                           : "conv2d/pack_shift_grid");
+    // ... stored as 64-bit halves where the device has shaderInt64 (the same values).
+    const char* s64 = dev.profile().int64 && !store64_legacy() ? "_64" : "";
+    gpu::Kernel& k = dev.kernels().get(vec ? std::string(pr.sw == 1 ? "conv2d/pack_shift_vec1" : "conv2d/pack_shift_vec2") + s64
+                                           : std::string("conv2d/pack_shift_grid"));
     dev.stream().dispatch(k, {gpu::texel(sb.span, vec ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT), out.b.span},
                           push, {ceil_div(pr.Q4v(), 8), 1, u32(planes)});
   } else {
@@ -279,7 +285,9 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   gpu::Kernel& k = dev.kernels().get(pre + tname);
   // vec4 stores of the sums (measured 1.0-1.2x): whole vec4s of columns, aligned slices.
   const bool vec_part = !taps_legacy() && !wcols_legacy() && !vecout_legacy() && g.crs() % 4 == 0 && tile.tc % 4 == 0;
-  gpu::Kernel* kv = vec_part ? &dev.kernels().get(pre + "v" + tname) : nullptr;
+  // ... as 64-bit pairs (u64vec2) where the device has shaderInt64 (the same values).
+  const bool store64 = vec_part && dev.profile().int64 && !store64_legacy();
+  gpu::Kernel* kv = vec_part ? &dev.kernels().get(pre + (store64 ? "v64" : "v") + tname) : nullptr;
   const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
   const uint32_t gy = lane_k ? 1 : u32(kblocks);
   // Enough workgroups for every core (and a few more for balance), at least 8 rows each.

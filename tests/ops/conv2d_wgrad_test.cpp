@@ -70,3 +70,21 @@ TEST_CASE("conv2d grad-weight split sums by vec4s give the float kernel's bits")
   Problem p({6, 8, 12, 12, 32, 3, 3, 1, 1, 1, 1, 1, 1}, 77);
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_RSPLIT_LEGACY", [&] { return p.grad_weight(); }));
 }
+
+// Grad-weight sums and the shifted pack stored as 64-bit halves (shaderInt64): the same values.
+TEST_CASE("conv2d cpu-device 64-bit stores give the vec4 stores' bits") {
+  uint32_t seed = 950;
+  for (const ConvShape& s : kShapes) {
+    INFO(describe(s));
+    Problem p(s, seed += 10);
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_STORE64_LEGACY", [&] { return p.grad_weight(); }));
+    // The forward and grad-input read the pack too.
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_STORE64_LEGACY", [&] {
+      return ops::conv2d(p.x, p.w, nullptr, params_of(s), ConvPath::CpuDevice).to_vector<float>();
+    }));
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_STORE64_LEGACY", [&] {
+      return ops::conv2d_backward(p.dy, p.x, p.w, true, false, false, params_of(s), ConvPath::CpuDevice)
+          .grad_input.to_vector<float>();
+    }));
+  }
+}

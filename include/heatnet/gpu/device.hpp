@@ -41,6 +41,7 @@ struct DeviceProfile {
   bool float_atomic_add = false;     // VK_EXT_shader_atomic_float, shaderBufferFloat32AtomicAdd
   bool fp16_arithmetic = false;      // shaderFloat16
   bool storage_16bit = false;        // storageBuffer16BitAccess
+  bool int64 = false;                // shaderInt64 (conv2d grad-weight stores 64-bit pairs on CPU devices)
   bool cooperative_matrix = false;   // VK_KHR_cooperative_matrix or VK_NV_cooperative_matrix
   bool buffer_device_address = false;
   bool push_descriptors = false;
