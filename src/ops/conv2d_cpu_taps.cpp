@@ -34,15 +34,24 @@ DirectTile direct_tile(int64_t K, int64_t q4v, bool exact_c) {
 struct WgradTile {
   int64_t tk, tc;
 };
+// HEATNET_CONV_WTILE_LEGACY=1: the fifth round's grad-weight tiles.
+bool wtile_legacy() { return detail::env_switch("HEATNET_CONV_WTILE_LEGACY"); }
 WgradTile wgrad_tile(int64_t K, bool one_tap) {
   if (const char* e = std::getenv("HEATNET_WGRAD_TILE")) {
     WgradTile t{};
     if (std::sscanf(e, "k%" SCNd64 "_c%" SCNd64, &t.tk, &t.tc) == 2) return t;
   }
-  // k16_c8 measured best of the four on the benchmark layers, k16_c16 1.01-1.13x faster than
-  // it on the 1x1 ones (most at batch 1), k16_c4 1.15-1.35x slower everywhere.
-  if (one_tap && K > 8) return {16, 16};
-  return {K <= 8 ? 8 : 16, 8};
+  // Fifth round: k16_c8 measured best of the four on the benchmark layers, k16_c16 1.01-1.13x
+  // faster than it on the 1x1 ones (most at batch 1), k16_c4 1.15-1.35x slower everywhere.
+  if (wtile_legacy()) {
+    if (one_tap && K > 8) return {16, 16};
+    return {K <= 8 ? 8 : 16, 8};
+  }
+  // Seventh round (with the 64-bit stores and the vec4 split sums): fewer gathers a product (a
+  // lane's TK + TC operand vec4s a step for TK * TC sums): k32_c16 on 1x1, k16_c16 elsewhere.
+  if (K <= 8) return {8, 8};
+  if (one_tap && K > 16) return {32, 16};
+  return {16, 16};
 }
 
 // The kernels below before their loops were flattened (nested tap / row loops, cpu_direct's

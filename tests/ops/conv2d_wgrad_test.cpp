@@ -27,6 +27,8 @@ const std::vector<ConvShape> kShapes = {
     {1, 40, 8, 8, 36, 1, 1, 1, 1, 0, 0, 1, 1},
     {2, 3, 30, 32, 10, 7, 7, 2, 2, 3, 3, 1, 1},
     {1, 7, 12, 12, 33, 3, 3, 1, 1, 2, 2, 2, 2},
+    {1, 64, 8, 8, 80, 1, 1, 1, 1, 0, 0, 1, 1},   // 1x1 with a ragged last 32-channel block
+    {1, 3, 32, 32, 40, 7, 7, 2, 2, 3, 3, 1, 1},  // the stem's taps, ragged 16-channel blocks
 };
 
 ops::Conv2dParams params_of(const ConvShape& s) { return {s.sh, s.sw, s.ph, s.pw, s.dh, s.dw}; }
@@ -87,4 +89,20 @@ TEST_CASE("conv2d cpu-device 64-bit stores give the vec4 stores' bits") {
           .grad_input.to_vector<float>();
     }));
   }
+}
+
+// The seventh round's grad-weight tiles (k32_c16 on 1x1, k16_c16 elsewhere) and the fifth's.
+TEST_CASE("conv2d cpu-device grad-weight tiles match the CPU reference") {
+  uint32_t seed = 990;
+  for (const char* legacy : {"0", "1"}) {
+    setenv("HEATNET_CONV_WTILE_LEGACY", legacy, 1);
+    for (const ConvShape& s : kShapes) {
+      INFO(describe(s) << " HEATNET_CONV_WTILE_LEGACY=" << legacy);
+      Problem p(s, seed += 10);
+      std::vector<double> ref = test::ref_conv_grad_weight(s, test::to_double(test::random_floats(s.y_size(), seed + 2)),
+                                                           test::to_double(test::random_floats(s.x_size(), seed)));
+      CHECK(test::rel_l2(p.grad_weight(), ref) <= 1e-5);
+    }
+  }
+  unsetenv("HEATNET_CONV_WTILE_LEGACY");
 }
