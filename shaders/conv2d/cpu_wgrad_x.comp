@@ -23,7 +23,7 @@ layout(local_size_x = 64) in;
 // imageLoad, not texelFetch: llvmpipe inlines it (see cpu_direct.comp).
 layout(rgba32f, binding = 0) readonly uniform imageBuffer dy;  // rows of Q4v vec4s
 layout(rgba32f, binding = 1) readonly uniform imageBuffer xs;  // shifted pack of x
-#ifdef VEC_PART
+#if defined(VEC_PART) || defined(PART_T)
 // C*R*S % 4 == 0 and off2 % 4 == 0 (the host checks): each 4 columns stored as one vec4
 // (every per-lane store is a scatter in llvmpipe; short reductions spend much on them).
 #ifdef STORE64
@@ -172,7 +172,18 @@ void main() {
 #define HN_SUM(a) dot(a, vec4(1.0))
 #endif
   const uint base = pc.off2 + gl_WorkGroupID.z * pc.K * crs;
-#ifdef VEC_PART
+#if defined(PART_T)
+  // A partial slice laid out [column][k] (K % 4 == 0, off2 % 4 == 0: the host checks), so a
+  // column's TK sums are whole vec4s where C*R*S is not (the stem's 147); reduce_splits_t
+  // writes them back as [k][column].
+  [[unroll]] for (int j = 0; j < TC; j++) {
+    if (col0 + uint(j) >= crs) break;
+    [[unroll]] for (int t = 0; t < TK; t += 4)
+      if (k0 + uint(t) < pc.K)
+        part4[(base + (col0 + uint(j)) * pc.K + k0 + uint(t)) / 4u] =
+            HN_PART4(HN_SUM(acc[t][j]), HN_SUM(acc[t + 1][j]), HN_SUM(acc[t + 2][j]), HN_SUM(acc[t + 3][j]));
+  }
+#elif defined(VEC_PART)
   [[unroll]] for (int t = 0; t < TK; t++) {
     if (k0 + uint(t) >= pc.K) break;
     [[unroll]] for (int j = 0; j < TC; j += 4)

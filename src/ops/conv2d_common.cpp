@@ -75,6 +75,14 @@ void check_loop_trips(const gpu::Device& dev, int64_t trips, const char* what) {
 }
 
 void split_k(const Tensor& out, int64_t N, int64_t chunk, int64_t splits, int64_t min_splits, const SplitFn& fn) {
+  split_k_rows(out, 0, N, chunk, splits, min_splits,
+               [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp, bool) {
+                 fn(n0, nb, part, out_off, sp);
+               });
+}
+
+void split_k_rows(const Tensor& out, int64_t rows, int64_t N, int64_t chunk, int64_t splits, int64_t min_splits,
+                  const SplitFnRows& fn) {
   gpu::Device& dev = out.storage()->device();
   const auto& prof = dev.profile();
   int64_t chunks = (N + chunk - 1) / chunk, slice = out.numel();
@@ -83,7 +91,7 @@ void split_k(const Tensor& out, int64_t N, int64_t chunk, int64_t splits, int64_
   splits = std::clamp<int64_t>(std::max(splits, min_splits), 1, std::max(min_splits, room / (slice * chunks)));
   if (chunks * splits == 1) {
     Bound b = bind(out);
-    fn(0, N, b, b.off, 1);
+    fn(0, N, b, b.off, 1, false);
     return;
   }
   // The partials of `held` chunks fit one binding; more chunks (a large batch of large
@@ -92,15 +100,25 @@ void split_k(const Tensor& out, int64_t N, int64_t chunk, int64_t splits, int64_
   const int64_t held = std::min(chunks, std::max<int64_t>(1, room / (slice * splits)));
   Tensor part(dev, {held * splits, slice});
   Bound pb = bind(part), ob = bind(out);
+  // Transposed slices ([column][row], rows % 4 == 0) summed by reduce_splits_t, a vec4 of rows a
+  // lane: the same sums in the same order as the other kernels.
+  const bool transposed = rows > 0 && rows % 4 == 0 && slice % rows == 0 && pb.off % 4 == 0;
   for (int64_t g0 = 0; g0 < chunks; g0 += held) {
     const int64_t gc = std::min(held, chunks - g0);
     for (int64_t c = g0; c < g0 + gc; ++c) {
       int64_t n0 = c * chunk, nb = std::min(chunk, N - n0);
-      fn(n0, nb, pb, pb.off + u32((c - g0) * splits * slice), u32(splits));
+      fn(n0, nb, pb, pb.off + u32((c - g0) * splits * slice), u32(splits), transposed);
     }
     check_loop_trips(dev, gc * splits, "the split reduction");
     ConvPush push{};
     push.off0 = pb.off, push.off1 = ob.off, push.splits = u32(gc * splits), push.count = u32(slice);
+    if (transposed) {
+      push.K = u32(rows), push.cols = u32(slice / rows);
+      gpu::Kernel& k = dev.kernels().get(g0 == 0 ? "conv2d/reduce_splits_t" : "conv2d/reduce_splits_t_add");
+      dev.stream().dispatch(k, {gpu::texel(pb.span, VK_FORMAT_R32G32B32A32_SFLOAT), ob.span}, push,
+                            dev.stream().groups_for(k, uint64_t(slice / 4)));
+      continue;
+    }
     // A vec4 a lane where the slices are whole vec4s (the same sums in the same order: the
     // same bits); HEATNET_CONV_RSPLIT_LEGACY=1 brings back the float kernel.
     const bool vec = slice % 4 == 0 && pb.off % 4 == 0 && ob.off % 4 == 0 &&

@@ -297,20 +297,27 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   // ... as 64-bit pairs (u64vec2) where the device has shaderInt64 (the same values).
   const bool store64 = vec_part && dev.profile().int64 && !store64_legacy();
   gpu::Kernel* kv = vec_part ? &dev.kernels().get(pre + (store64 ? "v64" : "v") + tname) : nullptr;
+  // Columns that are not whole vec4s (the stem: C*R*S = 147) and split partials: each slice
+  // written [column][k] as 64-bit pairs of whole vec4s of k (cpu_wgrad_*t64), reduce_splits_t
+  // writing dw back; HEATNET_CONV_PART_T_LEGACY=1 brings back the float stores.
+  const bool part_t = !vec_part && !taps_legacy() && !wcols_legacy() && dev.profile().int64 && !store64_legacy() &&
+                      g.K % 4 == 0 && tile.tk % 4 == 0 && !detail::env_switch("HEATNET_CONV_PART_T_LEGACY");
+  gpu::Kernel* kt = part_t ? &dev.kernels().get(pre + "t64" + tname) : nullptr;
   const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
   const uint32_t gy = lane_k ? 1 : u32(kblocks);
   // Enough workgroups for every core (and a few more for balance), at least 8 rows each.
   const int64_t rows = std::min(chunk, g.N) * g.P;
   const int64_t want = (32 + int64_t(gx) * gy - 1) / (int64_t(gx) * gy);
   const int64_t splits = std::clamp<int64_t>(want, 1, std::max<int64_t>(1, rows / 8));
-  split_k(dw, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
-          [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp) {
+  split_k_rows(dw, part_t ? g.K : 0, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
+          [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp, bool transposed) {
             Packed xs = pack_shift(pr, x, n0, nb);
             Bound yb = bind(dy, n0 * yi, nb * yi);
             TapPush push = pr.push();
             push.N = u32(nb), push.off0 = yb.off, push.off1 = xs.b.off, push.off2 = out_off;
             push.split_rows = ceil_div(nb * g.P, sp);
-            dev.stream().dispatch(kv && out_off % 4 == 0 ? *kv : k,
+            gpu::Kernel& kernel = transposed ? *kt : kv && out_off % 4 == 0 ? *kv : k;
+            dev.stream().dispatch(kernel,
                                   {gpu::texel(yb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
                                    gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT), part.span},
                                   push, {gx, gy, sp});

@@ -74,6 +74,13 @@ using SplitFn = std::function<void(int64_t n0, int64_t nb, const Bound& part, ui
 int64_t binding_elements(const gpu::DeviceProfile& prof);
 
 void split_k(const Tensor& out, int64_t N, int64_t chunk, int64_t splits, int64_t min_splits, const SplitFn& fn);
+// split_k for out viewed as `rows` rows: where partials are used, rows % 4 == 0 and the binding
+// allows, fn is told (transposed = true) to write each slice as [column][row], whole vec4s of
+// rows, and reduce_splits_t sums them back into out's [row][column] layout (the same sums).
+using SplitFnRows = std::function<void(int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t splits,
+                                       bool transposed)>;
+void split_k_rows(const Tensor& out, int64_t rows, int64_t N, int64_t chunk, int64_t splits, int64_t min_splits,
+                  const SplitFnRows& fn);
 
 // grad-bias for every path: a fixed-order reduction over n, p, q.
 Tensor bias_grad(const Tensor& grad_out);

@@ -106,3 +106,17 @@ TEST_CASE("conv2d cpu-device grad-weight tiles match the CPU reference") {
   }
   unsetenv("HEATNET_CONV_WTILE_LEGACY");
 }
+
+// Partials written [column][k] where C*R*S % 4 != 0 (the stem): the same sums in the same
+// order, so the float stores' bits; with groups of batch chunks too (ACCUMULATE).
+TEST_CASE("conv2d grad-weight transposed partials give the float stores' bits") {
+  uint32_t seed = 1100;
+  for (const ConvShape& s : kShapes) {
+    INFO(describe(s));
+    Problem p(s, seed += 10);
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_PART_T_LEGACY", [&] { return p.grad_weight(); }));
+  }
+  test::SmallChunks small(8192);
+  Problem p({6, 3, 24, 24, 16, 7, 7, 2, 2, 3, 3, 1, 1}, 78);
+  CHECK(test::same_bits_as_legacy("HEATNET_CONV_PART_T_LEGACY", [&] { return p.grad_weight(); }));
+}
