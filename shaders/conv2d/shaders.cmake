@@ -38,6 +38,16 @@ heatnet_shader(NAME conv2d/pack_shift_vec1 SOURCE pack_shift_vec.comp DEFINES SW
 heatnet_shader(NAME conv2d/pack_shift_vec2 SOURCE pack_shift_vec.comp DEFINES SW=2)
 heatnet_shader(NAME conv2d/pack_shift_vec1_64 SOURCE pack_shift_vec.comp DEFINES SW=1 STORE64)
 heatnet_shader(NAME conv2d/pack_shift_vec2_64 SOURCE pack_shift_vec.comp DEFINES SW=2 STORE64)
+# pack_shift_taps_w{SW}_s{S}_d{DW}_p{PW}: all S taps of a row a lane (src/ops/conv2d_cpu_taps.cpp
+# lists the same (SW, S, DW, PW): 3x3 padding 1, 3x3 dilation 2 padding 2, the 7x7/2 stem).
+foreach(t "1;3;1;1" "1;3;2;2" "2;7;1;3")
+  list(GET t 0 sw)
+  list(GET t 1 s)
+  list(GET t 2 dw)
+  list(GET t 3 pw)
+  heatnet_shader(NAME conv2d/pack_shift_taps_w${sw}_s${s}_d${dw}_p${pw}_64 SOURCE pack_shift_taps.comp
+                 DEFINES SW=${sw} NS=${s} DW=${dw} PW=${pw} STORE64)
+endforeach()
 heatnet_shader(NAME conv2d/pack_taps SOURCE pack_taps.comp)
 heatnet_shader(NAME conv2d/pack_taps_grid SOURCE pack_taps_grid.comp)
 heatnet_shader(NAME conv2d/pack_taps_1x1 SOURCE pack_taps_1x1.comp)

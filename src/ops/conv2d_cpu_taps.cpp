@@ -7,6 +7,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <string>
 
 #include "env_switch.hpp"
@@ -149,6 +150,24 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
     const bool vec = !vpack_legacy() && pr.W % 4 == 0 && sb.off % 4 == 0 && (pr.sw == 1 || pr.sw == 2);
     // ... stored as 64-bit halves where the device has shaderInt64 (the same values).
     const char* s64 = dev.profile().int64 && !store64_legacy() ? "_64" : "";
+    // pack_shift_taps: all S copies of a row a lane from one set of loads, for the (SW, S, DW,
+    // PW) compiled (shaders.cmake); HEATNET_CONV_TAPPACK_LEGACY=1 brings back pack_shift_vec.
+    struct TapPack {
+      int sw, S, dw, pw;
+    };
+    constexpr TapPack kTapPacks[] = {{1, 3, 1, 1}, {1, 3, 2, 2}, {2, 7, 1, 3}};
+    const bool taps = vec && *s64 && !detail::env_switch("HEATNET_CONV_TAPPACK_LEGACY") &&
+                      std::any_of(std::begin(kTapPacks), std::end(kTapPacks), [&](const TapPack& t) {
+                        return t.sw == pr.sw && t.S == pr.S && t.dw == pr.dw && t.pw == pr.pw;
+                      });
+    if (taps) {
+      gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift_taps_w" + std::to_string(pr.sw) + "_s" +
+                                         std::to_string(pr.S) + "_d" + std::to_string(pr.dw) + "_p" +
+                                         std::to_string(pr.pw) + "_64");
+      dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32G32B32A32_SFLOAT), out.b.span}, push,
+                            {ceil_div(pr.Q4v(), 8), 1, u32(nb * pr.Cp())});
+      return out;
+    }
     gpu::Kernel& k = dev.kernels().get(vec ? std::string(pr.sw == 1 ? "conv2d/pack_shift_vec1" : "conv2d/pack_shift_vec2") + s64
                                            : std::string("conv2d/pack_shift_grid"));
     dev.stream().dispatch(k, {gpu::texel(sb.span, vec ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT), out.b.span},

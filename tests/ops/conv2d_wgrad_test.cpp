@@ -120,3 +120,21 @@ TEST_CASE("conv2d grad-weight transposed partials give the float stores' bits") 
   Problem p({6, 3, 24, 24, 16, 7, 7, 2, 2, 3, 3, 1, 1}, 78);
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_PART_T_LEGACY", [&] { return p.grad_weight(); }));
 }
+
+// The shifted pack with all S taps of a row a lane (3x3 padding 1, 3x3 dilation 2 padding 2,
+// the 7x7/2 stem): the same values as pack_shift_vec, so every pass keeps its bits.
+TEST_CASE("conv2d cpu-device all-taps pack gives the per-tap pack's bits") {
+  uint32_t seed = 1200;
+  for (const ConvShape& s : kShapes) {
+    INFO(describe(s));
+    Problem p(s, seed += 10);
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPPACK_LEGACY", [&] { return p.grad_weight(); }));
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPPACK_LEGACY", [&] {
+      return ops::conv2d(p.x, p.w, nullptr, params_of(s), ConvPath::CpuDevice).to_vector<float>();
+    }));
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPPACK_LEGACY", [&] {
+      return ops::conv2d_backward(p.dy, p.x, p.w, true, false, false, params_of(s), ConvPath::CpuDevice)
+          .grad_input.to_vector<float>();
+    }));
+  }
+}
