@@ -29,7 +29,12 @@ layout(rgba32f, binding = 1) readonly uniform imageBuffer xs;  // shifted pack o
 #ifdef STORE64
 // ... as two 64-bit halves: llvmpipe stores a lane's vector one component at a time, each with
 // its own bounds check, so 4 floats in 2 components cost about half as much (shaderInt64).
+#ifdef WIDE8
+layout(std430, binding = 2) writeonly buffer Part8 { u64vec4 part8[]; };
+#define HN_PAIR(a, b) packUint2x32(uvec2(floatBitsToUint(HN_SUM(a)), floatBitsToUint(HN_SUM(b))))
+#else
 layout(std430, binding = 2) writeonly buffer Part4 { u64vec2 part4[]; };
+#endif
 #define HN_PART4(a, b, c, d) \
   u64vec2(packUint2x32(uvec2(floatBitsToUint(a), floatBitsToUint(b))), packUint2x32(uvec2(floatBitsToUint(c), floatBitsToUint(d))))
 #else
@@ -182,6 +187,17 @@ void main() {
       if (k0 + uint(t) < pc.K)
         part4[(base + (col0 + uint(j)) * pc.K + k0 + uint(t)) / 4u] =
             HN_PART4(HN_SUM(acc[t][j]), HN_SUM(acc[t + 1][j]), HN_SUM(acc[t + 2][j]), HN_SUM(acc[t + 3][j]));
+  }
+#elif defined(VEC_PART) && defined(WIDE8)
+  // C*R*S % 8 == 0, TC % 8 == 0 and off2 % 8 == 0 (the host checks): 8 columns a store, four
+  // 64-bit components, so the per-lane part of each scatter is paid once for 8 sums.
+  [[unroll]] for (int t = 0; t < TK; t++) {
+    if (k0 + uint(t) >= pc.K) break;
+    [[unroll]] for (int j = 0; j < TC; j += 8)
+      if (col0 + uint(j) < crs)
+        part8[(base + (k0 + uint(t)) * crs + col0 + uint(j)) / 8u] =
+            u64vec4(HN_PAIR(acc[t][j], acc[t][j + 1]), HN_PAIR(acc[t][j + 2], acc[t][j + 3]),
+                    HN_PAIR(acc[t][j + 4], acc[t][j + 5]), HN_PAIR(acc[t][j + 6], acc[t][j + 7]));
   }
 #elif defined(VEC_PART)
   [[unroll]] for (int t = 0; t < TK; t++) {

@@ -86,11 +86,14 @@ foreach(tile "8;4" "8;8" "16;4" "16;8" "16;16" "16;32" "32;16" "32;8")
   heatnet_shader(NAME conv2d/cpu_wgrad_wdv_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS PAIRS COL_WALK VEC_PART)
   heatnet_shader(NAME conv2d/cpu_wgrad_wfv64_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS COL_WALK VEC_PART STORE64)
   heatnet_shader(NAME conv2d/cpu_wgrad_wdv64_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS PAIRS COL_WALK VEC_PART STORE64)
+  heatnet_shader(NAME conv2d/cpu_wgrad_wfv64w_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS COL_WALK VEC_PART STORE64 WIDE8)
+  heatnet_shader(NAME conv2d/cpu_wgrad_wdv64w_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS PAIRS COL_WALK VEC_PART STORE64 WIDE8)
   heatnet_shader(NAME conv2d/cpu_wgrad_wft64_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS COL_WALK PART_T STORE64)
   heatnet_shader(NAME conv2d/cpu_wgrad_wdt64_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} FLAT_ROWS PAIRS COL_WALK PART_T STORE64)
   foreach(v "wf;FLAT_ROWS COL_WALK" "wd;FLAT_ROWS PAIRS COL_WALK" "wfv;FLAT_ROWS COL_WALK VEC_PART" "wdv;FLAT_ROWS PAIRS COL_WALK VEC_PART"
             "wfv64;FLAT_ROWS COL_WALK VEC_PART STORE64" "wdv64;FLAT_ROWS PAIRS COL_WALK VEC_PART STORE64"
-            "wft64;FLAT_ROWS COL_WALK PART_T STORE64" "wdt64;FLAT_ROWS PAIRS COL_WALK PART_T STORE64")
+            "wft64;FLAT_ROWS COL_WALK PART_T STORE64" "wdt64;FLAT_ROWS PAIRS COL_WALK PART_T STORE64"
+            "wfv64w;FLAT_ROWS COL_WALK VEC_PART STORE64 WIDE8" "wdv64w;FLAT_ROWS PAIRS COL_WALK VEC_PART STORE64 WIDE8")
     list(GET v 0 vname)
     list(GET v 1 vdefs)
     separate_arguments(vdefs)

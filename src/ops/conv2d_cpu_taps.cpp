@@ -316,6 +316,10 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   // ... as 64-bit pairs (u64vec2) where the device has shaderInt64 (the same values).
   const bool store64 = vec_part && dev.profile().int64 && !store64_legacy();
   gpu::Kernel* kv = vec_part ? &dev.kernels().get(pre + (store64 ? "v64" : "v") + tname) : nullptr;
+  // ... 8 columns a store where C*R*S % 8 == 0 (cpu_wgrad_*v64w, the same values);
+  // HEATNET_CONV_WIDE8_LEGACY=1 keeps 4.
+  const bool wide8 = store64 && g.crs() % 8 == 0 && tile.tc % 8 == 0 && !detail::env_switch("HEATNET_CONV_WIDE8_LEGACY");
+  gpu::Kernel* kw = wide8 ? &dev.kernels().get(pre + "v64w" + tname) : nullptr;
   // Columns that are not whole vec4s (the stem: C*R*S = 147) and split partials: each slice
   // written [column][k] as 64-bit pairs of whole vec4s of k (cpu_wgrad_*t64), reduce_splits_t
   // writing dw back; HEATNET_CONV_PART_T_LEGACY=1 brings back the float stores.
@@ -335,7 +339,10 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
             TapPush push = pr.push();
             push.N = u32(nb), push.off0 = yb.off, push.off1 = xs.b.off, push.off2 = out_off;
             push.split_rows = ceil_div(nb * g.P, sp);
-            gpu::Kernel& kernel = transposed ? *kt : kv && out_off % 4 == 0 ? *kv : k;
+            gpu::Kernel& kernel = transposed                 ? *kt
+                                  : kw && out_off % 8 == 0 ? *kw
+                                  : kv && out_off % 4 == 0 ? *kv
+                                                           : k;
             dev.stream().dispatch(kernel,
                                   {gpu::texel(yb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
                                    gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT), part.span},

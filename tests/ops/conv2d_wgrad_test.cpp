@@ -80,6 +80,7 @@ TEST_CASE("conv2d cpu-device 64-bit stores give the vec4 stores' bits") {
     INFO(describe(s));
     Problem p(s, seed += 10);
     CHECK(test::same_bits_as_legacy("HEATNET_CONV_STORE64_LEGACY", [&] { return p.grad_weight(); }));
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_WIDE8_LEGACY", [&] { return p.grad_weight(); }));  // 8 a store
     // The forward and grad-input read the pack too.
     CHECK(test::same_bits_as_legacy("HEATNET_CONV_STORE64_LEGACY", [&] {
       return ops::conv2d(p.x, p.w, nullptr, params_of(s), ConvPath::CpuDevice).to_vector<float>();
