@@ -35,8 +35,15 @@ DirectTile direct_tile(int64_t K, int64_t q4v, bool exact_c) {
 struct WgradTile {
   int64_t tk, tc;
 };
+// HEATNET_CONV_ROUND7_LEGACY=1 sets every switch of the seventh round (the grad-weight tiles,
+// the 64-bit stores and what needs them: 8 sums a store, transposed partials, the all-taps
+// pack; the vec4 split sums in conv2d_common.cpp), for whole-round before/after runs; the
+// fifth round's switch sets it too, so that one keeps meaning the fourth round's kernels.
+bool round7_legacy() {
+  return detail::env_switch("HEATNET_CONV_ROUND7_LEGACY") || detail::env_switch("HEATNET_CONV_ROUND5_LEGACY");
+}
 // HEATNET_CONV_WTILE_LEGACY=1: the fifth round's grad-weight tiles.
-bool wtile_legacy() { return detail::env_switch("HEATNET_CONV_WTILE_LEGACY"); }
+bool wtile_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CONV_WTILE_LEGACY"); }
 WgradTile wgrad_tile(int64_t K, bool one_tap) {
   if (const char* e = std::getenv("HEATNET_WGRAD_TILE")) {
     WgradTile t{};
@@ -89,7 +96,7 @@ bool raww_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_
 
 // Grad-weight's and pack_shift_vec's vec4 stores made as two 64-bit halves (cpu_wgrad_*v64,
 // pack_shift_vec*_64: the same values); HEATNET_CONV_STORE64_LEGACY=1 brings back vec4 stores.
-bool store64_legacy() { return detail::env_switch("HEATNET_CONV_STORE64_LEGACY"); }
+bool store64_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CONV_STORE64_LEGACY"); }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
@@ -222,7 +229,7 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   gpu::Device& dev = src.storage()->device();
   pr.exact_c = !dgrad && pr.C % 4 != 0 && pr.R * pr.S > 1 && !taps_legacy() && !flatk_legacy();
   if (!usable(dev, pr, pr.exact_c ? pr.CRS4() / 4 : (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
-  const DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.exact_c);
+  DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.exact_c);
   const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
   // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
   // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid
@@ -235,6 +242,12 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   // sequential order pays (raw measured 0.5-0.9x at 512->128 @32x32 and at batch 4).
   const bool raw = !taps_legacy() && !raww_legacy() && one_tap && pr.N * cells <= 16 && pr.C % 4 == 0 &&
                    pr.K % 4 == 0 && bind(w).off % 4 == 0;
+  // RAW_W with 16 output channels a lane, not 32 (the cells, tn, stay): measured 1.23-1.32x
+  // (forward) and 1.12-1.17x (grad-input) at 1x1 2048->2048 @8x8, batch 1;
+  // HEATNET_CONV_RAWTILE_LEGACY=1 keeps 32.
+  if (raw && tile.tm == 32 && !std::getenv("HEATNET_CONV_TILE") && !round7_legacy() &&
+      !detail::env_switch("HEATNET_CONV_RAWTILE_LEGACY"))
+    tile.tm = 16;
   Tensor wp = raw ? Tensor() : pack_taps(g, pr, w, bias, dgrad, tile.tm);
   // vec4 stores: whole rows of 4-aligned columns in every chunk's binding. Measured 1.06-1.7x
   // faster on the 1x1 and flat-K kernels, 0.7-0.9x on the flat-tap (3x3) kernel, which keeps

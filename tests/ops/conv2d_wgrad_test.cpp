@@ -1,6 +1,6 @@
-// conv2d grad-weight on the cpu-device path, seventh round (issue 3): each new kernel against
-// the one its switch brings back, bit for bit where the adds are the same, else against the
-// double-precision CPU reference.
+// conv2d on the cpu-device path, seventh round (issue 3, mostly grad-weight): each new kernel
+// against the one its switch brings back, bit for bit where the adds are the same, else against
+// the double-precision CPU reference.
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -134,6 +134,24 @@ TEST_CASE("conv2d cpu-device all-taps pack gives the per-tap pack's bits") {
       return ops::conv2d(p.x, p.w, nullptr, params_of(s), ConvPath::CpuDevice).to_vector<float>();
     }));
     CHECK(test::same_bits_as_legacy("HEATNET_CONV_TAPPACK_LEGACY", [&] {
+      return ops::conv2d_backward(p.dy, p.x, p.w, true, false, false, params_of(s), ConvPath::CpuDevice)
+          .grad_input.to_vector<float>();
+    }));
+  }
+}
+
+// 1x1 layers with few output cells read their weights in place (RAW_W); 16 output channels a
+// lane instead of 32 make the same sums in the same order, so the same bits.
+TEST_CASE("conv2d cpu-device in-place 1x1 weights with 16 channels a lane give the 32-channel bits") {
+  for (const ConvShape& s :
+       {ConvShape{1, 64, 8, 8, 80, 1, 1, 1, 1, 0, 0, 1, 1}, ConvShape{1, 40, 8, 8, 36, 1, 1, 1, 1, 0, 0, 1, 1}}) {
+    INFO(describe(s));
+    Problem p(s, 1300);
+    Tensor b = Tensor::from({s.K}, test::random_floats(size_t(s.K), 1303));
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_RAWTILE_LEGACY", [&] {
+      return ops::conv2d(p.x, p.w, &b, params_of(s), ConvPath::CpuDevice).to_vector<float>();
+    }));
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_RAWTILE_LEGACY", [&] {
       return ops::conv2d_backward(p.dy, p.x, p.w, true, false, false, params_of(s), ConvPath::CpuDevice)
           .grad_input.to_vector<float>();
     }));
