@@ -1,6 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
+#ifdef STORE64
+#extension GL_ARB_gpu_shader_int64 : require
+#endif
 // CPU-device (lavapipe) grad-weight over the shifted pack (tap_push.glsl):
 //   dw[k][c][r][s] = sum over (n, p, q) of dy[n][k][p][q] * xs[n][c][s][p*sh + r*dh][q],
 // a GEMM whose reduction runs along aligned vec4s of q (Q % 4 == 0): no bounds checks in
@@ -20,10 +23,24 @@ layout(local_size_x = 64) in;
 // imageLoad, not texelFetch: llvmpipe inlines it (see cpu_direct.comp).
 layout(rgba32f, binding = 0) readonly uniform imageBuffer dy;  // rows of Q4v vec4s
 layout(rgba32f, binding = 1) readonly uniform imageBuffer xs;  // shifted pack of x
-#ifdef VEC_PART
+#if defined(VEC_PART) || defined(PART_T)
 // C*R*S % 4 == 0 and off2 % 4 == 0 (the host checks): each 4 columns stored as one vec4
 // (every per-lane store is a scatter in llvmpipe; short reductions spend much on them).
+#ifdef STORE64
+// ... as two 64-bit halves: llvmpipe stores a lane's vector one component at a time, each with
+// its own bounds check, so 4 floats in 2 components cost about half as much (shaderInt64).
+#ifdef WIDE8
+layout(std430, binding = 2) writeonly buffer Part8 { u64vec4 part8[]; };
+#define HN_PAIR(a, b) packUint2x32(uvec2(floatBitsToUint(HN_SUM(a)), floatBitsToUint(HN_SUM(b))))
+#else
+layout(std430, binding = 2) writeonly buffer Part4 { u64vec2 part4[]; };
+#endif
+#define HN_PART4(a, b, c, d) \
+  u64vec2(packUint2x32(uvec2(floatBitsToUint(a), floatBitsToUint(b))), packUint2x32(uvec2(floatBitsToUint(c), floatBitsToUint(d))))
+#else
 layout(std430, binding = 2) writeonly buffer Part4 { vec4 part4[]; };
+#define HN_PART4(a, b, c, d) vec4(a, b, c, d)
+#endif
 #else
 layout(std430, binding = 2) writeonly buffer Part { float part[]; };
 #endif
@@ -160,13 +177,35 @@ void main() {
 #define HN_SUM(a) dot(a, vec4(1.0))
 #endif
   const uint base = pc.off2 + gl_WorkGroupID.z * pc.K * crs;
-#ifdef VEC_PART
+#if defined(PART_T)
+  // A partial slice laid out [column][k] (K % 4 == 0, off2 % 4 == 0: the host checks), so a
+  // column's TK sums are whole vec4s where C*R*S is not (the stem's 147); reduce_splits_t
+  // writes them back as [k][column].
+  [[unroll]] for (int j = 0; j < TC; j++) {
+    if (col0 + uint(j) >= crs) break;
+    [[unroll]] for (int t = 0; t < TK; t += 4)
+      if (k0 + uint(t) < pc.K)
+        part4[(base + (col0 + uint(j)) * pc.K + k0 + uint(t)) / 4u] =
+            HN_PART4(HN_SUM(acc[t][j]), HN_SUM(acc[t + 1][j]), HN_SUM(acc[t + 2][j]), HN_SUM(acc[t + 3][j]));
+  }
+#elif defined(VEC_PART) && defined(WIDE8)
+  // C*R*S % 8 == 0, TC % 8 == 0 and off2 % 8 == 0 (the host checks): 8 columns a store, four
+  // 64-bit components, so the per-lane part of each scatter is paid once for 8 sums.
+  [[unroll]] for (int t = 0; t < TK; t++) {
+    if (k0 + uint(t) >= pc.K) break;
+    [[unroll]] for (int j = 0; j < TC; j += 8)
+      if (col0 + uint(j) < crs)
+        part8[(base + (k0 + uint(t)) * crs + col0 + uint(j)) / 8u] =
+            u64vec4(HN_PAIR(acc[t][j], acc[t][j + 1]), HN_PAIR(acc[t][j + 2], acc[t][j + 3]),
+                    HN_PAIR(acc[t][j + 4], acc[t][j + 5]), HN_PAIR(acc[t][j + 6], acc[t][j + 7]));
+  }
+#elif defined(VEC_PART)
   [[unroll]] for (int t = 0; t < TK; t++) {
     if (k0 + uint(t) >= pc.K) break;
     [[unroll]] for (int j = 0; j < TC; j += 4)
       if (col0 + uint(j) < crs)
         part4[(base + (k0 + uint(t)) * crs + col0 + uint(j)) / 4u] =
-            vec4(HN_SUM(acc[t][j]), HN_SUM(acc[t][j + 1]), HN_SUM(acc[t][j + 2]), HN_SUM(acc[t][j + 3]));
+            HN_PART4(HN_SUM(acc[t][j]), HN_SUM(acc[t][j + 1]), HN_SUM(acc[t][j + 2]), HN_SUM(acc[t][j + 3]));
   }
 #else
   [[unroll]] for (int t = 0; t < TK; t++) {

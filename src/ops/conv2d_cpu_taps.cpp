@@ -7,6 +7,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <string>
 
 #include "env_switch.hpp"
@@ -34,15 +35,31 @@ DirectTile direct_tile(int64_t K, int64_t q4v, bool exact_c) {
 struct WgradTile {
   int64_t tk, tc;
 };
+// HEATNET_CONV_ROUND7_LEGACY=1 sets every switch of the seventh round (the grad-weight tiles,
+// the 64-bit stores and what needs them: 8 sums a store, transposed partials, the all-taps
+// pack; the vec4 split sums in conv2d_common.cpp), for whole-round before/after runs; the
+// fifth round's switch sets it too, so that one keeps meaning the fourth round's kernels.
+bool round7_legacy() {
+  return detail::env_switch("HEATNET_CONV_ROUND7_LEGACY") || detail::env_switch("HEATNET_CONV_ROUND5_LEGACY");
+}
+// HEATNET_CONV_WTILE_LEGACY=1: the fifth round's grad-weight tiles.
+bool wtile_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CONV_WTILE_LEGACY"); }
 WgradTile wgrad_tile(int64_t K, bool one_tap) {
   if (const char* e = std::getenv("HEATNET_WGRAD_TILE")) {
     WgradTile t{};
     if (std::sscanf(e, "k%" SCNd64 "_c%" SCNd64, &t.tk, &t.tc) == 2) return t;
   }
-  // k16_c8 measured best of the four on the benchmark layers, k16_c16 1.01-1.13x faster than
-  // it on the 1x1 ones (most at batch 1), k16_c4 1.15-1.35x slower everywhere.
-  if (one_tap && K > 8) return {16, 16};
-  return {K <= 8 ? 8 : 16, 8};
+  // Fifth round: k16_c8 measured best of the four on the benchmark layers, k16_c16 1.01-1.13x
+  // faster than it on the 1x1 ones (most at batch 1), k16_c4 1.15-1.35x slower everywhere.
+  if (wtile_legacy()) {
+    if (one_tap && K > 8) return {16, 16};
+    return {K <= 8 ? 8 : 16, 8};
+  }
+  // Seventh round (with the 64-bit stores and the vec4 split sums): fewer gathers a product (a
+  // lane's TK + TC operand vec4s a step for TK * TC sums): k32_c16 on 1x1, k16_c16 elsewhere.
+  if (K <= 8) return {8, 8};
+  if (one_tap && K > 16) return {32, 16};
+  return {16, 16};
 }
 
 // The kernels below before their loops were flattened (nested tap / row loops, cpu_direct's
@@ -76,6 +93,10 @@ bool vpack_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV
 // 1x1 weights read where they lie (cpu_direct_ra_ / rd_, the same bits);
 // HEATNET_CONV_RAWW_LEGACY=1 brings back the pack_taps_1x1 pass.
 bool raww_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_RAWW_LEGACY"); }
+
+// Grad-weight's and pack_shift_vec's vec4 stores made as two 64-bit halves (cpu_wgrad_*v64,
+// pack_shift_vec*_64: the same values); HEATNET_CONV_STORE64_LEGACY=1 brings back vec4 stores.
+bool store64_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CONV_STORE64_LEGACY"); }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
@@ -134,8 +155,28 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
   if (!taps_legacy() && out.b.off == 0 && planes <= 65535 && pr.Hp() <= 8 * kMaxLoopTrips) {
     // pack_shift_vec: vec4 loads where the source rows are whole vec4s (the same values).
     const bool vec = !vpack_legacy() && pr.W % 4 == 0 && sb.off % 4 == 0 && (pr.sw == 1 || pr.sw == 2);
-    gpu::Kernel& k = dev.kernels().get(vec ? (pr.sw == 1 ? "conv2d/pack_shift_vec1" : "conv2d/pack_shift_vec2")
-                                           : "conv2d/pack_shift_grid");
+    // ... stored as 64-bit halves where the device has shaderInt64 (the same values).
+    const char* s64 = dev.profile().int64 && !store64_legacy() ? "_64" : "";
+    // pack_shift_taps: all S copies of a row a lane from one set of loads, for the (SW, S, DW,
+    // PW) compiled (shaders.cmake); HEATNET_CONV_TAPPACK_LEGACY=1 brings back pack_shift_vec.
+    struct TapPack {
+      int sw, S, dw, pw;
+    };
+    constexpr TapPack kTapPacks[] = {{1, 3, 1, 1}, {1, 3, 2, 2}, {2, 7, 1, 3}};
+    const bool taps = vec && *s64 && !detail::env_switch("HEATNET_CONV_TAPPACK_LEGACY") &&
+                      std::any_of(std::begin(kTapPacks), std::end(kTapPacks), [&](const TapPack& t) {
+                        return t.sw == pr.sw && t.S == pr.S && t.dw == pr.dw && t.pw == pr.pw;
+                      });
+    if (taps) {
+      gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift_taps_w" + std::to_string(pr.sw) + "_s" +
+                                         std::to_string(pr.S) + "_d" + std::to_string(pr.dw) + "_p" +
+                                         std::to_string(pr.pw) + "_64");
+      dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32G32B32A32_SFLOAT), out.b.span}, push,
+                            {ceil_div(pr.Q4v(), 8), 1, u32(nb * pr.Cp())});
+      return out;
+    }
+    gpu::Kernel& k = dev.kernels().get(vec ? std::string(pr.sw == 1 ? "conv2d/pack_shift_vec1" : "conv2d/pack_shift_vec2") + s64
+                                           : std::string("conv2d/pack_shift_grid"));
     dev.stream().dispatch(k, {gpu::texel(sb.span, vec ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT), out.b.span},
                           push, {ceil_div(pr.Q4v(), 8), 1, u32(planes)});
   } else {
@@ -188,7 +229,7 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   gpu::Device& dev = src.storage()->device();
   pr.exact_c = !dgrad && pr.C % 4 != 0 && pr.R * pr.S > 1 && !taps_legacy() && !flatk_legacy();
   if (!usable(dev, pr, pr.exact_c ? pr.CRS4() / 4 : (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
-  const DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.exact_c);
+  DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.exact_c);
   const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
   // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
   // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid
@@ -201,6 +242,12 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   // sequential order pays (raw measured 0.5-0.9x at 512->128 @32x32 and at batch 4).
   const bool raw = !taps_legacy() && !raww_legacy() && one_tap && pr.N * cells <= 16 && pr.C % 4 == 0 &&
                    pr.K % 4 == 0 && bind(w).off % 4 == 0;
+  // RAW_W with 16 output channels a lane, not 32 (the cells, tn, stay): measured 1.23-1.32x
+  // (forward) and 1.12-1.17x (grad-input) at 1x1 2048->2048 @8x8, batch 1;
+  // HEATNET_CONV_RAWTILE_LEGACY=1 keeps 32.
+  if (raw && tile.tm == 32 && !std::getenv("HEATNET_CONV_TILE") && !round7_legacy() &&
+      !detail::env_switch("HEATNET_CONV_RAWTILE_LEGACY"))
+    tile.tm = 16;
   Tensor wp = raw ? Tensor() : pack_taps(g, pr, w, bias, dgrad, tile.tm);
   // vec4 stores: whole rows of 4-aligned columns in every chunk's binding. Measured 1.06-1.7x
   // faster on the 1x1 and flat-K kernels, 0.7-0.9x on the flat-tap (3x3) kernel, which keeps
@@ -279,21 +326,37 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   gpu::Kernel& k = dev.kernels().get(pre + tname);
   // vec4 stores of the sums (measured 1.0-1.2x): whole vec4s of columns, aligned slices.
   const bool vec_part = !taps_legacy() && !wcols_legacy() && !vecout_legacy() && g.crs() % 4 == 0 && tile.tc % 4 == 0;
-  gpu::Kernel* kv = vec_part ? &dev.kernels().get(pre + "v" + tname) : nullptr;
+  // ... as 64-bit pairs (u64vec2) where the device has shaderInt64 (the same values).
+  const bool store64 = vec_part && dev.profile().int64 && !store64_legacy();
+  gpu::Kernel* kv = vec_part ? &dev.kernels().get(pre + (store64 ? "v64" : "v") + tname) : nullptr;
+  // ... 8 columns a store where C*R*S % 8 == 0 (cpu_wgrad_*v64w, the same values);
+  // HEATNET_CONV_WIDE8_LEGACY=1 keeps 4.
+  const bool wide8 = store64 && g.crs() % 8 == 0 && tile.tc % 8 == 0 && !detail::env_switch("HEATNET_CONV_WIDE8_LEGACY");
+  gpu::Kernel* kw = wide8 ? &dev.kernels().get(pre + "v64w" + tname) : nullptr;
+  // Columns that are not whole vec4s (the stem: C*R*S = 147) and split partials: each slice
+  // written [column][k] as 64-bit pairs of whole vec4s of k (cpu_wgrad_*t64), reduce_splits_t
+  // writing dw back; HEATNET_CONV_PART_T_LEGACY=1 brings back the float stores.
+  const bool part_t = !vec_part && !taps_legacy() && !wcols_legacy() && dev.profile().int64 && !store64_legacy() &&
+                      g.K % 4 == 0 && tile.tk % 4 == 0 && !detail::env_switch("HEATNET_CONV_PART_T_LEGACY");
+  gpu::Kernel* kt = part_t ? &dev.kernels().get(pre + "t64" + tname) : nullptr;
   const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
   const uint32_t gy = lane_k ? 1 : u32(kblocks);
   // Enough workgroups for every core (and a few more for balance), at least 8 rows each.
   const int64_t rows = std::min(chunk, g.N) * g.P;
   const int64_t want = (32 + int64_t(gx) * gy - 1) / (int64_t(gx) * gy);
   const int64_t splits = std::clamp<int64_t>(want, 1, std::max<int64_t>(1, rows / 8));
-  split_k(dw, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
-          [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp) {
+  split_k_rows(dw, part_t ? g.K : 0, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
+          [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp, bool transposed) {
             Packed xs = pack_shift(pr, x, n0, nb);
             Bound yb = bind(dy, n0 * yi, nb * yi);
             TapPush push = pr.push();
             push.N = u32(nb), push.off0 = yb.off, push.off1 = xs.b.off, push.off2 = out_off;
             push.split_rows = ceil_div(nb * g.P, sp);
-            dev.stream().dispatch(kv && out_off % 4 == 0 ? *kv : k,
+            gpu::Kernel& kernel = transposed                 ? *kt
+                                  : kw && out_off % 8 == 0 ? *kw
+                                  : kv && out_off % 4 == 0 ? *kv
+                                                           : k;
+            dev.stream().dispatch(kernel,
                                   {gpu::texel(yb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
                                    gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT), part.span},
                                   push, {gx, gy, sp});
