@@ -152,6 +152,12 @@ void add_calib_experiment_command(CLI::App& app) {
   auto fixed_support = std::make_shared<bool>(false);
   cmd->add_flag("--fixed-support", *fixed_support,
                 "Sum the loss over the pixels landing inside the thermal image at each stage's start (renewed at every halving)");
+  auto thermal_psf = std::make_shared<double>(calib::kDefaultThermalPsf);
+  cmd->add_option("--thermal-psf", *thermal_psf,
+                  "Blur of the thermal optics, a Gaussian sigma in thermal pixels, matched on the RGB (default 0: off; the "
+                  "synthetic world's is 0.7)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->type_name("SIGMA");
   auto axis = std::make_shared<bool>(false);
   cmd->add_flag("--axis-coordinates", *axis,
                 "Optimise cx, cy as where the RGB optical axis lands (calib/axis_coordinates.hpp): the rotation-principal point valley becomes one coordinate");
@@ -244,6 +250,7 @@ void add_calib_experiment_command(CLI::App& app) {
     rf.thermal_width = rig.thermal.width;
     rf.thermal_height = rig.thermal.height;
     rf.initial = init;
+    rf.thermal_psf_px = *thermal_psf;
     const calib::DepthSource ds = *depth == "files" ? calib::DepthSource::Files : calib::DepthSource::Stereo;
     const auto t_load = std::chrono::steady_clock::now();
     std::vector<std::string> keys;
@@ -339,7 +346,7 @@ void add_calib_experiment_command(CLI::App& app) {
     const auto format = [&](char* buf, size_t size) {
       return std::snprintf(
           buf, size,
-          "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"edge_scale\": \"%s\", \"occlusion\": %s, \"fixed_support\": %s, \"axis_coordinates\": %s, \"pairs\": %zu, "
+          "{\"seed\": %llu, \"depth\": \"%s\", \"schedule\": \"%s\", \"edge_scale\": \"%s\", \"occlusion\": %s, \"fixed_support\": %s, \"thermal_psf\": %.2f, \"axis_coordinates\": %s, \"pairs\": %zu, "
           "\"rgb\": [%d, %d], \"thermal\": [%d, %d], "
           "\"iterations\": %lld, \"seconds\": %.2f, \"ms_per_iteration\": %.2f, \"load_seconds\": %.2f, "
           "\"before\": {\"reproj_px\": %.4f, \"rot_deg\": %.4f, \"trans_cm\": %.3f, \"focal_pct\": %.3f, \"pp_px\": %.3f}, "
@@ -349,7 +356,7 @@ void add_calib_experiment_command(CLI::App& app) {
           "\"after_axes\": {\"rot_deg\": [%.4f, %.4f, %.4f], \"trans_cm\": [%.3f, %.3f, %.3f], "
           "\"focal_pct\": [%.3f, %.3f], \"pp_px\": [%.3f, %.3f]}}",
           (unsigned long long)*seed, depth->c_str(), schedule->c_str(), edge_scale->c_str(),
-          *occlusion ? "true" : "false", *fixed_support ? "true" : "false", *axis ? "true" : "false", lp.size(), lp[0].width, lp[0].height, lp[0].thermal_width,
+          *occlusion ? "true" : "false", *fixed_support ? "true" : "false", *thermal_psf, *axis ? "true" : "false", lp.size(), lp[0].width, lp[0].height, lp[0].thermal_width,
           lp[0].thermal_height, r.iterations, r.seconds, 1e3 * r.seconds / double(std::max(1LL, r.iterations)), load_s,
           before.reproj_px, before.rot_deg, before.trans_cm, before.focal_pct, before.pp_px, after.reproj_px,
           after.rot_deg, after.trans_cm, after.focal_pct, after.pp_px, r.params.xi[0], r.params.xi[1], r.params.xi[2],

@@ -19,6 +19,7 @@ struct CalibrateArgs {
   std::string data, rig, out, depth = "stereo", schedule = "auto", edge_scale = "centred";
   bool occlusion = true, fixed_support = false, axis_coordinates = false;
   int iterations = 0, batch = 10, pairs = 600;
+  double thermal_psf = -1;  // < 0: the rig file's (default 0, off)
   uint64_t seed = 1;
   bool small_angle = false, quiet = false;
 };
@@ -34,7 +35,8 @@ void progress_bar(int it, int total, double loss) {
 
 void run(const CalibrateArgs& a) {
   const calib::DepthSource depth = a.depth == "files" ? calib::DepthSource::Files : calib::DepthSource::Stereo;
-  const calib::RigFile rig = calib::read_rig_file(a.rig);
+  calib::RigFile rig = calib::read_rig_file(a.rig);
+  if (a.thermal_psf >= 0) rig.thermal_psf_px = a.thermal_psf;
   calib::ThermalParams init = rig.initial;
   if (a.small_angle) init.form = calib::ExpForm::SmallAngle;
   calib::CalibOptions o;
@@ -79,7 +81,8 @@ void add_calibrate_command(CLI::App& app) {
   cmd->footer(
       "DIR: a Freiburg-layout drive: fl_rgb/, fl_ir/ (raw 16-bit) and fr_rgb/ (--depth stereo) or depth/ or\n"
       "fl_depth/ (float32 metres .npy, --depth files), matched by file stem. RIG.json: K_rgb (3x3), baseline_m,\n"
-      "width, height (thermal) and focal_mm + pixel_pitch_mm or K_thermal (the initial guess).\n"
+      "width, height (thermal) and focal_mm + pixel_pitch_mm or K_thermal (the initial guess); optional\n"
+      "thermal_psf_px (the thermal optics' blur in thermal pixels, matched on the RGB; default 0, off).\n"
       "Writes CALIB.json (K_thermal, dist_thermal, T_thermal_from_rgb, K_rgb, baseline_m, final_loss, iterations)\n"
       "and beside it <stem>_camchain.yaml, <stem>_loss.png, <stem>_before.png, <stem>_after.png.\n"
       "Schedules: auto (the default: coarse to fine, as deep as the thermal image is wide; at 640 wide: Adam on\n"
@@ -105,6 +108,11 @@ void add_calibrate_command(CLI::App& app) {
       ->check(CLI::IsMember({"fixed", "matched", "centred"}));
   cmd->add_flag("--occlusion,!--no-occlusion", a->occlusion,
                 "Leave out the RGB pixels the thermal camera cannot see, re-found at every stage (default on)");
+  cmd->add_option("--thermal-psf", a->thermal_psf,
+                  "Blur of the thermal optics, a Gaussian sigma in thermal pixels: the RGB is blurred to match before its edges are "
+                  "taken (default: the rig file's thermal_psf_px, else 0: off)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->type_name("SIGMA");
   cmd->add_flag("--fixed-support", a->fixed_support,
                 "Sum the loss over the pixels landing inside the thermal image at each stage's start (renewed at every halving)");
   cmd->add_flag("--axis-coordinates", a->axis_coordinates,

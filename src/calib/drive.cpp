@@ -98,6 +98,11 @@ RigFile read_rig_file(const fs::path& path) {
     if (!(f_mm > 0) || !(pitch > 0)) throw InputError(src + ": keys \"focal_mm\" and \"pixel_pitch_mm\" must be positive");
     r.initial = initial_guess(f_mm, pitch, r.thermal_width, r.thermal_height);
   }
+  if (j.contains("thermal_psf_px")) {
+    r.thermal_psf_px = number(j, "thermal_psf_px", src);
+    if (!(r.thermal_psf_px >= 0 && r.thermal_psf_px < 10))
+      throw InputError(src + ": key \"thermal_psf_px\" must be in [0, 10) thermal pixels");
+  }
   return r;
 }
 
@@ -222,6 +227,7 @@ std::vector<LossPair> load_pairs(const std::vector<fs::path>& dirs, const RigFil
     if (!out.empty() && (d.width != out[0].width || d.height != out[0].height))
       throw InputError(f.rgb_left.string() + ": RGB image size differs from the drive's first frame");
     fill_depth_rows(d.depth, d.width, d.height);  // the loss wants depth where the RGB has no texture too
+    d.grey = blur_grey(d.grey, d.width, d.height, rig.thermal_psf_px * ratio);
     out.push_back(make_loss_pair(d.grey, d.depth, d.width, d.height, d.thermal, d.thermal_width, d.thermal_height, ratio));
     if (keys) keys->push_back(f.key);
   }

@@ -1,9 +1,11 @@
 // Preparing RGB/thermal pairs for the calibration loss: edge maps, the normalisation of
 // calib/loss.hpp, the half-resolution pyramid step and the matching intrinsics.
+#include <algorithm>
 #include <cmath>
 
 #include "heatnet/calib/loss.hpp"
 #include "heatnet/error.hpp"
+#include "heatnet/ops/image_filters.hpp"
 
 namespace heatnet::calib {
 
@@ -14,6 +16,27 @@ std::vector<float> edge_magnitude(const std::vector<float>& img, int W, int H) {
       const size_t i = size_t(y) * W + x;
       const double gx = 0.5 * (double(img[i + 1]) - img[i - 1]), gy = 0.5 * (double(img[i + W]) - img[i - W]);
       out[i] = float(std::sqrt(gx * gx + gy * gy + 1e-6));
+    }
+  return out;
+}
+
+std::vector<float> blur_grey(const std::vector<float>& grey, int W, int H, double sigma) {
+  if (grey.size() != size_t(W) * H) throw Error("blur_grey: image size does not match");
+  if (!(sigma > 0)) return grey;
+  const int r = int(std::ceil(3 * sigma));
+  const std::vector<double> k = ops::gaussian_kernel(2 * r + 1, sigma);
+  std::vector<float> tmp(grey.size()), out(grey.size());
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      double a = 0;
+      for (int t = -r; t <= r; ++t) a += k[size_t(t + r)] * grey[size_t(y) * W + size_t(std::clamp(x + t, 0, W - 1))];
+      tmp[size_t(y) * W + x] = float(a);
+    }
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      double a = 0;
+      for (int t = -r; t <= r; ++t) a += k[size_t(t + r)] * tmp[size_t(std::clamp(y + t, 0, H - 1)) * W + x];
+      out[size_t(y) * W + x] = float(a);
     }
   return out;
 }

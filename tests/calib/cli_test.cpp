@@ -130,6 +130,13 @@ TEST_CASE("calibrate: bad input stops with one line naming the file or key, exit
     std::ofstream(rig) << j.dump();
     expect(w.drive, rig, "files", "baseline_m");
   }
+  {  // a thermal blur out of range
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(w.rig));
+    j["thermal_psf_px"] = -0.5;
+    const fs::path rig = w.tmp.path / "rig_bad_psf.json";
+    std::ofstream(rig) << j.dump();
+    expect(w.drive, rig, "files", "thermal_psf_px");
+  }
   fs::path first_ir;
   for (const auto& e : fs::directory_iterator(w.drive / "fl_ir")) first_ir = e.path();
   const std::string key = first_ir.stem().string().substr(6);

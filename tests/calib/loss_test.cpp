@@ -228,3 +228,29 @@ TEST_CASE("calib loss: at a depth rim the truth is the minimum (no one-sided RGB
     CHECK(at_truth < 1e-3 * loss_reference(pairs, side, cfg));
   }
 }
+
+TEST_CASE("calib loss pairs: blur_grey is the separable Gaussian of its sigma, with a replicated border") {
+  const int W = 31, H = 23;
+  std::vector<float> impulse(size_t(W) * H, 0.0f), flat(impulse.size(), 0.25f);
+  impulse[size_t(11) * W + 15] = 1.0f;
+  for (double sigma : {0.6, 1.4}) {
+    const std::vector<float> b = blur_grey(impulse, W, H, sigma);
+    const int r = int(std::ceil(3 * sigma));
+    double norm = 0;
+    for (int t = -r; t <= r; ++t) norm += std::exp(-0.5 * t * t / (sigma * sigma));
+    double err = 0, ref = 0;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const int dx = x - 15, dy = y - 11;
+        const double g = std::abs(dx) <= r && std::abs(dy) <= r
+                             ? std::exp(-0.5 * (dx * dx + dy * dy) / (sigma * sigma)) / (norm * norm)
+                             : 0.0;
+        err += (b[size_t(y) * W + x] - g) * (b[size_t(y) * W + x] - g);
+        ref += g * g;
+      }
+    INFO("sigma " << sigma);
+    CHECK(std::sqrt(err / ref) < 1e-5);
+    for (float v : blur_grey(flat, W, H, sigma)) CHECK(v == Approx(0.25f).epsilon(1e-6));  // the border replicates
+  }
+  CHECK(blur_grey(impulse, W, H, 0) == impulse);
+}

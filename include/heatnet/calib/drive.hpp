@@ -18,11 +18,16 @@ namespace heatnet::calib {
 
 // RIG.json: {"K_rgb": 3x3, "baseline_m": b, "width": Wt, "height": Ht, and either
 // "focal_mm" + "pixel_pitch_mm" or "K_thermal": 3x3}. A missing key: InputError naming it.
+inline constexpr double kDefaultThermalPsf = 0;  // off: see calib/loss.hpp, blur_grey
+
 struct RigFile {
   Pinhole K_rgb;
   double baseline_m = 0;
   int thermal_width = 0, thermal_height = 0;
   ThermalParams initial;
+  // The thermal optics' blur, a Gaussian sigma in thermal pixels (optional key thermal_psf_px):
+  // load_pairs blurs the RGB by it (scaled to RGB pixels by the focal ratio), calib/loss.hpp.
+  double thermal_psf_px = kDefaultThermalPsf;
 };
 RigFile read_rig_file(const std::filesystem::path& path);
 
@@ -69,8 +74,8 @@ namespace heatnet::calib {
 std::vector<std::filesystem::path> find_drives(const std::vector<std::filesystem::path>& dirs);
 
 // Up to `max_pairs` frames of the drives under `dirs` (a seeded random choice when there are
-// more), loaded, their depth filled (fill_depth_rows) and prepared for the loss (focal ratio
-// from rig.K_rgb and rig.initial).
+// more), loaded, their depth filled (fill_depth_rows), the RGB blurred by rig.thermal_psf_px
+// and prepared for the loss (focal ratio from rig.K_rgb and rig.initial).
 // `keys` gets the chosen frames' keys (drive path / key).
 std::vector<LossPair> load_pairs(const std::vector<std::filesystem::path>& dirs, const RigFile& rig, DepthSource depth, int max_pairs,
                                  uint64_t seed, std::vector<std::string>* keys = nullptr);

@@ -83,6 +83,16 @@ std::vector<float> edge_magnitude(const std::vector<float>& img, int width, int 
 // small synthetic rig. SGBM depth hid it (its support spills a few pixels past a silhouette).
 // The rim is fixed by the depth, not by the parameters, so A stays constant for a stage.
 void keep_edges_inside_depth(LossPair& p);
+// The grey image blurred by a Gaussian of `sigma` pixels (replicated border; 0 or less: the
+// image as is): the RGB brought to the thermal camera's resolution before its edges are taken.
+// Thermal optics are soft (sigma 0.7 px in the synthetic world); sharp RGB edges against soft
+// thermal ones bias the fine-scale loss. On the small synthetic rig, true depth, a run started
+// at the truth drifts to fy -0.7%, ty +1.7 cm; with the thermal blur removed from the world it
+// ends 0.09 px from the truth, not 0.19. Matching it on the RGB (RigFile::thermal_psf_px 0.7)
+// brings true depth to 0.149-0.159 px over three seeds, but moves rotation along its valley
+// with the principal point (0.58 deg on one seed; with SGBM 1.08 deg on another): off by
+// default (ARCHITECTURE.md, calib).
+std::vector<float> blur_grey(const std::vector<float>& grey, int width, int height, double sigma);
 // Builds a LossPair from grey RGB in [0, 1], depth in metres and raw thermal counts.
 // `focal_ratio` is f_rgb / f_thermal of the initial guess (the scale of the thermal edges).
 LossPair make_loss_pair(const std::vector<float>& grey, const std::vector<float>& depth, int width, int height,
