@@ -17,7 +17,8 @@
 namespace heatnet::calib {
 
 // RIG.json: {"K_rgb": 3x3, "baseline_m": b, "width": Wt, "height": Ht, and either
-// "focal_mm" + "pixel_pitch_mm" or "K_thermal": 3x3}. A missing key: InputError naming it.
+// "focal_mm" + "pixel_pitch_mm" or "K_thermal": 3x3, optionally "thermal_psf_px"}. A missing
+// key: InputError naming it.
 inline constexpr double kDefaultThermalPsf = 0;  // off: see calib/loss.hpp, blur_grey
 
 struct RigFile {

@@ -79,8 +79,8 @@ std::vector<float> edge_magnitude(const std::vector<float>& img, int width, int 
 // Zeroes the RGB edges A except where the pixel and its four neighbours have depth. The
 // thermal edge |grad S| needs all five sampled, so an RGB edge on the rim of the depth (the
 // skyline, a masked occlusion) has no thermal counterpart by construction and drags the
-// thermal edges outward: with true depth that bias held fy 0.7% short and ty 2 cm off on the
-// small synthetic rig. SGBM depth hid it (its support spills a few pixels past a silhouette).
+// thermal edges outward (a test skyline scene's minimum sat 0.3 px off the truth). The small
+// synthetic rig's true-depth bias is not this one: it stays (blur_grey below).
 // The rim is fixed by the depth, not by the parameters, so A stays constant for a stage.
 void keep_edges_inside_depth(LossPair& p);
 // The grey image blurred by a Gaussian of `sigma` pixels (replicated border; 0 or less: the
