@@ -227,7 +227,7 @@ std::vector<LossPair> load_pairs(const std::vector<fs::path>& dirs, const RigFil
     if (!out.empty() && (d.width != out[0].width || d.height != out[0].height))
       throw InputError(f.rgb_left.string() + ": RGB image size differs from the drive's first frame");
     fill_depth_rows(d.depth, d.width, d.height);  // the loss wants depth where the RGB has no texture too
-    d.grey = blur_grey(d.grey, d.width, d.height, rig.thermal_psf_px * ratio);
+    if (rig.thermal_psf_px > 0) d.grey = blur_grey(d.grey, d.width, d.height, rig.thermal_psf_px * ratio);
     out.push_back(make_loss_pair(d.grey, d.depth, d.width, d.height, d.thermal, d.thermal_width, d.thermal_height, ratio));
     if (keys) keys->push_back(f.key);
   }
