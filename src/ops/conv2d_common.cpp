@@ -123,8 +123,7 @@ void split_k_rows(const Tensor& out, int64_t rows, int64_t N, int64_t chunk, int
     // same bits); HEATNET_CONV_RSPLIT_LEGACY=1 (or the whole seventh round's switch, or the
     // fifth's) brings back the float kernel.
     const bool vec = slice % 4 == 0 && pb.off % 4 == 0 && ob.off % 4 == 0 &&
-                     !detail::env_switch("HEATNET_CONV_RSPLIT_LEGACY") &&
-                     !detail::env_switch("HEATNET_CONV_ROUND7_LEGACY") && !detail::env_switch("HEATNET_CONV_ROUND5_LEGACY");
+                     !detail::env_switch("HEATNET_CONV_RSPLIT_LEGACY") && !round7_legacy();
     if (vec) {
       gpu::Kernel& k = dev.kernels().get(g0 == 0 ? "conv2d/reduce_splits_vec" : "conv2d/reduce_splits_vec_add");
       dev.stream().dispatch(k, {gpu::texel(pb.span, VK_FORMAT_R32G32B32A32_SFLOAT), ob.span}, push,

@@ -14,6 +14,11 @@
 #include "ops/conv2d_internal.hpp"
 
 namespace heatnet::ops::conv {
+
+bool round7_legacy() {
+  return detail::env_switch("HEATNET_CONV_ROUND7_LEGACY") || detail::env_switch("HEATNET_CONV_ROUND5_LEGACY");
+}
+
 namespace {
 
 constexpr int64_t kLanes = 64;  // local_size_x of the kernels
@@ -35,13 +40,6 @@ DirectTile direct_tile(int64_t K, int64_t q4v, bool exact_c) {
 struct WgradTile {
   int64_t tk, tc;
 };
-// HEATNET_CONV_ROUND7_LEGACY=1 sets every switch of the seventh round (the grad-weight tiles,
-// the 64-bit stores and what needs them: 8 sums a store, transposed partials, the all-taps
-// pack; the vec4 split sums in conv2d_common.cpp), for whole-round before/after runs; the
-// fifth round's switch sets it too, so that one keeps meaning the fourth round's kernels.
-bool round7_legacy() {
-  return detail::env_switch("HEATNET_CONV_ROUND7_LEGACY") || detail::env_switch("HEATNET_CONV_ROUND5_LEGACY");
-}
 // HEATNET_CONV_WTILE_LEGACY=1: the fifth round's grad-weight tiles.
 bool wtile_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CONV_WTILE_LEGACY"); }
 WgradTile wgrad_tile(int64_t K, bool one_tap) {

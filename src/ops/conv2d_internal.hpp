@@ -73,6 +73,12 @@ using SplitFn = std::function<void(int64_t n0, int64_t nb, const Bound& part, ui
 // tests lower it (ops::detail::set_chunk_elements_for_testing) to reach the chunked paths.
 int64_t binding_elements(const gpu::DeviceProfile& prof);
 
+// HEATNET_CONV_ROUND7_LEGACY=1 sets every switch of the seventh round (the grad-weight tiles,
+// the 64-bit stores and what needs them: 8 sums a store, transposed partials, the all-taps
+// pack, the vec4 split sums), for whole-round before/after runs; the fifth round's switch sets
+// it too, so that one keeps meaning the fourth round's kernels.
+bool round7_legacy();
+
 void split_k(const Tensor& out, int64_t N, int64_t chunk, int64_t splits, int64_t min_splits, const SplitFn& fn);
 // split_k for out viewed as `rows` rows: where partials are used, rows % 4 == 0 and the binding
 // allows, fn is told (transposed = true) to write each slice as [column][row], whole vec4s of
