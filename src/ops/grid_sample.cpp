@@ -1,9 +1,15 @@
 #include "heatnet/ops/grid_sample.hpp"
 
 #include "launch.hpp"
+#include "ops/env_switch.hpp"
+#include "ops/texel_input.hpp"
 
 namespace heatnet::ops {
 namespace {
+
+// HEATNET_GRID_SAMPLE_LEGACY=1 (read on every call) runs the kernels the texel and local paths
+// replaced: the oracle of the bit tests and of before/after runs.
+bool legacy() { return detail::env_switch("HEATNET_GRID_SAMPLE_LEGACY"); }
 
 // bilinear.glsl's push block.
 struct Push {
@@ -120,6 +126,43 @@ void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin,
   }
 }
 
+// The local path (gather_local.comp) for same-size grids whose samples stay near their pixel
+// (a shift or a mild warp): per-column displacement ranges, per-tile windows and a flag set
+// where some sample is too far from its tile, then, where none is, the windowed gather.
+// Whether it applies is known on the device only, and recording the sorted gather's ~70
+// dispatches for them to return at once cost more than the local gather itself (measured:
+// 10 ms on the bench shape), so the host reads the flag: this is the one op that syncs.
+bool last_input_local = false;  // for grid_sample_last_input_was_local
+constexpr uint32_t kLocalTile = 16;  // TILE in local_boxes/local_route/gather_local.comp
+struct RoutePush {
+  uint32_t W, tiles_x, tiles_y;
+};
+struct LocalPush {
+  Push p;
+  uint32_t tiles_x, tiles_y;
+};
+bool local_path_fits(const Tensor& grad_out, const Tensor& grid, const Push& p) {
+  return !legacy() && p.Hin == p.Hout && p.Win == p.Wout && p.Win % 8 == 0 && p.C <= 64 &&
+         detail::texel_views_ok({grad_out.span(), grid.span()}, 16);
+}
+// Records the local gather into `gin` and returns true, or returns false (nothing written).
+bool local_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, const Push& p) {
+  gpu::Device& dev = detail::device_of(grid);
+  gpu::Stream& s = dev.stream();
+  const uint32_t ty = (p.Hout + kLocalTile - 1) / kLocalTile, tx = (p.Wout + kLocalTile - 1) / kLocalTile;
+  Tensor boxes(dev, {int64_t(p.N) * ty * p.Wout, 4}, DType::I32), window(dev, {int64_t(p.N) * ty * tx, 4}, DType::I32);
+  Tensor far(dev, {1}, DType::I32);
+  s.fill(far.span(), 0);
+  s.dispatch(dev.kernels().get("grid_sample/local_boxes"), {grid.span(), boxes.span()}, p, gpu::Groups{(p.Wout + 63) / 64, ty, p.N});
+  s.dispatch(dev.kernels().get("grid_sample/local_route"), {boxes.span(), window.span(), far.span()},
+             RoutePush{p.Wout, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
+  if (far.to_vector<int32_t>()[0] != 0) return false;
+  if (!std::getenv("GS_NOGL")) s.dispatch(dev.kernels().get(std::getenv("GS_FASTONLY") ? "grid_sample/gather_local_fastonly" : "grid_sample/gather_local"),
+             {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span()},
+             LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, p.Hin, p.N});
+  return true;
+}
+
 }  // namespace
 
 Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
@@ -133,7 +176,16 @@ Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
     Push p = push;
     p.N = detail::u32(e - b);
     p.count = detail::u32(gs.numel() / 2);
-    detail::launch(input, "grid_sample/forward", {is.span(), gs.span(), os.span()}, p, p.count);
+    // OUTS output pixels a lane through texel views where rows are whole runs (forward_runs.comp).
+    const uint32_t outs = std::getenv("GS_OUTS") ? uint32_t(std::atoi(std::getenv("GS_OUTS"))) : 8;
+    if (!legacy() && p.Wout % outs == 0 && p.Win % 4 == 0 && detail::texel_views_ok({is.span(), gs.span()}, 16)) {
+      gpu::Device& dev = detail::device_of(input);
+      gpu::Kernel& k = dev.kernels().get(outs == 8 ? "grid_sample/forward_runs8" : "grid_sample/forward_runs4");
+      dev.stream().dispatch(k, {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), detail::vec4_texels(is.span())}, p,
+                            gpu::Groups{(p.Wout / outs + 63) / 64, p.Hout, p.N});
+    } else {
+      detail::launch(input, "grid_sample/forward", {is.span(), gs.span(), os.span()}, p, p.count);
+    }
   });
   return out;
 }
@@ -178,12 +230,15 @@ Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, co
     Push p = push;
     p.N = detail::u32(e - b);
     p.count = detail::u32((e - b) * grid.dim(1) * grid.dim(2));
-    gather_input(grad_out.slice_rows(b, e), grid.slice_rows(b, e), gin.slice_rows(b, e), p);
+    Tensor go = grad_out.slice_rows(b, e), gs = grid.slice_rows(b, e), gi = gin.slice_rows(b, e);
+    last_input_local = local_path_fits(go, gs, p) && local_input(go, gs, gi, p);
+    if (!last_input_local) gather_input(go, gs, gi, p);
   });
   return gin;
 }
 
 namespace detail {
+bool grid_sample_last_input_was_local() { return last_input_local; }
 void set_grid_sample_loop_limits_for_testing(uint32_t sort_chunk, uint64_t gather_trips, uint64_t scan_blocks) {
   LoopLimits& l = loop_limits();
   l.sort_chunk = sort_chunk ? sort_chunk : kSortChunk;

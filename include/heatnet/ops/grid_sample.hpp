@@ -21,6 +21,9 @@ namespace detail {
 // Lowers the input gradient's loop limits (sort chunk, gather pass length, scan blocks per
 // piece; 0 restores the default) so tests reach the split paths with small tensors.
 void set_grid_sample_loop_limits_for_testing(uint32_t sort_chunk, uint64_t gather_trips, uint64_t scan_blocks);
+// Whether the last grid_sample_backward_input's last batch piece took the local gather (true)
+// or the sorted one, so tests can tell which path they covered.
+bool grid_sample_last_input_was_local();
 }  // namespace detail
 
 }  // namespace heatnet::ops

@@ -1,0 +1,86 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// forward.comp for OUTS (4 or 8) consecutive output pixels a lane (Wout % OUTS == 0, Win % 4 ==
+// 0): the grid through an rgba32f texel view (two points a load) and the input through texel
+// views (llvmpipe inlines imageLoad, while it loads per-lane storage-buffer values lane by
+// lane), a vec4 store per four outputs and channel. A local run, whose corners are columns
+// x0 .. x0 + OUTS of rows y0 and y0 + 1, all inside (a near-identity warp), reads each row from
+// OUTS / 4 + 1 aligned vec4 texels instead of 2 OUTS scalar loads. Each output adds its
+// in-bounds corners in forward.comp's order (a select where forward.comp branches), so the
+// bits are forward.comp's.
+#ifndef OUTS
+#define OUTS 4
+#endif
+#define TEXELS (OUTS / 4 + 1)  // vec4s a row: x0 % 4 + OUTS + 1 <= 4 * TEXELS values
+// Groups: (runs of a row / 64, Hout, N), so no lane divides by the image size.
+layout(local_size_x = 64) in;
+layout(r32f, binding = 0) readonly uniform imageBuffer src;
+layout(rgba32f, binding = 1) readonly uniform imageBuffer grid4;  // two grid points a texel
+layout(std430, binding = 2) writeonly buffer Out { vec4 dst4[]; };
+layout(rgba32f, binding = 3) readonly uniform imageBuffer src4;  // the same input, four floats a texel
+#include "bilinear.glsl"
+
+void main() {
+  uint qx = gl_GlobalInvocationID.x, y = gl_WorkGroupID.y, n = gl_WorkGroupID.z;
+  if (qx >= pc.Wout / OUTS) return;
+  uint hw = pc.Hout * pc.Wout, p = y * pc.Wout + OUTS * qx, g0 = (n * hw + p) / 2u;
+  Bilinear b[OUTS];
+  for (uint j = 0; j < OUTS; j += 2u) {
+    vec4 g = imageLoad(grid4, int(g0 + j / 2u));
+    b[j] = bilinear(g.x, g.y);
+    b[j + 1u] = bilinear(g.z, g.w);
+  }
+  uint plane = pc.Hin * pc.Win, out0 = (n * pc.C * hw + p) / 4u;
+  int x0 = b[0].cx, y0 = b[0].cy;
+  bool local = x0 >= 0 && y0 >= 0 && x0 + OUTS < int(pc.Win) && y0 + 1 < int(pc.Hin);
+  for (uint j = 1; j < OUTS; ++j) local = local && b[j].cx == x0 + int(j) && b[j].cy == y0;
+  if (local) {
+    uint r = uint(x0) & 3u, row0 = (n * pc.C * plane + uint(y0) * pc.Win + uint(x0)) / 4u, row1 = row0 + pc.Win / 4u;
+    for (uint c = 0; c < pc.C; ++c) {
+      uint o = c * (plane / 4u);
+      float t[4 * TEXELS], u[4 * TEXELS];
+      for (uint m = 0; m < TEXELS; ++m) {
+        vec4 a = imageLoad(src4, int(row0 + o + m)), d = imageLoad(src4, int(row1 + o + m));
+        for (uint e = 0; e < 4u; ++e) {
+          t[4u * m + e] = a[e];
+          u[4u * m + e] = d[e];
+        }
+      }
+      // values x0 .. x0 + OUTS of each row: positions r .. r + OUTS of those loaded
+      float top[OUTS + 1], bot[OUTS + 1];
+      for (uint m = 0; m <= OUTS; ++m) {
+        top[m] = r == 0u ? t[m] : r == 1u ? t[m + 1u] : r == 2u ? t[m + 2u] : t[m + 3u];
+        bot[m] = r == 0u ? u[m] : r == 1u ? u[m + 1u] : r == 2u ? u[m + 2u] : u[m + 3u];
+      }
+      for (uint j = 0; j < OUTS; j += 4u) {
+        vec4 acc;
+        for (uint e = 0; e < 4u; ++e) {
+          Bilinear w = b[j + e];
+          acc[e] = 0.0 + top[j + e] * w.w[0] + top[j + e + 1u] * w.w[1] + bot[j + e] * w.w[2] + bot[j + e + 1u] * w.w[3];
+        }
+        dst4[out0 + c * (hw / 4u) + j / 4u] = acc;
+      }
+    }
+  } else {
+    uint off[4 * OUTS];
+    bool inside[4 * OUTS];
+    for (uint j = 0; j < OUTS; ++j)
+      for (uint k = 0; k < 4u; ++k) {
+        inside[4u * j + k] = corner_inside(b[j], k, off[4u * j + k]);
+        if (!inside[4u * j + k]) off[4u * j + k] = 0u;  // a valid texel; its value is not added
+      }
+    for (uint c = 0; c < pc.C; ++c) {
+      uint base = (n * pc.C + c) * plane;
+      for (uint j = 0; j < OUTS; j += 4u) {
+        vec4 acc = vec4(0.0);
+        for (uint e = 0; e < 4u; ++e)
+          for (uint k = 0; k < 4u; ++k) {
+            uint jk = 4u * (j + e) + k;
+            float v = imageLoad(src, int(base + off[jk])).x;
+            acc[e] = inside[jk] ? acc[e] + v * b[j + e].w[k] : acc[e];
+          }
+        dst4[out0 + c * (hw / 4u) + j / 4u] = acc;
+      }
+    }
+  }
+}
