@@ -18,6 +18,10 @@ layout(r32f, binding = 0) readonly uniform imageBuffer src;
 layout(rgba32f, binding = 1) readonly uniform imageBuffer grid4;  // two grid points a texel
 layout(std430, binding = 2) writeonly buffer Out { vec4 dst4[]; };
 layout(rgba32f, binding = 3) readonly uniform imageBuffer src4;  // the same input, four floats a texel
+// Runs that are not local, for forward_runs_rest.comp (llvmpipe runs a branch no lane of a SIMD
+// row takes, masked, and a loop at least once: the other runs' path in this kernel had cost as
+// much as the local one).
+layout(std430, binding = 4) buffer Rest { uint rest_count; uint rest[]; };
 #include "bilinear.glsl"
 
 void main() {
@@ -62,25 +66,6 @@ void main() {
       }
     }
   } else {
-    uint off[4 * OUTS];
-    bool inside[4 * OUTS];
-    for (uint j = 0; j < OUTS; ++j)
-      for (uint k = 0; k < 4u; ++k) {
-        inside[4u * j + k] = corner_inside(b[j], k, off[4u * j + k]);
-        if (!inside[4u * j + k]) off[4u * j + k] = 0u;  // a valid texel; its value is not added
-      }
-    for (uint c = 0; c < pc.C; ++c) {
-      uint base = (n * pc.C + c) * plane;
-      for (uint j = 0; j < OUTS; j += 4u) {
-        vec4 acc = vec4(0.0);
-        for (uint e = 0; e < 4u; ++e)
-          for (uint k = 0; k < 4u; ++k) {
-            uint jk = 4u * (j + e) + k;
-            float v = imageLoad(src, int(base + off[jk])).x;
-            acc[e] = inside[jk] ? acc[e] + v * b[j + e].w[k] : acc[e];
-          }
-        dst4[out0 + c * (hw / 4u) + j / 4u] = acc;
-      }
-    }
+    rest[atomicAdd(rest_count, 1u)] = (n * pc.Hout + y) * (pc.Wout / OUTS) + qx;
   }
 }

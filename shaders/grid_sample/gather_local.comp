@@ -7,8 +7,10 @@
 // so the same bits. Where the tile's window is one displacement (dx, dy) (a shift, the common
 // warp), q's only candidates are the 2 x 2 samples at q - (dx, dy) - {0, 1}: the run reads
 // the 9 candidate columns of its 2 candidate rows as aligned vec4 texels (grid points and
-// grad_out) and checks each candidate's corner. Elsewhere (edge runs, windows of several
-// displacements) each pixel loops over its window's samples. Groups: (runs / 64, H, N).
+// grad_out) and checks each candidate's corner. Elsewhere (windows of several displacements)
+// the run loops over its window's samples, each adding to the one or two pixels it reaches.
+// llvmpipe runs both sides of a branch for a SIMD row (and a loop at least once), so the window
+// loop is one flat loop a channel. Groups: (runs / 64, H, N).
 layout(local_size_x = 64) in;
 layout(rgba32f, binding = 0) readonly uniform imageBuffer gout4;  // four floats a texel
 layout(rgba32f, binding = 1) readonly uniform imageBuffer grid4;  // two grid points a texel
@@ -22,38 +24,34 @@ layout(push_constant) uniform Push {
 #include "bilinear.glsl"
 #define TILE 16u
 
-vec2 grid_point(uint i) {  // grid point i of the whole piece
-  vec4 t = imageLoad(grid4, int(i >> 1u));
-  return (i & 1u) != 0u ? t.zw : t.xy;
-}
+// Texel i of a view, i clamped into it: the values of clamped texels are never added.
+#define TEXEL(v, i) imageLoad(v, clamp(i, 0, imageSize(v) - 1))
 
 void main() {
   uint rx = gl_GlobalInvocationID.x, qy = gl_WorkGroupID.y, n = gl_WorkGroupID.z;
   if (rx >= pc.Win / 8u) return;
-  uint W = pc.Win, H = pc.Hin, hw = H * W, qx0 = 8u * rx;
-  ivec4 win = window[(n * pc.tiles_y + qy / TILE) * pc.tiles_x + qx0 / TILE];
-  int a = int(qx0) - win.x - 1;  // the first candidate column of a one-displacement window
-  uint out0 = (n * pc.C * hw + qy * W + qx0) / 4u;
-  if (win.x == win.y && win.z == win.w && a >= 0 && a + 8 < int(W)) {
-    int rows[2] = int[2](int(qy) - win.z - 1, int(qy) - win.z);  // samples above (corners 2, 3) and below (0, 1)
+  int W = int(pc.Win), H = int(pc.Hin), hw = H * W, qx0 = 8 * int(rx);
+  ivec4 win = window[(n * pc.tiles_y + qy / TILE) * pc.tiles_x + uint(qx0) / TILE];
+  uint out0 = (n * pc.C * uint(hw) + qy * uint(W) + uint(qx0)) / 4u;
+  if (win.x == win.y && win.z == win.w) {
+    int a = qx0 - win.x - 1;  // the first candidate column
     float wl[2][9], wr[2][9];  // candidate m's weight for pixel m - 1 (its right corner) and for pixel m (left)
-    bool okl[2][9];
-    uint g0[2];
-    for (uint s = 0; s < 2u; ++s) {
-      int py = clamp(rows[s], 0, int(H) - 1);
-      bool valid = rows[s] == py;
-      uint first = n * hw + uint(py) * W + uint(a), t0 = first >> 1u;
-      g0[s] = (n * pc.C * hw + uint(py) * W + uint(a)) >> 2u;
+    bool ok[2][9];
+    int g0[2];
+    for (uint s = 0; s < 2u; ++s) {  // samples above (their corners 2, 3 here) and below (0, 1)
+      int py = int(qy) - win.z - 1 + int(s), row = clamp(py, 0, H - 1);
+      int first = int(n) * hw + row * W + a, t0 = first >> 1;
+      g0[s] = (int(n * pc.C) * hw + row * W + a) >> 2;
       vec2 pts[10];  // points 2 t0 .. 2 t0 + 9: candidate m is point m + (first & 1)
-      for (uint m = 0; m < 5u; ++m) {
-        vec4 t = imageLoad(grid4, int(t0 + m));
-        pts[2u * m] = t.xy;
-        pts[2u * m + 1u] = t.zw;
+      for (int m = 0; m < 5; ++m) {
+        vec4 t = TEXEL(grid4, t0 + m);
+        pts[2 * m] = t.xy;
+        pts[2 * m + 1] = t.zw;
       }
-      for (uint m = 0; m < 9u; ++m) {
-        vec2 g = (first & 1u) != 0u ? pts[m + 1u] : pts[m];
+      for (int m = 0; m < 9; ++m) {
+        vec2 g = (first & 1) != 0 ? pts[m + 1] : pts[m];
         Bilinear b = bilinear(g.x, g.y);
-        okl[s][m] = valid && b.cx == int(qx0 + m) - 1 && b.cy == int(qy) - 1 + int(s);
+        ok[s][m] = py == row && a + m >= 0 && a + m < W && b.cx == qx0 + m - 1 && b.cy == int(qy) - 1 + int(s);
         wl[s][m] = b.w[s == 0u ? 3 : 1];  // corner (x0 + 1, .): pixel m - 1
         wr[s][m] = b.w[s == 0u ? 2 : 0];  // corner (x0, .): pixel m
       }
@@ -62,50 +60,49 @@ void main() {
     for (uint c = 0; c < pc.C; ++c) {
       float gv[2][9];
       for (uint s = 0; s < 2u; ++s) {
-        uint t0 = g0[s] + c * (hw / 4u);
-        vec4 t0v = imageLoad(gout4, int(t0)), t1v = imageLoad(gout4, int(t0 + 1u)), t2v = imageLoad(gout4, int(t0 + 2u));
+        int t0 = g0[s] + int(c) * (hw / 4);
+        vec4 t0v = TEXEL(gout4, t0), t1v = TEXEL(gout4, t0 + 1), t2v = TEXEL(gout4, t0 + 2);
         float f[12] = float[12](t0v.x, t0v.y, t0v.z, t0v.w, t1v.x, t1v.y, t1v.z, t1v.w, t2v.x, t2v.y, t2v.z, t2v.w);
-        for (uint m = 0; m < 9u; ++m)  // float a + m: position r + m of the twelve loaded (selects, not an index)
+        for (uint m = 0; m < 9u; ++m)  // float a + m: position r + m of the twelve (selects, not an index)
           gv[s][m] = r == 0u ? f[m] : r == 1u ? f[m + 1u] : r == 2u ? f[m + 2u] : f[m + 3u];
       }
-      vec4 acc[2] = vec4[2](vec4(0.0), vec4(0.0));
+      vec4 acc[2];
       for (uint j = 0; j < 8u; ++j) {
         float v = 0.0;
         // ascending p: above-left (corner 3), above-right (2), below-left (1), below-right (0)
-        v = okl[0][j] ? v + wl[0][j] * gv[0][j] : v;
-        v = okl[0][j + 1u] ? v + wr[0][j + 1u] * gv[0][j + 1u] : v;
-        v = okl[1][j] ? v + wl[1][j] * gv[1][j] : v;
-        v = okl[1][j + 1u] ? v + wr[1][j + 1u] * gv[1][j + 1u] : v;
+        v = ok[0][j] ? v + wl[0][j] * gv[0][j] : v;
+        v = ok[0][j + 1u] ? v + wr[0][j + 1u] * gv[0][j + 1u] : v;
+        v = ok[1][j] ? v + wl[1][j] * gv[1][j] : v;
+        v = ok[1][j + 1u] ? v + wr[1][j + 1u] * gv[1][j + 1u] : v;
         acc[j / 4u][j & 3u] = v;
       }
-      gin4[out0 + c * (hw / 4u)] = acc[0];
-      gin4[out0 + c * (hw / 4u) + 1u] = acc[1];
+      gin4[out0 + c * uint(hw / 4)] = acc[0];
+      gin4[out0 + c * uint(hw / 4) + 1u] = acc[1];
     }
-    return;
-  }
-#ifndef FASTONLY
-  for (uint c = 0; c < pc.C; ++c) {
-    vec4 acc[2];
-    for (uint j = 0; j < 8u; ++j) {
-      int qx = int(qx0 + j);
-      float v = 0.0;
-      int ya = max(int(qy) - 1 - win.w, 0), yb = min(int(qy) - win.z, int(H) - 1);
-      int xa = max(qx - 1 - win.y, 0), xb = min(qx - win.x, int(W) - 1);
-      for (int py = ya; py <= yb; ++py)
-        for (int px = xa; px <= xb; ++px) {
-          uint p = uint(py) * W + uint(px);
-          vec2 g = grid_point(n * hw + p);
-          Bilinear b = bilinear(g.x, g.y);
-          int kx = qx - b.cx, ky = int(qy) - b.cy;
-          if (kx >= 0 && kx <= 1 && ky >= 0 && ky <= 1) {
-            uint f = (n * pc.C + c) * hw + p;
-            v += b.w[kx + 2 * ky] * imageLoad(gout4, int(f >> 2u))[f & 3u];
-          }
+  } else {
+    // The run's window: samples whose corner columns reach qx0 .. qx0 + 7 and rows reach qy.
+    int ya = max(int(qy) - 1 - win.w, 0), yb = min(int(qy) - win.z, H - 1);
+    int xa = max(qx0 - 1 - win.y, 0), xb = min(qx0 + 7 - win.x, W - 1);
+    int cols = max(xb - xa + 1, 0), count = cols * max(yb - ya + 1, 0);
+    for (uint c = 0; c < pc.C; ++c) {
+      float v[8] = float[8](0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+      for (int e = 0; e < count; ++e) {  // row-major: ascending p
+        int py = ya + e / cols, px = xa + e % cols, p = py * W + px;
+        vec4 t = imageLoad(grid4, (int(n) * hw + p) >> 1);
+        vec2 g = (p & 1) != 0 ? t.zw : t.xy;
+        Bilinear b = bilinear(g.x, g.y);
+        int ky = int(qy) - b.cy, jl = b.cx - qx0;  // its left corners are pixel jl, its right ones jl + 1
+        if (ky < 0 || ky > 1) continue;
+        int f = int(n * pc.C + c) * hw + p;
+        float go = imageLoad(gout4, f >> 2)[f & 3];
+        float wa = b.w[2 * ky] * go, wb = b.w[2 * ky + 1] * go;
+        for (int j = 0; j < 8; ++j) {
+          v[j] = j == jl ? v[j] + wa : v[j];
+          v[j] = j == jl + 1 ? v[j] + wb : v[j];
         }
-      acc[j / 4u][j & 3u] = v;
+      }
+      gin4[out0 + c * uint(hw / 4)] = vec4(v[0], v[1], v[2], v[3]);
+      gin4[out0 + c * uint(hw / 4) + 1u] = vec4(v[4], v[5], v[6], v[7]);
     }
-    gin4[out0 + c * (hw / 4u)] = acc[0];
-    gin4[out0 + c * (hw / 4u) + 1u] = acc[1];
   }
-#endif
 }

@@ -61,6 +61,15 @@ Push check(const Shape& input, const Tensor& grid, bool align, const char* op) {
 
 Shape out_shape(const Push& p) { return {p.N, p.C, p.Hout, p.Wout}; }
 
+// forward_runs.comp: kRunOutputs outputs of a row a lane; forward_runs_rest.comp takes up to
+// kRestRuns listed runs an invocation (kRestRuns x C x 8 trips: C <= 512 within the loop limit).
+constexpr uint32_t kRunOutputs = 8;
+constexpr uint64_t kRestRuns = 8;
+bool runs_fit(const Tensor& in, const Tensor& grid, const Push& p) {
+  return !legacy() && p.Wout % kRunOutputs == 0 && p.Win % 4 == 0 && p.C <= 512 &&
+         detail::texel_views_ok({in.span(), grid.span()}, 16);
+}
+
 void check_grad_out(const Tensor& g, const Push& p, const char* op) {
   detail::check_dtype(g, DType::F32, op, "grad_out");
   detail::require(g.shape() == out_shape(p), op,
@@ -157,7 +166,7 @@ bool local_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, 
   s.dispatch(dev.kernels().get("grid_sample/local_route"), {boxes.span(), window.span(), far.span()},
              RoutePush{p.Wout, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
   if (far.to_vector<int32_t>()[0] != 0) return false;
-  if (!std::getenv("GS_NOGL")) s.dispatch(dev.kernels().get(std::getenv("GS_FASTONLY") ? "grid_sample/gather_local_fastonly" : "grid_sample/gather_local"),
+  if (!std::getenv("GS_NOGL")) s.dispatch(dev.kernels().get("grid_sample/gather_local"),
              {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span()},
              LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, p.Hin, p.N});
   return true;
@@ -176,13 +185,21 @@ Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
     Push p = push;
     p.N = detail::u32(e - b);
     p.count = detail::u32(gs.numel() / 2);
-    // OUTS output pixels a lane through texel views where rows are whole runs (forward_runs.comp).
-    const uint32_t outs = std::getenv("GS_OUTS") ? uint32_t(std::atoi(std::getenv("GS_OUTS"))) : 8;
-    if (!legacy() && p.Wout % outs == 0 && p.Win % 4 == 0 && detail::texel_views_ok({is.span(), gs.span()}, 16)) {
+    // Runs of kRunOutputs outputs a lane through texel views (forward_runs.comp), the runs
+    // that are not local listed and done by forward_runs_rest.comp.
+    if (runs_fit(is, gs, p)) {
       gpu::Device& dev = detail::device_of(input);
-      gpu::Kernel& k = dev.kernels().get(outs == 8 ? "grid_sample/forward_runs8" : "grid_sample/forward_runs4");
-      dev.stream().dispatch(k, {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), detail::vec4_texels(is.span())}, p,
-                            gpu::Groups{(p.Wout / outs + 63) / 64, p.Hout, p.N});
+      gpu::Stream& st = dev.stream();
+      const uint32_t runs_row = p.Wout / kRunOutputs;
+      const uint64_t runs = uint64_t(runs_row) * p.Hout * p.N;
+      Tensor rest(dev, {int64_t(runs + 1)}, DType::I32);
+      st.fill(rest.slice_rows(0, 1).span(), 0);
+      st.dispatch(dev.kernels().get("grid_sample/forward_runs"),
+                  {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), detail::vec4_texels(is.span()), rest.span()},
+                  p, gpu::Groups{(runs_row + 63) / 64, p.Hout, p.N});
+      gpu::Kernel& kr = dev.kernels().get("grid_sample/forward_runs_rest");
+      st.dispatch(kr, {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), rest.span()}, p,
+                  st.groups_for(kr, (runs + kRestRuns - 1) / kRestRuns));
     } else {
       detail::launch(input, "grid_sample/forward", {is.span(), gs.span(), os.span()}, p, p.count);
     }
