@@ -7,15 +7,16 @@
 // so the same bits. Where the tile's window is one displacement (dx, dy) (a shift, the common
 // warp), q's only candidates are the 2 x 2 samples at q - (dx, dy) - {0, 1}: the run reads
 // the 9 candidate columns of its 2 candidate rows as aligned vec4 texels (grid points and
-// grad_out) and checks each candidate's corner. Elsewhere (windows of several displacements)
-// the run loops over its window's samples, each adding to the one or two pixels it reaches.
-// llvmpipe runs both sides of a branch for a SIMD row (and a loop at least once), so the window
-// loop is one flat loop a channel. Groups: (runs / 64, H, N).
+// grad_out) and checks each candidate's corner. The other runs (windows of several
+// displacements) are listed for gather_local_rest.comp: llvmpipe runs a branch no lane of a
+// SIMD row takes, masked (and a loop at least once), so a second path here costs every run.
+// Groups: (runs / 64, H, N).
 layout(local_size_x = 64) in;
 layout(rgba32f, binding = 0) readonly uniform imageBuffer gout4;  // four floats a texel
 layout(rgba32f, binding = 1) readonly uniform imageBuffer grid4;  // two grid points a texel
 layout(std430, binding = 2) readonly buffer Window { ivec4 window[]; };
 layout(std430, binding = 3) writeonly buffer Out { vec4 gin4[]; };
+layout(std430, binding = 4) buffer Rest { uint rest_count; uint rest[]; };  // runs for gather_local_rest.comp
 layout(push_constant) uniform Push {
   uint N; uint C; uint Hin; uint Win; uint Hout; uint Wout; uint align_corners; uint count;
   uint tiles_x; uint tiles_y;
@@ -80,29 +81,6 @@ void main() {
       gin4[out0 + c * uint(hw / 4) + 1u] = acc[1];
     }
   } else {
-    // The run's window: samples whose corner columns reach qx0 .. qx0 + 7 and rows reach qy.
-    int ya = max(int(qy) - 1 - win.w, 0), yb = min(int(qy) - win.z, H - 1);
-    int xa = max(qx0 - 1 - win.y, 0), xb = min(qx0 + 7 - win.x, W - 1);
-    int cols = max(xb - xa + 1, 0), count = cols * max(yb - ya + 1, 0);
-    for (uint c = 0; c < pc.C; ++c) {
-      float v[8] = float[8](0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-      for (int e = 0; e < count; ++e) {  // row-major: ascending p
-        int py = ya + e / cols, px = xa + e % cols, p = py * W + px;
-        vec4 t = imageLoad(grid4, (int(n) * hw + p) >> 1);
-        vec2 g = (p & 1) != 0 ? t.zw : t.xy;
-        Bilinear b = bilinear(g.x, g.y);
-        int ky = int(qy) - b.cy, jl = b.cx - qx0;  // its left corners are pixel jl, its right ones jl + 1
-        if (ky < 0 || ky > 1) continue;
-        int f = int(n * pc.C + c) * hw + p;
-        float go = imageLoad(gout4, f >> 2)[f & 3];
-        float wa = b.w[2 * ky] * go, wb = b.w[2 * ky + 1] * go;
-        for (int j = 0; j < 8; ++j) {
-          v[j] = j == jl ? v[j] + wa : v[j];
-          v[j] = j == jl + 1 ? v[j] + wb : v[j];
-        }
-      }
-      gin4[out0 + c * uint(hw / 4)] = vec4(v[0], v[1], v[2], v[3]);
-      gin4[out0 + c * uint(hw / 4) + 1u] = vec4(v[4], v[5], v[6], v[7]);
-    }
+    rest[atomicAdd(rest_count, 1u)] = (n * pc.Hin + qy) * (pc.Win / 8u) + rx;
   }
 }

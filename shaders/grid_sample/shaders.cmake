@@ -13,3 +13,4 @@ heatnet_shader(NAME grid_sample/forward_runs_rest SOURCE forward_runs_rest.comp 
 heatnet_shader(NAME grid_sample/local_boxes SOURCE local_boxes.comp)
 heatnet_shader(NAME grid_sample/local_route SOURCE local_route.comp)
 heatnet_shader(NAME grid_sample/gather_local SOURCE gather_local.comp)
+heatnet_shader(NAME grid_sample/gather_local_rest SOURCE gather_local_rest.comp)

@@ -143,8 +143,11 @@ void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin,
 // 10 ms on the bench shape), so the host reads the flag: this is the one op that syncs.
 bool last_input_local = false;  // for grid_sample_last_input_was_local
 constexpr uint32_t kLocalTile = 16;  // TILE in local_boxes/local_route/gather_local.comp
+// gather_local_rest.comp takes up to kLocalRestRuns listed runs an invocation: windows of at
+// most 13 x 6 samples (MAX_SPREAD 4 in local_route.comp) and C <= 64 keep it within the loop limit.
+constexpr uint64_t kLocalRestRuns = 4;
 struct RoutePush {
-  uint32_t W, tiles_x, tiles_y;
+  uint32_t runs, tiles_x, tiles_y;  // runs: W / 8
 };
 struct LocalPush {
   Push p;
@@ -159,16 +162,23 @@ bool local_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, 
   gpu::Device& dev = detail::device_of(grid);
   gpu::Stream& s = dev.stream();
   const uint32_t ty = (p.Hout + kLocalTile - 1) / kLocalTile, tx = (p.Wout + kLocalTile - 1) / kLocalTile;
-  Tensor boxes(dev, {int64_t(p.N) * ty * p.Wout, 4}, DType::I32), window(dev, {int64_t(p.N) * ty * tx, 4}, DType::I32);
+  Tensor boxes(dev, {int64_t(p.N) * ty * (p.Wout / 8), 4}, DType::I32), window(dev, {int64_t(p.N) * ty * tx, 4}, DType::I32);
   Tensor far(dev, {1}, DType::I32);
   s.fill(far.span(), 0);
-  s.dispatch(dev.kernels().get("grid_sample/local_boxes"), {grid.span(), boxes.span()}, p, gpu::Groups{(p.Wout + 63) / 64, ty, p.N});
+  s.dispatch(dev.kernels().get("grid_sample/local_boxes"), {detail::vec4_texels(grid.span()), boxes.span()}, p,
+             gpu::Groups{(p.Wout / 8 + 63) / 64, ty, p.N});
   s.dispatch(dev.kernels().get("grid_sample/local_route"), {boxes.span(), window.span(), far.span()},
-             RoutePush{p.Wout, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
+             RoutePush{p.Wout / 8, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
   if (far.to_vector<int32_t>()[0] != 0) return false;
-  if (!std::getenv("GS_NOGL")) s.dispatch(dev.kernels().get("grid_sample/gather_local"),
-             {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span()},
+  const uint64_t runs = uint64_t(p.N) * p.Hin * (p.Win / 8);
+  Tensor rest(dev, {int64_t(runs + 1)}, DType::I32);  // the count, then the runs for gather_local_rest
+  s.fill(rest.slice_rows(0, 1).span(), 0);
+  s.dispatch(dev.kernels().get("grid_sample/gather_local"),
+             {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), rest.span()},
              LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, p.Hin, p.N});
+  gpu::Kernel& kr = dev.kernels().get("grid_sample/gather_local_rest");
+  s.dispatch(kr, {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), rest.span()},
+             LocalPush{p, tx, ty}, s.groups_for(kr, (runs + kLocalRestRuns - 1) / kLocalRestRuns));
   return true;
 }
 
