@@ -1,16 +1,16 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // The local input gradient (same-size grids, W % 8 == 0, where local_route.comp found every
-// sample near its tile): one lane a run of 8 input pixels of a row, all channels. A pixel
+// sample near its tile): one lane a run of 8 input pixels of two rows, all channels. A pixel
 // q's gradient sums weight * grad_out over the samples p with a corner at q, in ascending p
 // (each p has at most one corner at q): the order of the sorted gather (gather_input.comp),
 // so the same bits. Where the tile's window is one displacement (dx, dy) (a shift, the common
-// warp), q's only candidates are the 2 x 2 samples at q - (dx, dy) - {0, 1}: the run reads
-// the 9 candidate columns of its 2 candidate rows as aligned vec4 texels (grid points and
-// grad_out) and checks each candidate's corner. The other runs (windows of several
+// warp), q's only candidates are the 2 x 2 samples at q - (dx, dy) - {0, 1}: a lane takes a run
+// of two rows (sharing the middle candidate row) and reads the 9 candidate columns of its 3
+// candidate rows as aligned vec4 texels (grid points and grad_out), checking each candidate's corner. The other runs (windows of several
 // displacements) are listed for gather_local_rest.comp: llvmpipe runs a branch no lane of a
 // SIMD row takes, masked (and a loop at least once), so a second path here costs every run.
-// Groups: (runs / 64, H, N).
+// Groups: (runs / 64, H / 2 rounded up, N).
 layout(local_size_x = 64) in;
 layout(rgba32f, binding = 0) readonly uniform imageBuffer gout4;  // four floats a texel
 layout(rgba32f, binding = 1) readonly uniform imageBuffer grid4;  // two grid points a texel
@@ -29,17 +29,21 @@ layout(push_constant) uniform Push {
 #define TEXEL(v, i) imageLoad(v, clamp(i, 0, imageSize(v) - 1))
 
 void main() {
-  uint rx = gl_GlobalInvocationID.x, qy = gl_WorkGroupID.y, n = gl_WorkGroupID.z;
+  uint rx = gl_GlobalInvocationID.x, qy = 2u * gl_WorkGroupID.y, n = gl_WorkGroupID.z;  // rows qy, qy + 1
   if (rx >= pc.Win / 8u) return;
   int W = int(pc.Win), H = int(pc.Hin), hw = H * W, qx0 = 8 * int(rx);
-  ivec4 win = window[(n * pc.tiles_y + qy / TILE) * pc.tiles_x + uint(qx0) / TILE];
+  bool second = qy + 1u < pc.Hin;
+  ivec4 win = window[(n * pc.tiles_y + qy / TILE) * pc.tiles_x + uint(qx0) / TILE];  // both rows' tile
   uint out0 = (n * pc.C * uint(hw) + qy * uint(W) + uint(qx0)) / 4u;
   if (win.x == win.y && win.z == win.w) {
     int a = qx0 - win.x - 1;  // the first candidate column
-    float wl[2][9], wr[2][9];  // candidate m's weight for pixel m - 1 (its right corner) and for pixel m (left)
-    bool ok[2][9];
-    int g0[2];
-    for (uint s = 0; s < 2u; ++s) {  // samples above (their corners 2, 3 here) and below (0, 1)
+    // Candidate rows s = 0, 1, 2 (samples above row qy, between the rows, below row qy + 1);
+    // candidate m's weights for pixel m - 1 (its right corners 3 above, 1 below) and for pixel
+    // m (its left corners 2 above, 0 below), and whether its corner is where the shift puts it.
+    float al[3][9], ar[3][9], bl[3][9], br[3][9];
+    bool ok[3][9];
+    int g0[3];
+    for (uint s = 0; s < 3u; ++s) {
       int py = int(qy) - win.z - 1 + int(s), row = clamp(py, 0, H - 1);
       int first = int(n) * hw + row * W + a, t0 = first >> 1;
       g0[s] = (int(n * pc.C) * hw + row * W + a) >> 2;
@@ -53,34 +57,44 @@ void main() {
         vec2 g = (first & 1) != 0 ? pts[m + 1] : pts[m];
         Bilinear b = bilinear(g.x, g.y);
         ok[s][m] = py == row && a + m >= 0 && a + m < W && b.cx == qx0 + m - 1 && b.cy == int(qy) - 1 + int(s);
-        wl[s][m] = b.w[s == 0u ? 3 : 1];  // corner (x0 + 1, .): pixel m - 1
-        wr[s][m] = b.w[s == 0u ? 2 : 0];  // corner (x0, .): pixel m
+        al[s][m] = b.w[3];
+        ar[s][m] = b.w[2];
+        bl[s][m] = b.w[1];
+        br[s][m] = b.w[0];
       }
     }
     uint r = uint(a) & 3u;
     for (uint c = 0; c < pc.C; ++c) {
-      float gv[2][9];
-      for (uint s = 0; s < 2u; ++s) {
+      float gv[3][9];
+      for (uint s = 0; s < 3u; ++s) {
         int t0 = g0[s] + int(c) * (hw / 4);
         vec4 t0v = TEXEL(gout4, t0), t1v = TEXEL(gout4, t0 + 1), t2v = TEXEL(gout4, t0 + 2);
         float f[12] = float[12](t0v.x, t0v.y, t0v.z, t0v.w, t1v.x, t1v.y, t1v.z, t1v.w, t2v.x, t2v.y, t2v.z, t2v.w);
         for (uint m = 0; m < 9u; ++m)  // float a + m: position r + m of the twelve (selects, not an index)
           gv[s][m] = r == 0u ? f[m] : r == 1u ? f[m + 1u] : r == 2u ? f[m + 2u] : f[m + 3u];
       }
-      vec4 acc[2];
-      for (uint j = 0; j < 8u; ++j) {
-        float v = 0.0;
-        // ascending p: above-left (corner 3), above-right (2), below-left (1), below-right (0)
-        v = ok[0][j] ? v + wl[0][j] * gv[0][j] : v;
-        v = ok[0][j + 1u] ? v + wr[0][j + 1u] * gv[0][j + 1u] : v;
-        v = ok[1][j] ? v + wl[1][j] * gv[1][j] : v;
-        v = ok[1][j + 1u] ? v + wr[1][j + 1u] * gv[1][j + 1u] : v;
-        acc[j / 4u][j & 3u] = v;
+      for (uint i = 0; i < 2u; ++i) {  // input row qy + i: samples above in row i, below in row i + 1
+        vec4 acc[2];
+        for (uint j = 0; j < 8u; ++j) {
+          float v = 0.0;
+          // ascending p: above-left (corner 3), above-right (2), below-left (1), below-right (0)
+          v = ok[i][j] ? v + al[i][j] * gv[i][j] : v;
+          v = ok[i][j + 1u] ? v + ar[i][j + 1u] * gv[i][j + 1u] : v;
+          v = ok[i + 1u][j] ? v + bl[i + 1u][j] * gv[i + 1u][j] : v;
+          v = ok[i + 1u][j + 1u] ? v + br[i + 1u][j + 1u] * gv[i + 1u][j + 1u] : v;
+          acc[j / 4u][j & 3u] = v;
+        }
+        if (i == 0u || second) {
+          uint o = out0 + c * uint(hw / 4) + i * uint(W / 4);
+          gin4[o] = acc[0];
+          gin4[o + 1u] = acc[1];
+        }
       }
-      gin4[out0 + c * uint(hw / 4)] = acc[0];
-      gin4[out0 + c * uint(hw / 4) + 1u] = acc[1];
     }
   } else {
-    rest[atomicAdd(rest_count, 1u)] = (n * pc.Hin + qy) * (pc.Win / 8u) + rx;
+    uint run = (n * pc.Hin + qy) * (pc.Win / 8u) + rx;
+    uint at = atomicAdd(rest_count, second ? 2u : 1u);
+    rest[at] = run;
+    if (second) rest[at + 1u] = run + pc.Win / 8u;
   }
 }

@@ -61,10 +61,11 @@ Push check(const Shape& input, const Tensor& grid, bool align, const char* op) {
 
 Shape out_shape(const Push& p) { return {p.N, p.C, p.Hout, p.Wout}; }
 
-// forward_runs.comp: kRunOutputs outputs of a row a lane; forward_runs_rest.comp takes up to
-// kRestRuns listed runs an invocation (kRestRuns x C x 8 trips: C <= 512 within the loop limit).
+// forward_runs.comp: kRunOutputs outputs of a row a lane. forward_runs_rest.comp takes as many
+// listed runs an invocation as the loop limit allows (a run loops at most 43 C + 1 times, all
+// its loops counted), so its dispatch stays small when few runs or none are listed.
 constexpr uint32_t kRunOutputs = 8;
-constexpr uint64_t kRestRuns = 8;
+uint64_t rest_runs_per_invocation(uint64_t trips_a_run) { return std::max<uint64_t>(kMaxLoopTrips / trips_a_run, 1); }
 bool runs_fit(const Tensor& in, const Tensor& grid, const Push& p) {
   return !legacy() && p.Wout % kRunOutputs == 0 && p.Win % 4 == 0 && p.C <= 512 &&
          detail::texel_views_ok({in.span(), grid.span()}, 16);
@@ -143,9 +144,9 @@ void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin,
 // 10 ms on the bench shape), so the host reads the flag: this is the one op that syncs.
 bool last_input_local = false;  // for grid_sample_last_input_was_local
 constexpr uint32_t kLocalTile = 16;  // TILE in local_boxes/local_route/gather_local.comp
-// gather_local_rest.comp takes up to kLocalRestRuns listed runs an invocation: windows of at
-// most 13 x 6 samples (MAX_SPREAD 4 in local_route.comp) and C <= 64 keep it within the loop limit.
-constexpr uint64_t kLocalRestRuns = 4;
+// gather_local_rest.comp loops at most C (1 + 78 x 9) + 1 times a run (windows of at most
+// 13 x 6 samples with MAX_SPREAD 4 in local_route.comp; C <= 32 leaves one run an invocation).
+constexpr uint64_t kLocalRestTrips = 703;
 struct RoutePush {
   uint32_t runs, tiles_x, tiles_y;  // runs: W / 8
 };
@@ -154,7 +155,7 @@ struct LocalPush {
   uint32_t tiles_x, tiles_y;
 };
 bool local_path_fits(const Tensor& grad_out, const Tensor& grid, const Push& p) {
-  return !legacy() && p.Hin == p.Hout && p.Win == p.Wout && p.Win % 8 == 0 && p.C <= 64 &&
+  return !legacy() && p.Hin == p.Hout && p.Win == p.Wout && p.Win % 8 == 0 && p.C <= 32 &&
          detail::texel_views_ok({grad_out.span(), grid.span()}, 16);
 }
 // Records the local gather into `gin` and returns true, or returns false (nothing written).
@@ -169,16 +170,17 @@ bool local_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, 
              gpu::Groups{(p.Wout / 8 + 63) / 64, ty, p.N});
   s.dispatch(dev.kernels().get("grid_sample/local_route"), {boxes.span(), window.span(), far.span()},
              RoutePush{p.Wout / 8, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
-  if (far.to_vector<int32_t>()[0] != 0) return false;
+  if (!std::getenv("GS_NOSYNC") && far.to_vector<int32_t>()[0] != 0) return false;
   const uint64_t runs = uint64_t(p.N) * p.Hin * (p.Win / 8);
   Tensor rest(dev, {int64_t(runs + 1)}, DType::I32);  // the count, then the runs for gather_local_rest
   s.fill(rest.slice_rows(0, 1).span(), 0);
-  s.dispatch(dev.kernels().get("grid_sample/gather_local"),
+  if (!std::getenv("GS_NOGL")) s.dispatch(dev.kernels().get("grid_sample/gather_local"),
              {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), rest.span()},
-             LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, p.Hin, p.N});
+             LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, (p.Hin + 1) / 2, p.N});
   gpu::Kernel& kr = dev.kernels().get("grid_sample/gather_local_rest");
+  const uint64_t per = rest_runs_per_invocation(kLocalRestTrips * p.C + 2);
   s.dispatch(kr, {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), rest.span()},
-             LocalPush{p, tx, ty}, s.groups_for(kr, (runs + kLocalRestRuns - 1) / kLocalRestRuns));
+             LocalPush{p, tx, ty}, s.groups_for(kr, (runs + per - 1) / per));
   return true;
 }
 
@@ -208,8 +210,9 @@ Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
                   {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), detail::vec4_texels(is.span()), rest.span()},
                   p, gpu::Groups{(runs_row + 63) / 64, p.Hout, p.N});
       gpu::Kernel& kr = dev.kernels().get("grid_sample/forward_runs_rest");
+      const uint64_t per = rest_runs_per_invocation(43 * uint64_t(p.C) + 1);
       st.dispatch(kr, {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), rest.span()}, p,
-                  st.groups_for(kr, (runs + kRestRuns - 1) / kRestRuns));
+                  st.groups_for(kr, (runs + per - 1) / per));
     } else {
       detail::launch(input, "grid_sample/forward", {is.span(), gs.span(), os.span()}, p, p.count);
     }
