@@ -107,6 +107,9 @@ std::vector<MemKernel> memory_kernels(gpu::Stream& stream) {
       {"grid sample", I + 2 * P + I, s([=] { (void)ops::grid_sample(*image, *grid); })},
       {"grid sample backward input", I + 2 * P + I,
        s([=] { (void)ops::grid_sample_backward_input(*image, *grid, img); })},
+      // reads grad_out, the input and the grid, writes the grid's gradient
+      {"grid sample backward grid", 2 * I + 2 * P + 2 * P,
+       s([=] { (void)ops::grid_sample_backward_grid(*image, *image, *grid); })},
       // A separable k-tap blur: k multiply-adds an output along x and k along y.
       {"filters gaussian blur 5x5", 2 * I, s([=] { (void)ops::gaussian_blur(*image, 5, 1.0); }), 2.0 * (5 + 5) * I / 4},
       {"filters gaussian blur 51 taps", 2 * I, s([=] { (void)ops::gaussian_blur(*image, 51, 8.0); }),

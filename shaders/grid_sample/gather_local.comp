@@ -1,5 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#ifdef STORE64
+#extension GL_ARB_gpu_shader_int64 : require
+#endif
 // The local input gradient (same-size grids, W % 8 == 0, where local_route.comp found every
 // sample near its tile): one lane a run of 8 input pixels of two rows, all channels. A pixel
 // q's gradient sums weight * grad_out over the samples p with a corner at q, in ascending p
@@ -10,12 +13,19 @@
 // candidate rows as aligned vec4 texels (grid points and grad_out), checking each candidate's corner. The other runs (windows of several
 // displacements) are listed for gather_local_rest.comp: llvmpipe runs a branch no lane of a
 // SIMD row takes, masked (and a loop at least once), so a second path here costs every run.
-// Groups: (runs / 64, H / 2 rounded up, N).
+// -DSTORE64 stores the gradient as 64-bit pairs (llvmpipe stores one component at a time; the
+// same bits). Groups: (runs / 64, H / 2 rounded up, N).
 layout(local_size_x = 64) in;
 layout(rgba32f, binding = 0) readonly uniform imageBuffer gout4;  // four floats a texel
 layout(rgba32f, binding = 1) readonly uniform imageBuffer grid4;  // two grid points a texel
 layout(std430, binding = 2) readonly buffer Window { ivec4 window[]; };
+#ifdef STORE64
+layout(std430, binding = 3) writeonly buffer Out { u64vec2 gin4[]; };
+#define STORE4(i, v) gin4[i] = u64vec2(packUint2x32(floatBitsToUint(v.xy)), packUint2x32(floatBitsToUint(v.zw)))
+#else
 layout(std430, binding = 3) writeonly buffer Out { vec4 gin4[]; };
+#define STORE4(i, v) gin4[i] = v
+#endif
 layout(std430, binding = 4) buffer Rest { uint rest_count; uint rest[]; };  // runs for gather_local_rest.comp
 layout(push_constant) uniform Push {
   uint N; uint C; uint Hin; uint Win; uint Hout; uint Wout; uint align_corners; uint count;
@@ -86,8 +96,8 @@ void main() {
         }
         if (i == 0u || second) {
           uint o = out0 + c * uint(hw / 4) + i * uint(W / 4);
-          gin4[o] = acc[0];
-          gin4[o + 1u] = acc[1];
+          STORE4(o, acc[0]);
+          STORE4(o + 1u, acc[1]);
         }
       }
     }

@@ -170,11 +170,11 @@ bool local_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, 
              gpu::Groups{(p.Wout / 8 + 63) / 64, ty, p.N});
   s.dispatch(dev.kernels().get("grid_sample/local_route"), {boxes.span(), window.span(), far.span()},
              RoutePush{p.Wout / 8, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
-  if (!std::getenv("GS_NOSYNC") && far.to_vector<int32_t>()[0] != 0) return false;
+  if (far.to_vector<int32_t>()[0] != 0) return false;
   const uint64_t runs = uint64_t(p.N) * p.Hin * (p.Win / 8);
   Tensor rest(dev, {int64_t(runs + 1)}, DType::I32);  // the count, then the runs for gather_local_rest
   s.fill(rest.slice_rows(0, 1).span(), 0);
-  if (!std::getenv("GS_NOGL")) s.dispatch(dev.kernels().get("grid_sample/gather_local"),
+  s.dispatch(dev.kernels().get(dev.profile().int64 ? "grid_sample/gather_local_64" : "grid_sample/gather_local"),
              {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), rest.span()},
              LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, (p.Hin + 1) / 2, p.N});
   gpu::Kernel& kr = dev.kernels().get("grid_sample/gather_local_rest");
