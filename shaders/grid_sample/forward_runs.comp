@@ -52,9 +52,14 @@ void main() {
       }
       // values x0 .. x0 + OUTS of each row: positions r .. r + OUTS of those loaded
       float top[OUTS + 1], bot[OUTS + 1];
+      float th[OUTS + 2], uh[OUTS + 2];  // by selects (not an index): by r & 2, then r & 1
+      for (uint k = 0; k < OUTS + 2u; ++k) {
+        th[k] = (r & 2u) != 0u ? t[k + 2u] : t[k];
+        uh[k] = (r & 2u) != 0u ? u[k + 2u] : u[k];
+      }
       for (uint m = 0; m <= OUTS; ++m) {
-        top[m] = r == 0u ? t[m] : r == 1u ? t[m + 1u] : r == 2u ? t[m + 2u] : t[m + 3u];
-        bot[m] = r == 0u ? u[m] : r == 1u ? u[m + 1u] : r == 2u ? u[m + 2u] : u[m + 3u];
+        top[m] = (r & 1u) != 0u ? th[m + 1u] : th[m];
+        bot[m] = (r & 1u) != 0u ? uh[m + 1u] : uh[m];
       }
       for (uint j = 0; j < OUTS; j += 4u) {
         vec4 acc;

@@ -10,7 +10,7 @@ layout(rgba32f, binding = 0) readonly uniform imageBuffer gout4;  // four floats
 layout(rgba32f, binding = 1) readonly uniform imageBuffer grid4;  // two grid points a texel
 layout(std430, binding = 2) readonly buffer Window { ivec4 window[]; };
 layout(std430, binding = 3) writeonly buffer Out { vec4 gin4[]; };
-layout(std430, binding = 4) readonly buffer Rest { uint rest_count; uint rest[]; };
+layout(std430, binding = 4) readonly buffer Rest { uint far_flag; uint rest_count; uint rest[]; };
 layout(push_constant) uniform Push {
   uint N; uint C; uint Hin; uint Win; uint Hout; uint Wout; uint align_corners; uint count;
   uint tiles_x; uint tiles_y;

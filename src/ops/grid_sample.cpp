@@ -164,22 +164,23 @@ bool local_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, 
   gpu::Stream& s = dev.stream();
   const uint32_t ty = (p.Hout + kLocalTile - 1) / kLocalTile, tx = (p.Wout + kLocalTile - 1) / kLocalTile;
   Tensor boxes(dev, {int64_t(p.N) * ty * (p.Wout / 8), 4}, DType::I32), window(dev, {int64_t(p.N) * ty * tx, 4}, DType::I32);
-  Tensor far(dev, {1}, DType::I32);
-  s.fill(far.span(), 0);
+  // One small control tensor, zeroed by one fill: local_route's flag, then the count and the
+  // runs gather_local lists for gather_local_rest.
+  const uint64_t runs = uint64_t(p.N) * p.Hin * (p.Win / 8);
+  Tensor ctl(dev, {int64_t(runs + 2)}, DType::I32);
+  s.fill(ctl.slice_rows(0, 2).span(), 0);
   s.dispatch(dev.kernels().get("grid_sample/local_boxes"), {detail::vec4_texels(grid.span()), boxes.span()}, p,
              gpu::Groups{(p.Wout / 8 + 63) / 64, ty, p.N});
-  s.dispatch(dev.kernels().get("grid_sample/local_route"), {boxes.span(), window.span(), far.span()},
+  s.dispatch(dev.kernels().get("grid_sample/local_route"), {boxes.span(), window.span(), ctl.span()},
              RoutePush{p.Wout / 8, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
-  if (far.to_vector<int32_t>()[0] != 0) return false;
-  const uint64_t runs = uint64_t(p.N) * p.Hin * (p.Win / 8);
-  Tensor rest(dev, {int64_t(runs + 1)}, DType::I32);  // the count, then the runs for gather_local_rest
-  s.fill(rest.slice_rows(0, 1).span(), 0);
+  if (ctl.slice_rows(0, 1).to_vector<int32_t>()[0] != 0) return false;  // the sync: see above
+  const uint32_t rows = 2;  // ROWS in gather_local.comp (4 spilled: no faster)
   s.dispatch(dev.kernels().get(dev.profile().int64 ? "grid_sample/gather_local_64" : "grid_sample/gather_local"),
-             {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), rest.span()},
-             LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, (p.Hin + 1) / 2, p.N});
+             {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), ctl.span()},
+             LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, (p.Hin + rows - 1) / rows, p.N});
   gpu::Kernel& kr = dev.kernels().get("grid_sample/gather_local_rest");
   const uint64_t per = rest_runs_per_invocation(kLocalRestTrips * p.C + 2);
-  s.dispatch(kr, {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), rest.span()},
+  s.dispatch(kr, {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), ctl.span()},
              LocalPush{p, tx, ty}, s.groups_for(kr, (runs + per - 1) / per));
   return true;
 }
