@@ -68,7 +68,7 @@ constexpr uint32_t kRunOutputs = 8;
 uint64_t rest_runs_per_invocation(uint64_t trips_a_run) { return std::max<uint64_t>(kMaxLoopTrips / trips_a_run, 1); }
 bool runs_fit(const Tensor& in, const Tensor& grid, const Push& p) {
   return !legacy() && p.Wout % kRunOutputs == 0 && p.Win % 4 == 0 && p.C <= 512 &&
-         detail::texel_views_ok({in.span(), grid.span()}, 16);
+         detail::texel_views_ok({in.span(), grid.span()}, 16) && detail::texel_views_ok({in.span()}, 4);  // also r32f
 }
 
 void check_grad_out(const Tensor& g, const Push& p, const char* op) {

@@ -39,23 +39,25 @@ struct Warp {
   bool local;  // whether the local gather takes it
 };
 
-void check_grid(int64_t N, int64_t C, int64_t H, int64_t W, const std::vector<float>& gv, bool want_local) {
-  ref::GridShape s{size_t(N), size_t(C), size_t(H), size_t(W), size_t(H), size_t(W), false};
+void check_grid(int64_t N, int64_t C, int64_t H, int64_t W, const std::vector<float>& gv, bool want_local,
+                bool align = false) {
+  INFO("align_corners " << align);
+  ref::GridShape s{size_t(N), size_t(C), size_t(H), size_t(W), size_t(H), size_t(W), align};
   auto iv = random_floats(size_t(N * C * H * W), 71), ov = random_floats(size_t(N * C * H * W), 72);
   Tensor in = Tensor::from<float>({N, C, H, W}, iv), go = Tensor::from<float>({N, C, H, W}, ov);
   Tensor grid = Tensor::from<float>({N, H, W, 2}, gv);
   const Shape in_shape{N, C, H, W};
-  auto out = ops::grid_sample(in, grid).to_vector<float>();
+  auto out = ops::grid_sample(in, grid, align).to_vector<float>();
   CHECK(rel_l2(out, ref::grid_sample(to_double(iv), to_double(gv), s)) <= 1e-5);
-  CHECK(same_bits_as_legacy("HEATNET_GRID_SAMPLE_LEGACY", [&] { return ops::grid_sample(in, grid).to_vector<float>(); }));
+  CHECK(same_bits_as_legacy("HEATNET_GRID_SAMPLE_LEGACY", [&] { return ops::grid_sample(in, grid, align).to_vector<float>(); }));
   ref::Vec gin, ggrid;
   ref::grid_sample_backward(to_double(ov), to_double(iv), to_double(gv), s, gin, ggrid);
-  auto got = ops::grid_sample_backward_input(go, grid, in_shape).to_vector<float>();
+  auto got = ops::grid_sample_backward_input(go, grid, in_shape, align).to_vector<float>();
   CHECK(ops::detail::grid_sample_last_input_was_local() == want_local);
   CHECK(rel_l2(got, gin) <= 1e-5);
-  CHECK(first_mismatch(ops::grid_sample_backward_input(go, grid, in_shape).to_vector<float>(), got) == -1);
+  CHECK(first_mismatch(ops::grid_sample_backward_input(go, grid, in_shape, align).to_vector<float>(), got) == -1);
   CHECK(same_bits_as_legacy("HEATNET_GRID_SAMPLE_LEGACY",
-                            [&] { return ops::grid_sample_backward_input(go, grid, in_shape).to_vector<float>(); }));
+                            [&] { return ops::grid_sample_backward_input(go, grid, in_shape, align).to_vector<float>(); }));
 }
 }  // namespace
 
@@ -68,7 +70,8 @@ TEST_CASE("grid_sample local paths match the sorted gather and the reference on 
                  Warp{"jitter", 0.3f, -0.2f, 0.0f, 1.0f, 0.9f, true}, Warp{"far shift", 40.0f, 3.0f, 0.0f, 1.0f, 0.0f, false},
                  Warp{"half scale", 0.0f, 0.0f, 0.0f, 0.5f, 0.0f, false}}) {
     INFO(w.name);
-    check_grid(2, 3, 37, 48, warp_grid(2, 37, 48, w.sx, w.sy, w.angle, w.scale, w.jitter, 81), w.local);
+    for (bool align : {false, true})  // align_corners moves samples by under half a pixel: as local
+      check_grid(2, 3, 37, 48, warp_grid(2, 37, 48, w.sx, w.sy, w.angle, w.scale, w.jitter, 81), w.local, align);
   }
 }
 
