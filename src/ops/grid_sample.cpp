@@ -1,9 +1,15 @@
 #include "heatnet/ops/grid_sample.hpp"
 
 #include "launch.hpp"
+#include "ops/env_switch.hpp"
+#include "ops/texel_input.hpp"
 
 namespace heatnet::ops {
 namespace {
+
+// HEATNET_GRID_SAMPLE_LEGACY=1 (read on every call) runs the kernels the texel and local paths
+// replaced: the oracle of the bit tests and of before/after runs.
+bool legacy() { return detail::env_switch("HEATNET_GRID_SAMPLE_LEGACY"); }
 
 // bilinear.glsl's push block.
 struct Push {
@@ -54,6 +60,16 @@ Push check(const Shape& input, const Tensor& grid, bool align, const char* op) {
 }
 
 Shape out_shape(const Push& p) { return {p.N, p.C, p.Hout, p.Wout}; }
+
+// forward_runs.comp: kRunOutputs outputs of a row a lane. forward_runs_rest.comp takes as many
+// listed runs an invocation as the loop limit allows (a run loops at most 43 C + 1 times, all
+// its loops counted), so its dispatch stays small when few runs or none are listed.
+constexpr uint32_t kRunOutputs = 8;
+uint64_t rest_runs_per_invocation(uint64_t trips_a_run) { return std::max<uint64_t>(kMaxLoopTrips / trips_a_run, 1); }
+bool runs_fit(const Tensor& in, const Tensor& grid, const Push& p) {
+  return !legacy() && p.Wout % kRunOutputs == 0 && p.Win % 4 == 0 && p.C <= 512 &&
+         detail::texel_views_ok({in.span(), grid.span()}, 16) && detail::texel_views_ok({in.span()}, 4);  // also r32f
+}
 
 void check_grad_out(const Tensor& g, const Push& p, const char* op) {
   detail::check_dtype(g, DType::F32, op, "grad_out");
@@ -120,6 +136,55 @@ void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin,
   }
 }
 
+// The local path (gather_local.comp) for same-size grids whose samples stay near their pixel
+// (a shift or a mild warp): per-column displacement ranges, per-tile windows and a flag set
+// where some sample is too far from its tile, then, where none is, the windowed gather.
+// Whether it applies is known on the device only, and recording the sorted gather's ~70
+// dispatches for them to return at once cost more than the local gather itself (measured:
+// 10 ms on the bench shape), so the host reads the flag: this is the one op that syncs.
+bool last_input_local = false;  // for grid_sample_last_input_was_local
+constexpr uint32_t kLocalTile = 16;  // TILE in local_boxes/local_route/gather_local.comp
+// gather_local_rest.comp loops at most C (1 + 78 x 9) + 1 times a run (windows of at most
+// 13 x 6 samples with MAX_SPREAD 4 in local_route.comp; C <= 32 leaves one run an invocation).
+constexpr uint64_t kLocalRestTrips = 703;
+struct RoutePush {
+  uint32_t runs, tiles_x, tiles_y;  // runs: W / 8
+};
+struct LocalPush {
+  Push p;
+  uint32_t tiles_x, tiles_y;
+};
+bool local_path_fits(const Tensor& grad_out, const Tensor& grid, const Push& p) {
+  return !legacy() && p.Hin == p.Hout && p.Win == p.Wout && p.Win % 8 == 0 && p.C <= 32 &&
+         detail::texel_views_ok({grad_out.span(), grid.span()}, 16);
+}
+// Records the local gather into `gin` and returns true, or returns false (nothing written).
+bool local_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, const Push& p) {
+  gpu::Device& dev = detail::device_of(grid);
+  gpu::Stream& s = dev.stream();
+  const uint32_t ty = (p.Hout + kLocalTile - 1) / kLocalTile, tx = (p.Wout + kLocalTile - 1) / kLocalTile;
+  Tensor boxes(dev, {int64_t(p.N) * ty * (p.Wout / 8), 4}, DType::I32), window(dev, {int64_t(p.N) * ty * tx, 4}, DType::I32);
+  // One small control tensor, zeroed by one fill: local_route's flag, then the count and the
+  // runs gather_local lists for gather_local_rest.
+  const uint64_t runs = uint64_t(p.N) * p.Hin * (p.Win / 8);
+  Tensor ctl(dev, {int64_t(runs + 2)}, DType::I32);
+  s.fill(ctl.slice_rows(0, 2).span(), 0);
+  s.dispatch(dev.kernels().get("grid_sample/local_boxes"), {detail::vec4_texels(grid.span()), boxes.span()}, p,
+             gpu::Groups{(p.Wout / 8 + 63) / 64, ty, p.N});
+  s.dispatch(dev.kernels().get("grid_sample/local_route"), {boxes.span(), window.span(), ctl.span()},
+             RoutePush{p.Wout / 8, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
+  if (ctl.slice_rows(0, 1).to_vector<int32_t>()[0] != 0) return false;  // the sync: see above
+  const uint32_t rows = 2;  // ROWS in gather_local.comp (4 spilled: no faster)
+  s.dispatch(dev.kernels().get(dev.profile().int64 ? "grid_sample/gather_local_64" : "grid_sample/gather_local"),
+             {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), ctl.span()},
+             LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, (p.Hin + rows - 1) / rows, p.N});
+  gpu::Kernel& kr = dev.kernels().get("grid_sample/gather_local_rest");
+  const uint64_t per = rest_runs_per_invocation(kLocalRestTrips * p.C + 2);
+  s.dispatch(kr, {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), ctl.span()},
+             LocalPush{p, tx, ty}, s.groups_for(kr, (runs + per - 1) / per));
+  return true;
+}
+
 }  // namespace
 
 Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
@@ -133,7 +198,25 @@ Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
     Push p = push;
     p.N = detail::u32(e - b);
     p.count = detail::u32(gs.numel() / 2);
-    detail::launch(input, "grid_sample/forward", {is.span(), gs.span(), os.span()}, p, p.count);
+    // Runs of kRunOutputs outputs a lane through texel views (forward_runs.comp), the runs
+    // that are not local listed and done by forward_runs_rest.comp.
+    if (runs_fit(is, gs, p)) {
+      gpu::Device& dev = detail::device_of(input);
+      gpu::Stream& st = dev.stream();
+      const uint32_t runs_row = p.Wout / kRunOutputs;
+      const uint64_t runs = uint64_t(runs_row) * p.Hout * p.N;
+      Tensor rest(dev, {int64_t(runs + 1)}, DType::I32);
+      st.fill(rest.slice_rows(0, 1).span(), 0);
+      st.dispatch(dev.kernels().get("grid_sample/forward_runs"),
+                  {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), detail::vec4_texels(is.span()), rest.span()},
+                  p, gpu::Groups{(runs_row + 63) / 64, p.Hout, p.N});
+      gpu::Kernel& kr = dev.kernels().get("grid_sample/forward_runs_rest");
+      const uint64_t per = rest_runs_per_invocation(43 * uint64_t(p.C) + 1);
+      st.dispatch(kr, {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), rest.span()}, p,
+                  st.groups_for(kr, (runs + per - 1) / per));
+    } else {
+      detail::launch(input, "grid_sample/forward", {is.span(), gs.span(), os.span()}, p, p.count);
+    }
   });
   return out;
 }
@@ -178,12 +261,15 @@ Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, co
     Push p = push;
     p.N = detail::u32(e - b);
     p.count = detail::u32((e - b) * grid.dim(1) * grid.dim(2));
-    gather_input(grad_out.slice_rows(b, e), grid.slice_rows(b, e), gin.slice_rows(b, e), p);
+    Tensor go = grad_out.slice_rows(b, e), gs = grid.slice_rows(b, e), gi = gin.slice_rows(b, e);
+    last_input_local = local_path_fits(go, gs, p) && local_input(go, gs, gi, p);
+    if (!last_input_local) gather_input(go, gs, gi, p);
   });
   return gin;
 }
 
 namespace detail {
+bool grid_sample_last_input_was_local() { return last_input_local; }
 void set_grid_sample_loop_limits_for_testing(uint32_t sort_chunk, uint64_t gather_trips, uint64_t scan_blocks) {
   LoopLimits& l = loop_limits();
   l.sort_chunk = sort_chunk ? sort_chunk : kSortChunk;

@@ -5,6 +5,9 @@
 // gather: each input pixel lists the (output pixel, corner) pairs that sample it (integer
 // atomics count and place them, a per-pixel sort puts each list in a fixed order), then sums
 // weight * grad_out over its list in that order, so the bits never change from run to run.
+// On CPU devices, same-size grids whose samples stay within a few pixels of their own (a shift
+// or a mild warp) take a local gather with the same order and bits instead; finding out reads
+// one flag from the device (a sync), the one op here that does.
 #include "heatnet/tensor/tensor.hpp"
 
 namespace heatnet::ops {
@@ -21,6 +24,9 @@ namespace detail {
 // Lowers the input gradient's loop limits (sort chunk, gather pass length, scan blocks per
 // piece; 0 restores the default) so tests reach the split paths with small tensors.
 void set_grid_sample_loop_limits_for_testing(uint32_t sort_chunk, uint64_t gather_trips, uint64_t scan_blocks);
+// Whether the last grid_sample_backward_input's last batch piece took the local gather (true)
+// or the sorted one, so tests can tell which path they covered.
+bool grid_sample_last_input_was_local();
 }  // namespace detail
 
 }  // namespace heatnet::ops
