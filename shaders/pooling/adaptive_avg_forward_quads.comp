@@ -8,7 +8,15 @@
 #include "hn_index.glsl"
 #include "pool_push.glsl"
 layout(local_size_x = 64) in;
+#ifdef TEXEL
+// -DTEXEL: x through an rgba32f texel view (ops/texel_input.hpp: llvmpipe inlines imageLoad but
+// loads a storage-buffer vec4 lane by lane); the same values in the same sums, so the same bits.
+layout(rgba32f, binding = 0) readonly uniform imageBuffer x_t;
+#define X_AT(i) imageLoad(x_t, int(i))
+#else
 layout(std430, binding = 0) readonly buffer X { vec4 x[]; };
+#define X_AT(i) x[i]
+#endif
 layout(std430, binding = 1) writeonly buffer Y { float y[]; };
 void main() {
   uint i = hn_global_index();
@@ -22,7 +30,7 @@ void main() {
   float s = 0.0;
   for (uint h = h0; h < h1; ++h) {
     for (uint q = q0; q < q1; ++q) {
-      const vec4 v = x[xb + h * W4 + q];
+      const vec4 v = X_AT(xb + h * W4 + q);
       const uint c = 4u * q;
       s += c >= w0 ? v.x : 0.0;  // c < w1: q < q1
       s += c + 1u >= w0 && c + 1u < w1 ? v.y : 0.0;

@@ -8,3 +8,4 @@ heatnet_shader(NAME pooling/max_forward_stem_texel SOURCE max_forward_stem.comp 
 heatnet_shader(NAME pooling/max_backward_stem_texel SOURCE max_backward_stem.comp DEFINES TEXEL)
 heatnet_shader(NAME pooling/max_backward_stem SOURCE max_backward_stem.comp)
 heatnet_shader(NAME pooling/adaptive_avg_forward_quads SOURCE adaptive_avg_forward_quads.comp)
+heatnet_shader(NAME pooling/adaptive_avg_forward_quads_texel SOURCE adaptive_avg_forward_quads.comp DEFINES TEXEL)

@@ -182,7 +182,14 @@ Tensor adaptive_avg_pool2d(const Tensor& x, int64_t out_h, int64_t out_w) {
     PoolPush push = g;
     push.count = uint32_t(np * out_plane);
     push.in_off = wx.offset, push.out_off = wy.offset;
-    gpu::Kernel& kk = quads && wx.offset % 4 == 0 ? *quads : k;
+    const bool vec4_rows = quads && wx.offset % 4 == 0;
+    // Through an rgba32f texel view where one is allowed (the same bits; HEATNET_MEM9_LEGACY=1 off).
+    const bool texel = vec4_rows && !mem9_legacy() && texel_views_ok({wx.span}, 16);
+    gpu::Kernel& kk = texel ? dev.kernels().get("pooling/adaptive_avg_forward_quads_texel") : vec4_rows ? *quads : k;
+    if (texel) {
+      s.dispatch(kk, {vec4_texels(wx.span), wy.span}, push, s.groups_for(kk, push.count));
+      return;
+    }
     s.dispatch(kk, {wx.span, wy.span}, push, s.groups_for(kk, push.count));
   });
   return y;

@@ -22,6 +22,9 @@ inline bool texel_legacy() { return env_switch("HEATNET_TEXEL_LEGACY"); }
 // HEATNET_TEXEL_ROUND6_LEGACY=1 keeps the fifth round's texel kernels where the sixth replaced
 // them (before/after runs within the texel path; read on every call).
 inline bool texel_round6_legacy() { return env_switch("HEATNET_TEXEL_ROUND6_LEGACY"); }
+// HEATNET_MEM9_LEGACY=1 keeps the kernels the ninth (memory-bandwidth) round replaced
+// (adaptive average pooling, cross entropy's denominator, the Gaussian blurs; read on every call).
+inline bool mem9_legacy() { return env_switch("HEATNET_MEM9_LEGACY"); }
 
 // Whether `s` can be viewed as texels of `texel_bytes` (16: rgba32f, 4: r32f).
 inline bool texel_view_ok(const gpu::BufferSpan& s, uint64_t texel_bytes) {
