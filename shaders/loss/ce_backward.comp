@@ -34,6 +34,16 @@ layout(std430, binding = 4) writeonly buffer Gx { HN_REAL gx[]; };
 layout(std430, binding = 5) readonly buffer W { HN_REAL w[]; };
 #endif
 layout(push_constant) uniform Push { uint C; uint inner; uint pixels; int ignore_index; uint mode; } pc;
+#ifdef SPEC_C
+// -DSPEC_C (with CMAX): the channel count as a specialization constant, so the unrolled
+// channel loops end at C when llvmpipe compiles them instead of running the masked work of
+// CMAX channels (llvmpipe runs a branch as masks: every skipped exp still cost its full work).
+// The operations on the C channels are those of the CMAX kernel, so the bits are too.
+layout(constant_id = 0) const uint kChannels = 1;
+#define CH kChannels
+#else
+#define CH pc.C
+#endif
 void main() {
 #ifdef QUAD
   const uint stride = pc.inner / 4u, q = gl_GlobalInvocationID.x;
@@ -53,18 +63,18 @@ void main() {
   // -DCMAX (C <= CMAX): the logits are read once and their exps kept (registers: the loops
   // unroll); the same operations in the same order, so the same bits.
   vec4 xc[CMAX];
-  [[unroll]] for (uint c = 0; c < CMAX; ++c) xc[c] = c < pc.C ? X_AT(base + c * stride) : vec4(0.0);
+  [[unroll]] for (uint c = 0; c < CMAX; ++c) xc[c] = c < CH ? X_AT(base + c * stride) : vec4(0.0);
   m = xc[0];
   [[unroll]] for (uint c = 1; c < CMAX; ++c)
-    if (c < pc.C) m = max(m, xc[c]);
+    if (c < CH) m = max(m, xc[c]);
   s = vec4(0.0);
   [[unroll]] for (uint c = 0; c < CMAX; ++c) {
     xc[c] = exp(xc[c] - m);
-    if (c < pc.C) s += xc[c];
+    if (c < CH) s += xc[c];
   }
   vec4 inv = 1.0 / s;
   [[unroll]] for (uint c = 0; c < CMAX; ++c) {
-    if (c < pc.C)
+    if (c < CH)
       gx[base + c * stride] = mix(vec4(0.0), coef * (xc[c] * inv - mix(vec4(0.0), vec4(1.0), equal(label, ivec4(c)))), counted);
   }
 #else

@@ -33,3 +33,11 @@ heatnet_shader(NAME loss/ce_backward_quad_c12_texel SOURCE ce_backward.comp DEFI
 heatnet_shader(NAME loss/ce_backward_quad_c16_texel SOURCE ce_backward.comp DEFINES QUAD CMAX=16 TEXEL)
 heatnet_shader(NAME loss/ce_backward_weighted_quad_c12_texel SOURCE ce_backward.comp DEFINES WEIGHTED QUAD CMAX=12 TEXEL)
 heatnet_shader(NAME loss/ce_backward_weighted_quad_c16_texel SOURCE ce_backward.comp DEFINES WEIGHTED QUAD CMAX=16 TEXEL)
+# -DSPEC_C: the channel count as specialization constant 0 (C <= 16; loss.cpp; HEATNET_MEM9_LEGACY=1 off).
+heatnet_shader(NAME loss/ce_pixel_quad_exact_texel SOURCE ce_pixel.comp DEFINES QUAD CMAX=16 SPEC_C TEXEL)
+heatnet_shader(NAME loss/ce_pixel_weighted_quad_exact_texel SOURCE ce_pixel.comp DEFINES WEIGHTED QUAD CMAX=16 SPEC_C TEXEL)
+heatnet_shader(NAME loss/ce_backward_quad_exact_texel SOURCE ce_backward.comp DEFINES QUAD CMAX=16 SPEC_C TEXEL)
+heatnet_shader(NAME loss/ce_backward_weighted_quad_exact_texel SOURCE ce_backward.comp DEFINES WEIGHTED QUAD CMAX=16 SPEC_C TEXEL)
+# The backward's denominator summed from the labels (loss.cpp; HEATNET_MEM9_LEGACY=1 keeps ce_den then sum).
+heatnet_shader(NAME loss/ce_den_strands SOURCE ce_den_strands.comp)
+heatnet_shader(NAME loss/ce_den_strands_weighted SOURCE ce_den_strands.comp DEFINES WEIGHTED)

@@ -100,6 +100,9 @@ inline Tensor rows_of(const Tensor& t, int64_t b, int64_t e) { return t.defined(
 namespace heatnet::ops::detail {
 // scale * sum of x (or of x squared) over all elements, as a deterministic tree: {1} (reduce.cpp).
 Tensor reduce_flat(const Tensor& x, bool square, double scale);
+// The sum of `groups` groups of 2048 elements whose 256 strands a group `part` holds (made as
+// reduce_flat_strands.comp makes them): reduce_flat's tree and levels, so reduce_flat's bits.
+Tensor reduce_flat_from_strands(const Tensor& part, uint64_t groups);
 }  // namespace heatnet::ops::detail
 
 namespace heatnet::ops::detail {
@@ -126,10 +129,10 @@ inline ChannelLayout channel_layout(const Tensor& x, const char* op, const char*
 inline bool quad_pixels(const ChannelLayout& lay) { return lay.inner % 4 == 0 && lay.inner > 0; }
 template <class Push>
 void launch_quads(const Tensor& on, const char* shader, std::initializer_list<gpu::Arg> args, const Push& push,
-                  const ChannelLayout& lay) {
+                  const ChannelLayout& lay, const gpu::SpecConstants& specs = {}) {
   if (lay.pixels == 0) return;
   gpu::Device& dev = device_of(on);
-  gpu::Kernel& k = dev.kernels().get(shader);
+  gpu::Kernel& k = dev.kernels().get(shader, specs);
   const uint32_t rows = lay.pixels / lay.inner;
   require(rows <= dev.profile().max_workgroup_count[1], "channel kernels", "batch exceeds the workgroup count");
   dev.stream().dispatch(k, args, push, {(lay.inner / 4 + 63) / 64, rows, 1});

@@ -3,6 +3,7 @@
 #include <bit>
 #include <cstdlib>
 #include <string>
+#include <utility>
 
 #include "heatnet/ops/reduce.hpp"
 #include "launch.hpp"
@@ -50,6 +51,14 @@ std::string cached_channels(uint32_t C) {
   return legacy || C > 16 ? "" : C <= 12 ? "_c12" : "_c16";
 }
 
+// The quad kernel's suffix and constants: the register-kept texel kernels take the channel
+// count as a specialization constant (-DSPEC_C "_exact" variants: the loops end at C when
+// compiled, the same bits; HEATNET_MEM9_LEGACY=1 keeps the CMAX-bounded ones).
+std::pair<std::string, gpu::SpecConstants> quad_variant(const std::string& cached, bool texel, uint32_t C) {
+  if (texel && !detail::mem9_legacy()) return {"_exact_texel", {gpu::SpecConstant::u32(0, C)}};
+  return {cached + (texel ? "_texel" : ""), {}};
+}
+
 // Per-pixel numerators and denominator shares (ce_pixel.comp), by batch pieces.
 std::pair<Tensor, Tensor> hard_pixels(const Tensor& logits, const Tensor& labels, const Tensor& weights,
                                       CePush push, const char* op) {
@@ -66,15 +75,16 @@ std::pair<Tensor, Tensor> hard_pixels(const Tensor& logits, const Tensor& labels
     const bool texel = quad && !cached.empty() && detail::texel_views_ok({xs.span(), ls.span()}, 16);
     const gpu::Arg xa = texel ? detail::vec4_texels(xs.span()) : gpu::Arg(xs.span());
     const gpu::Arg la = texel ? gpu::texel(ls.span(), VK_FORMAT_R32G32B32A32_SINT) : gpu::Arg(ls.span());
-    const std::string tail = cached + (texel ? "_texel" : "");
+    const auto [tail, specs] = quad_variant(cached, texel, push.C);
     if (weights.defined() && quad)
       detail::launch_quads(logits, ("loss/ce_pixel_weighted_quad" + tail).c_str(), {xa, la, ns.span(), ds.span(), ws.span()},
-                           push, lay);
+                           push, lay, specs);
     else if (weights.defined())
       detail::launch(logits, "loss/ce_pixel_weighted", {xs.span(), ls.span(), ns.span(), ds.span(), ws.span()}, push,
                      push.pixels);
     else if (quad)
-      detail::launch_quads(logits, ("loss/ce_pixel_quad" + tail).c_str(), {xa, la, ns.span(), ds.span()}, push, lay);
+      detail::launch_quads(logits, ("loss/ce_pixel_quad" + tail).c_str(), {xa, la, ns.span(), ds.span()}, push, lay,
+                           specs);
     else
       detail::launch(logits, "loss/ce_pixel", {xs.span(), ls.span(), ns.span(), ds.span()}, push, push.pixels);
   });
@@ -93,6 +103,26 @@ Tensor hard_den(const Tensor& logits, const Tensor& labels, const Tensor& weight
       detail::launch(logits, "loss/ce_den", {ls.span(), ds.span()}, push, push.pixels);
   });
   return den;
+}
+
+// sum(hard_den(...)) without the shares: ce_den_strands.comp makes the sum's strands from the
+// labels (and weights) through texel views, the same bits, where the pixels are whole groups
+// of the sum (2048) and the views are allowed; an undefined tensor otherwise (and with
+// HEATNET_MEM9_LEGACY=1).
+Tensor hard_den_sum(const Tensor& logits, const Tensor& labels, const Tensor& weights, CePush push) {
+  const uint64_t pixels = uint64_t(labels.numel()), groups = pixels / 2048;
+  if (detail::mem9_legacy() || pixels == 0 || pixels % 2048 != 0 ||
+      !detail::texel_views_ok({labels.span()}, 16) || (weights.defined() && !detail::texel_views_ok({weights.span()}, 16)))
+    return {};
+  Tensor part(detail::device_of(logits), {int64_t(groups * 256)});
+  push.pixels = detail::u32(int64_t(pixels));
+  const gpu::Arg la = gpu::texel(labels.span(), VK_FORMAT_R32G32B32A32_SINT);
+  if (weights.defined())
+    detail::launch(logits, "loss/ce_den_strands_weighted", {la, part.span(), detail::vec4_texels(weights.span())}, push,
+                   groups * 64);
+  else
+    detail::launch(logits, "loss/ce_den_strands", {la, part.span()}, push, groups * 64);
+  return detail::reduce_flat_from_strands(part, groups);
 }
 
 void check_scalar(const Tensor& g, const char* op) {
@@ -135,6 +165,8 @@ Tensor cross_entropy_backward(const Tensor& grad_loss, const Tensor& logits, con
   Tensor d(detail::device_of(logits), {1});
   if (o.normalize == CeNormalize::All)
     detail::stream_of(logits).fill(d.span(), std::bit_cast<uint32_t>(float(labels.numel())));
+  else if (Tensor fused = hard_den_sum(logits, labels, weights, push); fused.defined())
+    d = fused;
   else
     d = sum(hard_den(logits, labels, weights, push, op));
   Tensor gx(detail::device_of(logits), logits.shape());
@@ -148,16 +180,16 @@ Tensor cross_entropy_backward(const Tensor& grad_loss, const Tensor& logits, con
     const bool texel = quad && !cached.empty() && detail::texel_views_ok({xs.span(), ls.span()}, 16);
     const gpu::Arg xa = texel ? detail::vec4_texels(xs.span()) : gpu::Arg(xs.span());
     const gpu::Arg la = texel ? gpu::texel(ls.span(), VK_FORMAT_R32G32B32A32_SINT) : gpu::Arg(ls.span());
-    const std::string tail = cached + (texel ? "_texel" : "");
+    const auto [tail, specs] = quad_variant(cached, texel, push.C);
     if (weights.defined() && quad)
       detail::launch_quads(logits, ("loss/ce_backward_weighted_quad" + tail).c_str(),
-                           {xa, la, grad_loss.span(), d.span(), gs.span(), ws.span()}, push, lay);
+                           {xa, la, grad_loss.span(), d.span(), gs.span(), ws.span()}, push, lay, specs);
     else if (weights.defined())
       detail::launch(logits, "loss/ce_backward_weighted",
                      {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span(), ws.span()}, push, push.pixels);
     else if (quad)
       detail::launch_quads(logits, ("loss/ce_backward_quad" + tail).c_str(),
-                           {xa, la, grad_loss.span(), d.span(), gs.span()}, push, lay);
+                           {xa, la, grad_loss.span(), d.span(), gs.span()}, push, lay, specs);
     else
       detail::launch(logits, "loss/ce_backward", {xs.span(), ls.span(), grad_loss.span(), d.span(), gs.span()}, push,
                      push.pixels);

@@ -94,6 +94,13 @@ Tensor reduce_flat(const Tensor& x, bool square, double scale) {
     if (last) return cur;
   }
 }
+
+Tensor reduce_flat_from_strands(const Tensor& part, uint64_t groups) {
+  Tensor out(device_of(part), {int64_t(groups)});
+  // reduce_flat's first level after its strands (scale 1), then its later levels over `out`.
+  launch(part, "reduce/flat_tree", {part.span(), out.span()}, FlatPush{u32(int64_t(groups)), 0, 1.0f}, groups);
+  return groups == 1 ? out : reduce_flat(out, false, 1.0);
+}
 }  // namespace detail
 
 using detail::binding_aligned;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "heatnet/ops/loss.hpp"
 #include "heatnet/ops/pooling.hpp"
 #include "small_chunks.hpp"
 #include "support/op_check.hpp"
@@ -16,6 +17,14 @@ using namespace heatnet;
 using namespace heatnet::test;
 
 namespace {
+std::vector<float> joined(std::initializer_list<Tensor> ts) {
+  std::vector<float> v;
+  for (const Tensor& t : ts) {
+    auto part = t.to_vector<float>();
+    v.insert(v.end(), part.begin(), part.end());
+  }
+  return v;
+}
 bool same_bits(const std::function<std::vector<float>()>& run) { return same_bits_as_legacy("HEATNET_MEM9_LEGACY", run); }
 }  // namespace
 
@@ -34,4 +43,39 @@ TEST_CASE("adaptive average pooling through texel views keeps its bits") {
       Tensor x = Tensor::from<float>(c.shape, random_floats(size_t(shape_numel(c.shape)), seed++));
       CHECK(same_bits([&] { return ops::adaptive_avg_pool2d(x, c.oh, c.ow).to_vector<float>(); }));
     }
+}
+
+TEST_CASE("cross entropy with the channel count compiled in and its denominator from the labels keeps its bits") {
+  // C = 9, 3, 16, 12 at pixel counts that are whole sum groups (2048, 4096: the denominator from
+  // the labels) and not (192); odd inner and C = 17 keep the old kernels.
+  uint32_t seed = 9200;
+  for (Shape s : {Shape{2, 9, 32, 32}, Shape{1, 3, 64, 64}, Shape{2, 16, 16, 64}, Shape{2, 12, 4, 24}, Shape{2, 3, 5, 7},
+                  Shape{1, 17, 32, 64}}) {
+    INFO("shape " << shape_string(s));
+    const int64_t pixels = s[0] * s[2] * s[3];
+    std::vector<float> xv = random_floats(size_t(shape_numel(s)), seed++);
+    for (float& v : xv) v *= 6.0f;
+    Tensor x = Tensor::from<float>(s, xv);
+    std::vector<int32_t> lv(static_cast<size_t>(pixels));
+    // Ignored (255), out-of-range (-1, C) and counted labels.
+    for (size_t i = 0; i < lv.size(); ++i)
+      lv[i] = i % 7 == 3 ? 255 : i % 11 == 5 ? -1 : i % 13 == 2 ? int32_t(s[1]) : int32_t((i * 5) % size_t(s[1]));
+    Tensor labels = Tensor::from<int32_t>({s[0], s[2], s[3]}, lv);
+    std::vector<float> wv = random_floats(size_t(pixels), seed++);
+    for (float& v : wv) v = 1.0f + 0.5f * v;
+    Tensor w = Tensor::from<float>({s[0], s[2], s[3]}, wv);
+    Tensor g = Tensor::from<float>({1}, {0.7f});
+    CHECK(same_bits([&] {
+      std::vector<float> v;
+      for (ops::CeNormalize mode : {ops::CeNormalize::Weights, ops::CeNormalize::Counted, ops::CeNormalize::All}) {
+        ops::CrossEntropyOptions o;
+        o.normalize = mode;
+        std::vector<float> part = joined({ops::cross_entropy(x, labels, o), ops::cross_entropy(x, labels, o, w),
+                                          ops::cross_entropy_backward(g, x, labels, o),
+                                          ops::cross_entropy_backward(g, x, labels, o, w)});
+        v.insert(v.end(), part.begin(), part.end());
+      }
+      return v;
+    }));
+  }
 }
