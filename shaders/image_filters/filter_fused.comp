@@ -49,6 +49,11 @@ layout(push_constant) uniform Push {
 // border_map kept in the line (-1: a zero border): indices past one fold only occur for
 // outputs the lane does not store, and must not read outside the binding.
 int inside(int j, int L) { return clamp(border_map(j, L), -1, L - 1); }
+#ifdef ROWS
+// -DROWS (with -DBORDER): the border row tiles of the interior blocks (xb = 0) without the x
+// fold, which llvmpipe ran under a mask in every lane even where xb was 0 (a branch is masks).
+vec4 fetch(uint row, int qv) { return LD(row + uint(qv)); }
+#else
 vec4 fetch(uint row, int qv) {
   if (pc.xb == 0u) return LD(row + uint(qv));
   const int W = 4 * int(pc.W4);
@@ -59,6 +64,7 @@ vec4 fetch(uint row, int qv) {
   }
   return v;
 }
+#endif
 #else
 vec4 fetch(uint row, int qv) { return LD(row + uint(qv)); }
 #endif

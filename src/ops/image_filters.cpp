@@ -234,6 +234,10 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
   const std::string tx = texel ? "_texel" : "";
   gpu::Kernel& inner = dev.kernels().get("image_filters/filter_fused_" + variant + tx);
   gpu::Kernel& edge = dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border");
+  // The border row tiles of the interior blocks without the x fold (-DROWS, the same bits).
+  gpu::Kernel& rows_edge = texel && !detail::mem9_legacy()
+                               ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_rows")
+                               : edge;
   auto src = [&](const Tensor& t) { return input_arg(t, texel); };
   FusedPush push{};
   push.W4 = uint32_t(W4), push.H = uint32_t(H), push.border = uint32_t(border), push.eb1 = uint32_t(blocks - 1);
@@ -254,8 +258,8 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
       return;
     }
     go(inner, false, bx.lo, bx.hi, ty.lo, ty.hi);
-    go(edge, false, bx.lo, bx.hi, 0, ty.lo);
-    go(edge, false, bx.lo, bx.hi, ty.hi, tiles);
+    go(rows_edge, false, bx.lo, bx.hi, 0, ty.lo);
+    go(rows_edge, false, bx.lo, bx.hi, ty.hi, tiles);
     // The first and last block of every tile, two lanes a tile.
     FusedPush p = push;
     p.xb = 1, p.edge = 1, p.t0 = 0, p.t1 = uint32_t(tiles);

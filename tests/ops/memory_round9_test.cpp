@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "heatnet/ops/image_filters.hpp"
 #include "heatnet/ops/loss.hpp"
 #include "heatnet/ops/pooling.hpp"
 #include "small_chunks.hpp"
@@ -78,4 +79,21 @@ TEST_CASE("cross entropy with the channel count compiled in and its denominator 
       return v;
     }));
   }
+}
+
+TEST_CASE("the fused filters' border row tiles without the x fold keep their bits") {
+  // Heights with border row tiles above and below interior ones (and none between), widths with
+  // interior blocks (and one vec4 wide: every lane folds x), every border.
+  const Shape shapes[] = {{1, 3, 37, 132}, {2, 1, 70, 68}, {1, 2, 9, 4}, {1, 1, 33, 16}, {1, 2, 256, 64}};
+  uint32_t seed = 9300;
+  for (const Shape& s : shapes)
+    for (ops::Border b : {ops::Border::Zero, ops::Border::Replicate, ops::Border::Reflect101}) {
+      INFO("shape " << shape_string(s) << " border " << int(b));
+      Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
+      CHECK(same_bits([&] {
+        return joined({ops::sobel(x, ops::Axis::X, b), ops::sobel(x, ops::Axis::Y, b),
+                       ops::central_difference(x, ops::Axis::X, b), ops::gaussian_blur(x, 3, 0.0, b),
+                       ops::gaussian_blur(x, 5, 1.0, b)});
+      }));
+    }
 }
