@@ -53,6 +53,28 @@ int inside(int j, int L) { return clamp(border_map(j, L), -1, L - 1); }
 // -DROWS (with -DBORDER): the border row tiles of the interior blocks (xb = 0) without the x
 // fold, which llvmpipe ran under a mask in every lane even where xb was 0 (a branch is masks).
 vec4 fetch(uint row, int qv) { return LD(row + uint(qv)); }
+#elif defined(XFOLD)
+// -DXFOLD (with -DBORDER): the dispatches that fold x (xb = 1: the first and last block of
+// every tile, narrow images) once -DROWS takes the row tiles: no plain load beside the fold,
+// and the fold from two vec4 loads and selects (filter_x_quads.comp's border fetch) instead of
+// four. The four columns of a vec4 that a stored output reads fold to consecutive ones (or one,
+// or none) within two neighbouring vec4s, so those get the same elements; columns past one
+// fold get in-binding values that only outputs the lane does not store read.
+float pick(vec4 a, vec4 b, int j) {  // element j (0..7) of the pair a, b
+  const vec4 v = j < 4 ? a : b;
+  const int e = j & 3;
+  return e == 0 ? v.x : (e == 1 ? v.y : (e == 2 ? v.z : v.w));
+}
+vec4 fetch(uint row, int qv) {
+  const int W = 4 * int(pc.W4);
+  ivec4 m;
+  [[unroll]] for (int e = 0; e < 4; ++e) m[e] = inside(4 * qv + e, W);
+  const int a = max(min(m.x, m.w), 0) / 4, b = min(a + 1, int(pc.W4) - 1);
+  const vec4 va = LD(row + uint(a)), vb = LD(row + uint(b));
+  vec4 v;
+  [[unroll]] for (int e = 0; e < 4; ++e) v[e] = m[e] < 0 ? 0.0 : pick(va, vb, m[e] - 4 * a);
+  return v;
+}
 #else
 vec4 fetch(uint row, int qv) {
   if (pc.xb == 0u) return LD(row + uint(qv));

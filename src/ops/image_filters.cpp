@@ -234,10 +234,13 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
   const std::string tx = texel ? "_texel" : "";
   gpu::Kernel& inner = dev.kernels().get("image_filters/filter_fused_" + variant + tx);
   gpu::Kernel& edge = dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border");
-  // The border row tiles of the interior blocks without the x fold (-DROWS, the same bits).
-  gpu::Kernel& rows_edge = texel && !detail::mem9_legacy()
-                               ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_rows")
-                               : edge;
+  // The border row tiles of the interior blocks without the x fold (-DROWS), and the x fold
+  // from two vec4 loads for the rest (-DXFOLD): the same bits.
+  const bool split_edges = texel && !detail::mem9_legacy();
+  gpu::Kernel& rows_edge =
+      split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_rows") : edge;
+  gpu::Kernel& x_edge =
+      split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_x") : edge;
   auto src = [&](const Tensor& t) { return input_arg(t, texel); };
   FusedPush push{};
   push.W4 = uint32_t(W4), push.H = uint32_t(H), push.border = uint32_t(border), push.eb1 = uint32_t(blocks - 1);
@@ -254,7 +257,7 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
       dev.stream().dispatch(k, {src(xs), os.span()}, p, {uint32_t(((b1 - b0) * (t1 - t0) + 63) / 64), 1, np});
     };
     if (!split_x) {  // narrow images: every lane folds x
-      go(edge, true, 0, blocks, 0, tiles);
+      go(x_edge, true, 0, blocks, 0, tiles);
       return;
     }
     go(inner, false, bx.lo, bx.hi, ty.lo, ty.hi);
@@ -263,7 +266,7 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
     // The first and last block of every tile, two lanes a tile.
     FusedPush p = push;
     p.xb = 1, p.edge = 1, p.t0 = 0, p.t1 = uint32_t(tiles);
-    dev.stream().dispatch(edge, {src(xs), os.span()}, p, {uint32_t((2 * tiles + 63) / 64), 1, np});
+    dev.stream().dispatch(x_edge, {src(xs), os.span()}, p, {uint32_t((2 * tiles + 63) / 64), 1, np});
   });
   return out;
 }

@@ -81,7 +81,7 @@ TEST_CASE("cross entropy with the channel count compiled in and its denominator 
   }
 }
 
-TEST_CASE("the fused filters' border row tiles without the x fold keep their bits") {
+TEST_CASE("the fused filters' border row tiles without the x fold and the two-load x fold keep their bits") {
   // Heights with border row tiles above and below interior ones (and none between), widths with
   // interior blocks (and one vec4 wide: every lane folds x), every border.
   const Shape shapes[] = {{1, 3, 37, 132}, {2, 1, 70, 68}, {1, 2, 9, 4}, {1, 1, 33, 16}, {1, 2, 256, 64}};
