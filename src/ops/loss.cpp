@@ -114,6 +114,8 @@ Tensor hard_den_sum(const Tensor& logits, const Tensor& labels, const Tensor& we
   if (detail::mem9_legacy() || pixels == 0 || pixels % 2048 != 0 ||
       !detail::texel_views_ok({labels.span()}, 16) || (weights.defined() && !detail::texel_views_ok({weights.span()}, 16)))
     return {};
+  // The strands (a float per 8 pixels) in one binding.
+  if (groups * 256 * 4 > detail::device_of(logits).profile().max_storage_range) return {};
   Tensor part(detail::device_of(logits), {int64_t(groups * 256)});
   push.pixels = detail::u32(int64_t(pixels));
   const gpu::Arg la = gpu::texel(labels.span(), VK_FORMAT_R32G32B32A32_SINT);
