@@ -185,6 +185,32 @@ bool local_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, 
   return true;
 }
 
+// The grid gradient by runs of kRunOutputs outputs a lane (backward_grid_runs.comp), its runs
+// that are not local listed and done by backward_grid_runs_rest.comp, as the forward's.
+bool last_grid_runs = false;  // for grid_sample_last_grid_was_runs
+bool grid_runs_fit(const Tensor& grad_out, const Tensor& in, const Tensor& grid, const Push& p) {
+  return runs_fit(in, grid, p) && detail::texel_views_ok({grad_out.span()}, 16) && detail::texel_views_ok({grad_out.span()}, 4);
+}
+void backward_grid_runs(const Tensor& grad_out, const Tensor& in, const Tensor& grid, const Tensor& gg, const Push& p) {
+  gpu::Device& dev = detail::device_of(grid);
+  gpu::Stream& st = dev.stream();
+  const uint32_t runs_row = p.Wout / kRunOutputs;
+  const uint64_t runs = uint64_t(runs_row) * p.Hout * p.N;
+  Tensor rest(dev, {int64_t(runs + 1)}, DType::I32);
+  st.fill(rest.slice_rows(0, 1).span(), 0);
+  st.dispatch(dev.kernels().get("grid_sample/backward_grid_runs"),
+              {detail::vec4_texels(grad_out.span()), detail::vec4_texels(in.span()), detail::vec4_texels(grid.span()), gg.span(),
+               rest.span()},
+              p, gpu::Groups{(runs_row + 63) / 64, p.Hout, p.N});
+  // a listed run loops at most 8 C + 44 times, all its loops counted
+  gpu::Kernel& kr = dev.kernels().get("grid_sample/backward_grid_runs_rest");
+  const uint64_t per = rest_runs_per_invocation(8 * uint64_t(p.C) + 45);
+  st.dispatch(kr,
+              {detail::float_texels(grad_out.span()), detail::float_texels(in.span()), detail::vec4_texels(grid.span()), gg.span(),
+               rest.span()},
+              p, st.groups_for(kr, (runs + per - 1) / per));
+}
+
 }  // namespace
 
 Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
@@ -233,7 +259,11 @@ Tensor grid_sample_backward_grid(const Tensor& grad_out, const Tensor& input, co
     Push p = push;
     p.N = detail::u32(e - b);
     p.count = detail::u32(gs.numel() / 2);
-    detail::launch(grid, "grid_sample/backward_grid", {os.span(), is.span(), gs.span(), ggs.span()}, p, p.count);
+    last_grid_runs = grid_runs_fit(os, is, gs, p);
+    if (last_grid_runs)
+      backward_grid_runs(os, is, gs, ggs, p);
+    else
+      detail::launch(grid, "grid_sample/backward_grid", {os.span(), is.span(), gs.span(), ggs.span()}, p, p.count);
   });
   return gg;
 }
@@ -270,6 +300,7 @@ Tensor grid_sample_backward_input(const Tensor& grad_out, const Tensor& grid, co
 
 namespace detail {
 bool grid_sample_last_input_was_local() { return last_input_local; }
+bool grid_sample_last_grid_was_runs() { return last_grid_runs; }
 void set_grid_sample_loop_limits_for_testing(uint32_t sort_chunk, uint64_t gather_trips, uint64_t scan_blocks) {
   LoopLimits& l = loop_limits();
   l.sort_chunk = sort_chunk ? sort_chunk : kSortChunk;

@@ -1,5 +1,5 @@
-// grid_sample's texel-run forward (forward_runs.comp) and local input gradient
-// (gather_local.comp) against the kernels they replace (HEATNET_GRID_SAMPLE_LEGACY=1: the same
+// grid_sample's texel-run forward (forward_runs.comp) and grid gradient (backward_grid_runs.comp)
+// and its local input gradient (gather_local.comp) against the kernels they replace (HEATNET_GRID_SAMPLE_LEGACY=1: the same
 // sums in the same order, so the same bits) and the double-precision reference.
 #include <catch2/catch.hpp>
 
@@ -33,6 +33,17 @@ std::vector<float> warp_grid(int64_t N, int64_t H, int64_t W, float sx, float sy
   return g;
 }
 
+// The grid gradient jumps where a sample's source coordinate is an integer (the bilinear
+// corners change), and float and double round such samples to either side: the reference check
+// leaves out the grid points within 1e-3 pixels of one (the bit check against the oracle covers all).
+void drop_kinks(std::vector<float>& got, ref::Vec& want, const std::vector<float>& gv, int64_t H, int64_t W, bool align) {
+  for (size_t i = 0; i < gv.size(); ++i) {
+    const double size = double(i % 2 == 0 ? W : H), g = gv[i];
+    const double at = align ? (g + 1.0) / 2.0 * (size - 1.0) : ((g + 1.0) * size - 1.0) / 2.0;
+    if (std::abs(at - std::round(at)) < 1e-3) got[i - i % 2] = got[i - i % 2 + 1] = 0.0f, want[i - i % 2] = want[i - i % 2 + 1] = 0.0;
+  }
+}
+
 struct Warp {
   const char* name;
   float sx, sy, angle, scale, jitter;
@@ -58,6 +69,13 @@ void check_grid(int64_t N, int64_t C, int64_t H, int64_t W, const std::vector<fl
   CHECK(first_mismatch(ops::grid_sample_backward_input(go, grid, in_shape, align).to_vector<float>(), got) == -1);
   CHECK(same_bits_as_legacy("HEATNET_GRID_SAMPLE_LEGACY",
                             [&] { return ops::grid_sample_backward_input(go, grid, in_shape, align).to_vector<float>(); }));
+  auto gg = ops::grid_sample_backward_grid(go, in, grid, align).to_vector<float>();
+  CHECK(first_mismatch(ops::grid_sample_backward_grid(go, in, grid, align).to_vector<float>(), gg) == -1);
+  CHECK(ops::detail::grid_sample_last_grid_was_runs() == (W % 8 == 0));  // the texel runs take W % 8 == 0
+  drop_kinks(gg, ggrid, gv, H, W, align);
+  CHECK(rel_l2(gg, ggrid) <= 1e-5);
+  CHECK(same_bits_as_legacy("HEATNET_GRID_SAMPLE_LEGACY",
+                            [&] { return ops::grid_sample_backward_grid(go, in, grid, align).to_vector<float>(); }));
 }
 }  // namespace
 
@@ -76,8 +94,17 @@ TEST_CASE("grid_sample local paths match the sorted gather and the reference on 
 }
 
 TEST_CASE("grid_sample local input gradient falls back for random grids and keeps every channel") {
-  SECTION("random grid: the sorted gather") {
-    check_grid(1, 2, 16, 24, random_floats(16 * 24 * 2, 91, -1.1f, 1.1f), false);
+  SECTION("random grid: the sorted gather (and every grid gradient run listed for the rest kernel)") {
+    for (bool align : {false, true}) check_grid(1, 2, 16, 24, random_floats(16 * 24 * 2, 91, -1.1f, 1.1f), false, align);
+  }
+  SECTION("a larger random grid: rest invocations take several listed runs each") {
+    check_grid(1, 2, 64, 128, random_floats(64 * 128 * 2, 94, -1.2f, 1.2f), false);
+  }
+  SECTION("widths that are not whole runs take the old kernels") {
+    for (bool align : {false, true}) {
+      check_grid(1, 3, 13, 30, warp_grid(1, 13, 30, 1.5f, 0.5f, 0.0f, 1.0f, 0.0f, 95), false, align);
+      check_grid(2, 2, 9, 20, warp_grid(2, 9, 20, -0.7f, 1.2f, 0.02f, 1.0f, 0.0f, 96), false, align);
+    }
   }
   SECTION("five channels, a shift") { check_grid(1, 5, 20, 16, warp_grid(1, 20, 16, 1.5f, 0.5f, 0.0f, 1.0f, 0.0f, 92), true); }
   SECTION("one row of samples out of range (no corner inside) beside local ones") {

@@ -27,6 +27,8 @@ void set_grid_sample_loop_limits_for_testing(uint32_t sort_chunk, uint64_t gathe
 // Whether the last grid_sample_backward_input's last batch piece took the local gather (true)
 // or the sorted one, so tests can tell which path they covered.
 bool grid_sample_last_input_was_local();
+// Whether the last grid gradient took the texel runs (backward_grid_runs.comp), for the tests.
+bool grid_sample_last_grid_was_runs();
 }  // namespace detail
 
 }  // namespace heatnet::ops

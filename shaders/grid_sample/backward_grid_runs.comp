@@ -1,0 +1,91 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// backward_grid.comp for OUTS (8) consecutive output pixels of a row a lane (Wout % OUTS == 0,
+// Win % 4 == 0), as forward_runs.comp: the grid through an rgba32f texel view, and a local run
+// (corners columns x0 .. x0 + OUTS of rows y0 and y0 + 1, all inside) reads per channel its
+// grad_out as OUTS / 4 vec4 texels and each input row as OUTS / 4 + 1 aligned vec4 texels
+// instead of OUTS scalar and 4 OUTS corner loads. Each output sums over the channels in
+// backward_grid.comp's order with its expressions, all corners inside: the same bits. The
+// (OUTS x 2) gradients go out as OUTS / 2 vec4 stores. Other runs are listed for
+// backward_grid_runs_rest.comp (llvmpipe runs an untaken branch masked: see forward_runs.comp).
+#ifndef OUTS
+#define OUTS 8
+#endif
+#define TEXELS (OUTS / 4 + 1)  // vec4s a row: x0 % 4 + OUTS + 1 <= 4 * TEXELS values
+// Groups: (runs of a row / 64, Hout, N), so no lane divides by the image size.
+layout(local_size_x = 64) in;
+layout(rgba32f, binding = 0) readonly uniform imageBuffer gout4;  // grad_out, four floats a texel
+layout(rgba32f, binding = 1) readonly uniform imageBuffer src4;   // the input, four floats a texel
+layout(rgba32f, binding = 2) readonly uniform imageBuffer grid4;  // two grid points a texel
+layout(std430, binding = 3) writeonly buffer Out { vec4 ggrid4[]; };  // two gradients a vec4
+layout(std430, binding = 4) buffer Rest { uint rest_count; uint rest[]; };
+#include "bilinear.glsl"
+
+void main() {
+  uint qx = gl_GlobalInvocationID.x, y = gl_WorkGroupID.y, n = gl_WorkGroupID.z;
+  if (qx >= pc.Wout / OUTS) return;
+  uint hw = pc.Hout * pc.Wout, p = y * pc.Wout + OUTS * qx, g0 = (n * hw + p) / 2u;
+  Bilinear b[OUTS];
+  for (uint j = 0; j < OUTS; j += 2u) {
+    vec4 g = imageLoad(grid4, int(g0 + j / 2u));
+    b[j] = bilinear(g.x, g.y);
+    b[j + 1u] = bilinear(g.z, g.w);
+  }
+  int x0 = b[0].cx, y0 = b[0].cy;
+  bool local = x0 >= 0 && y0 >= 0 && x0 + OUTS < int(pc.Win) && y0 + 1 < int(pc.Hin);
+  for (uint j = 1; j < OUTS; ++j) local = local && b[j].cx == x0 + int(j) && b[j].cy == y0;
+  if (local) {
+    uint plane = pc.Hin * pc.Win, go0 = (n * pc.C * hw + p) / 4u;
+    uint r = uint(x0) & 3u, row0 = (n * pc.C * plane + uint(y0) * pc.Win + uint(x0)) / 4u, row1 = row0 + pc.Win / 4u;
+    float gix[OUTS], giy[OUTS];
+    for (uint j = 0; j < OUTS; ++j) {
+      gix[j] = 0.0;
+      giy[j] = 0.0;
+    }
+    for (uint c = 0; c < pc.C; ++c) {
+      uint o = c * (plane / 4u);
+      float t[4 * TEXELS], u[4 * TEXELS];
+      for (uint m = 0; m < TEXELS; ++m) {
+        vec4 a = imageLoad(src4, int(row0 + o + m)), d = imageLoad(src4, int(row1 + o + m));
+        for (uint e = 0; e < 4u; ++e) {
+          t[4u * m + e] = a[e];
+          u[4u * m + e] = d[e];
+        }
+      }
+      // values x0 .. x0 + OUTS of each row: positions r .. r + OUTS of those loaded
+      float top[OUTS + 1], bot[OUTS + 1];
+      float th[OUTS + 2], uh[OUTS + 2];  // by selects (not an index): by r & 2, then r & 1
+      for (uint k = 0; k < OUTS + 2u; ++k) {
+        th[k] = (r & 2u) != 0u ? t[k + 2u] : t[k];
+        uh[k] = (r & 2u) != 0u ? u[k + 2u] : u[k];
+      }
+      for (uint m = 0; m <= OUTS; ++m) {
+        top[m] = (r & 1u) != 0u ? th[m + 1u] : th[m];
+        bot[m] = (r & 1u) != 0u ? uh[m + 1u] : uh[m];
+      }
+      float go[OUTS];
+      for (uint m = 0; m < OUTS / 4u; ++m) {
+        vec4 q = imageLoad(gout4, int(go0 + c * (hw / 4u) + m));
+        for (uint e = 0; e < 4u; ++e) go[4u * m + e] = q[e];
+      }
+      for (uint j = 0; j < OUTS; ++j) {
+        Bilinear w = b[j];
+        float x1 = w.x0 + 1.0, y1 = w.y0 + 1.0, v0 = top[j], v1 = top[j + 1u], v2 = bot[j], v3 = bot[j + 1u];
+        gix[j] -= v0 * (y1 - w.iy) * go[j];
+        giy[j] -= v0 * (x1 - w.ix) * go[j];
+        gix[j] += v1 * (y1 - w.iy) * go[j];
+        giy[j] -= v1 * (w.ix - w.x0) * go[j];
+        gix[j] -= v2 * (w.iy - w.y0) * go[j];
+        giy[j] += v2 * (x1 - w.ix) * go[j];
+        gix[j] += v3 * (w.iy - w.y0) * go[j];
+        giy[j] += v3 * (w.ix - w.x0) * go[j];
+      }
+    }
+    float mx = pc.align_corners != 0u ? float(pc.Win - 1u) / 2.0 : float(pc.Win) / 2.0;
+    float my = pc.align_corners != 0u ? float(pc.Hin - 1u) / 2.0 : float(pc.Hin) / 2.0;
+    for (uint j = 0; j < OUTS; j += 2u)
+      ggrid4[g0 + j / 2u] = vec4(gix[j] * mx, giy[j] * my, gix[j + 1u] * mx, giy[j + 1u] * my);
+  } else {
+    rest[atomicAdd(rest_count, 1u)] = (n * pc.Hout + y) * (pc.Wout / OUTS) + qx;
+  }
+}
