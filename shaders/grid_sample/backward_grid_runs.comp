@@ -11,7 +11,6 @@
 #ifndef OUTS
 #define OUTS 8
 #endif
-#define TEXELS (OUTS / 4 + 1)  // vec4s a row: x0 % 4 + OUTS + 1 <= 4 * TEXELS values
 // Groups: (runs of a row / 64, Hout, N), so no lane divides by the image size.
 layout(local_size_x = 64) in;
 layout(rgba32f, binding = 0) readonly uniform imageBuffer gout4;  // grad_out, four floats a texel
@@ -20,6 +19,7 @@ layout(rgba32f, binding = 2) readonly uniform imageBuffer grid4;  // two grid po
 layout(std430, binding = 3) writeonly buffer Out { vec4 ggrid4[]; };  // two gradients a vec4
 layout(std430, binding = 4) buffer Rest { uint rest_count; uint rest[]; };
 #include "bilinear.glsl"
+#include "run_rows.glsl"
 
 void main() {
   uint qx = gl_GlobalInvocationID.x, y = gl_WorkGroupID.y, n = gl_WorkGroupID.z;
@@ -44,25 +44,8 @@ void main() {
     }
     for (uint c = 0; c < pc.C; ++c) {
       uint o = c * (plane / 4u);
-      float t[4 * TEXELS], u[4 * TEXELS];
-      for (uint m = 0; m < TEXELS; ++m) {
-        vec4 a = imageLoad(src4, int(row0 + o + m)), d = imageLoad(src4, int(row1 + o + m));
-        for (uint e = 0; e < 4u; ++e) {
-          t[4u * m + e] = a[e];
-          u[4u * m + e] = d[e];
-        }
-      }
-      // values x0 .. x0 + OUTS of each row: positions r .. r + OUTS of those loaded
       float top[OUTS + 1], bot[OUTS + 1];
-      float th[OUTS + 2], uh[OUTS + 2];  // by selects (not an index): by r & 2, then r & 1
-      for (uint k = 0; k < OUTS + 2u; ++k) {
-        th[k] = (r & 2u) != 0u ? t[k + 2u] : t[k];
-        uh[k] = (r & 2u) != 0u ? u[k + 2u] : u[k];
-      }
-      for (uint m = 0; m <= OUTS; ++m) {
-        top[m] = (r & 1u) != 0u ? th[m + 1u] : th[m];
-        bot[m] = (r & 1u) != 0u ? uh[m + 1u] : uh[m];
-      }
+      run_rows(row0 + o, row1 + o, r, top, bot);
       float go[OUTS];
       for (uint m = 0; m < OUTS / 4u; ++m) {
         vec4 q = imageLoad(gout4, int(go0 + c * (hw / 4u) + m));

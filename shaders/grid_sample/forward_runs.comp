@@ -11,7 +11,6 @@
 #ifndef OUTS
 #define OUTS 4
 #endif
-#define TEXELS (OUTS / 4 + 1)  // vec4s a row: x0 % 4 + OUTS + 1 <= 4 * TEXELS values
 // Groups: (runs of a row / 64, Hout, N), so no lane divides by the image size.
 layout(local_size_x = 64) in;
 layout(r32f, binding = 0) readonly uniform imageBuffer src;
@@ -23,6 +22,7 @@ layout(rgba32f, binding = 3) readonly uniform imageBuffer src4;  // the same inp
 // much as the local one).
 layout(std430, binding = 4) buffer Rest { uint rest_count; uint rest[]; };
 #include "bilinear.glsl"
+#include "run_rows.glsl"
 
 void main() {
   uint qx = gl_GlobalInvocationID.x, y = gl_WorkGroupID.y, n = gl_WorkGroupID.z;
@@ -42,25 +42,8 @@ void main() {
     uint r = uint(x0) & 3u, row0 = (n * pc.C * plane + uint(y0) * pc.Win + uint(x0)) / 4u, row1 = row0 + pc.Win / 4u;
     for (uint c = 0; c < pc.C; ++c) {
       uint o = c * (plane / 4u);
-      float t[4 * TEXELS], u[4 * TEXELS];
-      for (uint m = 0; m < TEXELS; ++m) {
-        vec4 a = imageLoad(src4, int(row0 + o + m)), d = imageLoad(src4, int(row1 + o + m));
-        for (uint e = 0; e < 4u; ++e) {
-          t[4u * m + e] = a[e];
-          u[4u * m + e] = d[e];
-        }
-      }
-      // values x0 .. x0 + OUTS of each row: positions r .. r + OUTS of those loaded
       float top[OUTS + 1], bot[OUTS + 1];
-      float th[OUTS + 2], uh[OUTS + 2];  // by selects (not an index): by r & 2, then r & 1
-      for (uint k = 0; k < OUTS + 2u; ++k) {
-        th[k] = (r & 2u) != 0u ? t[k + 2u] : t[k];
-        uh[k] = (r & 2u) != 0u ? u[k + 2u] : u[k];
-      }
-      for (uint m = 0; m <= OUTS; ++m) {
-        top[m] = (r & 1u) != 0u ? th[m + 1u] : th[m];
-        bot[m] = (r & 1u) != 0u ? uh[m + 1u] : uh[m];
-      }
+      run_rows(row0 + o, row1 + o, r, top, bot);
       for (uint j = 0; j < OUTS; j += 4u) {
         vec4 acc;
         for (uint e = 0; e < 4u; ++e) {
