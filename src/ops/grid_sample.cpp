@@ -1,5 +1,8 @@
 #include "heatnet/ops/grid_sample.hpp"
 
+#include <string>
+#include <vector>
+
 #include "launch.hpp"
 #include "ops/env_switch.hpp"
 #include "ops/texel_input.hpp"
@@ -69,6 +72,25 @@ uint64_t rest_runs_per_invocation(uint64_t trips_a_run) { return std::max<uint64
 bool runs_fit(const Tensor& in, const Tensor& grid, const Push& p) {
   return !legacy() && p.Wout % kRunOutputs == 0 && p.Win % 4 == 0 && p.C <= 512 &&
          detail::texel_views_ok({in.span(), grid.span()}, 16) && detail::texel_views_ok({in.span()}, 4);  // also r32f
+}
+
+// A runs pass (forward_runs.comp, backward_grid_runs.comp): `kernel` over every run of
+// kRunOutputs outputs of a row, listing the runs that are not local, then its "_rest" kernel
+// over the listed ones, `rest_trips` loop trips a run. Both get the list as their last binding.
+void dispatch_runs(const Tensor& on, const Push& p, const std::string& kernel, std::vector<gpu::Arg> args,
+                   std::vector<gpu::Arg> rest_args, uint64_t rest_trips) {
+  gpu::Device& dev = detail::device_of(on);
+  gpu::Stream& st = dev.stream();
+  const uint32_t runs_row = p.Wout / kRunOutputs;
+  const uint64_t runs = uint64_t(runs_row) * p.Hout * p.N;
+  Tensor rest(dev, {int64_t(runs + 1)}, DType::I32);
+  st.fill(rest.slice_rows(0, 1).span(), 0);
+  args.push_back(rest.span());
+  rest_args.push_back(rest.span());
+  st.dispatch_raw(dev.kernels().get(kernel), args, &p, sizeof(p), gpu::Groups{(runs_row + 63) / 64, p.Hout, p.N});
+  gpu::Kernel& kr = dev.kernels().get(kernel + "_rest");
+  const uint64_t per = rest_runs_per_invocation(rest_trips);
+  st.dispatch_raw(kr, rest_args, &p, sizeof(p), st.groups_for(kr, (runs + per - 1) / per));
 }
 
 void check_grad_out(const Tensor& g, const Push& p, const char* op) {
@@ -192,23 +214,11 @@ bool grid_runs_fit(const Tensor& grad_out, const Tensor& in, const Tensor& grid,
   return runs_fit(in, grid, p) && detail::texel_views_ok({grad_out.span()}, 16) && detail::texel_views_ok({grad_out.span()}, 4);
 }
 void backward_grid_runs(const Tensor& grad_out, const Tensor& in, const Tensor& grid, const Tensor& gg, const Push& p) {
-  gpu::Device& dev = detail::device_of(grid);
-  gpu::Stream& st = dev.stream();
-  const uint32_t runs_row = p.Wout / kRunOutputs;
-  const uint64_t runs = uint64_t(runs_row) * p.Hout * p.N;
-  Tensor rest(dev, {int64_t(runs + 1)}, DType::I32);
-  st.fill(rest.slice_rows(0, 1).span(), 0);
-  st.dispatch(dev.kernels().get("grid_sample/backward_grid_runs"),
-              {detail::vec4_texels(grad_out.span()), detail::vec4_texels(in.span()), detail::vec4_texels(grid.span()), gg.span(),
-               rest.span()},
-              p, gpu::Groups{(runs_row + 63) / 64, p.Hout, p.N});
   // a listed run loops at most 8 C + 44 times, all its loops counted
-  gpu::Kernel& kr = dev.kernels().get("grid_sample/backward_grid_runs_rest");
-  const uint64_t per = rest_runs_per_invocation(8 * uint64_t(p.C) + 45);
-  st.dispatch(kr,
-              {detail::float_texels(grad_out.span()), detail::float_texels(in.span()), detail::vec4_texels(grid.span()), gg.span(),
-               rest.span()},
-              p, st.groups_for(kr, (runs + per - 1) / per));
+  dispatch_runs(grid, p, "grid_sample/backward_grid_runs",
+                {detail::vec4_texels(grad_out.span()), detail::vec4_texels(in.span()), detail::vec4_texels(grid.span()), gg.span()},
+                {detail::float_texels(grad_out.span()), detail::float_texels(in.span()), detail::vec4_texels(grid.span()), gg.span()},
+                8 * uint64_t(p.C) + 45);
 }
 
 }  // namespace
@@ -227,19 +237,9 @@ Tensor grid_sample(const Tensor& input, const Tensor& grid, bool align) {
     // Runs of kRunOutputs outputs a lane through texel views (forward_runs.comp), the runs
     // that are not local listed and done by forward_runs_rest.comp.
     if (runs_fit(is, gs, p)) {
-      gpu::Device& dev = detail::device_of(input);
-      gpu::Stream& st = dev.stream();
-      const uint32_t runs_row = p.Wout / kRunOutputs;
-      const uint64_t runs = uint64_t(runs_row) * p.Hout * p.N;
-      Tensor rest(dev, {int64_t(runs + 1)}, DType::I32);
-      st.fill(rest.slice_rows(0, 1).span(), 0);
-      st.dispatch(dev.kernels().get("grid_sample/forward_runs"),
-                  {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), detail::vec4_texels(is.span()), rest.span()},
-                  p, gpu::Groups{(runs_row + 63) / 64, p.Hout, p.N});
-      gpu::Kernel& kr = dev.kernels().get("grid_sample/forward_runs_rest");
-      const uint64_t per = rest_runs_per_invocation(43 * uint64_t(p.C) + 1);
-      st.dispatch(kr, {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), rest.span()}, p,
-                  st.groups_for(kr, (runs + per - 1) / per));
+      dispatch_runs(input, p, "grid_sample/forward_runs",
+                    {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span(), detail::vec4_texels(is.span())},
+                    {detail::float_texels(is.span()), detail::vec4_texels(gs.span()), os.span()}, 43 * uint64_t(p.C) + 1);
     } else {
       detail::launch(input, "grid_sample/forward", {is.span(), gs.span(), os.span()}, p, p.count);
     }

@@ -19,20 +19,13 @@
 #include "heatnet/ops/softmax.hpp"
 #include "small_chunks.hpp"
 #include "support/op_check.hpp"
+#include "support/tensor_values.hpp"
 #include "support/test_helpers.hpp"
 
 using namespace heatnet;
 using namespace heatnet::test;
 
 namespace {
-std::vector<float> joined(std::initializer_list<Tensor> ts) {
-  std::vector<float> v;
-  for (const Tensor& t : ts) {
-    auto part = t.to_vector<float>();
-    v.insert(v.end(), part.begin(), part.end());
-  }
-  return v;
-}
 bool same_bits(const std::function<std::vector<float>()>& run) { return same_bits_as_legacy("HEATNET_TEXEL_LEGACY", run); }
 }  // namespace
 
