@@ -12,6 +12,7 @@
 #include "heatnet/ops/pooling.hpp"
 #include "small_chunks.hpp"
 #include "support/op_check.hpp"
+#include "support/cross_entropy_runs.hpp"
 #include "support/tensor_values.hpp"
 #include "support/test_helpers.hpp"
 
@@ -59,18 +60,7 @@ TEST_CASE("cross entropy with the channel count compiled in and its denominator 
     for (float& v : wv) v = 1.0f + 0.5f * v;
     Tensor w = Tensor::from<float>({s[0], s[2], s[3]}, wv);
     Tensor g = Tensor::from<float>({1}, {0.7f});
-    CHECK(same_bits([&] {
-      std::vector<float> v;
-      for (ops::CeNormalize mode : {ops::CeNormalize::Weights, ops::CeNormalize::Counted, ops::CeNormalize::All}) {
-        ops::CrossEntropyOptions o;
-        o.normalize = mode;
-        std::vector<float> part = joined({ops::cross_entropy(x, labels, o), ops::cross_entropy(x, labels, o, w),
-                                          ops::cross_entropy_backward(g, x, labels, o),
-                                          ops::cross_entropy_backward(g, x, labels, o, w)});
-        v.insert(v.end(), part.begin(), part.end());
-      }
-      return v;
-    }));
+    CHECK(same_bits([&] { return cross_entropy_every_mode(g, x, labels, w); }));
   }
 }
 

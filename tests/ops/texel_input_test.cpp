@@ -19,6 +19,7 @@
 #include "heatnet/ops/softmax.hpp"
 #include "small_chunks.hpp"
 #include "support/op_check.hpp"
+#include "support/cross_entropy_runs.hpp"
 #include "support/tensor_values.hpp"
 #include "support/test_helpers.hpp"
 
@@ -189,14 +190,8 @@ TEST_CASE("softmax and cross entropy through texel views keep their bits") {
     Tensor g = Tensor::from<float>({1}, {0.7f});
     CHECK(same_bits([&] {
       std::vector<float> v = joined({ops::softmax(x), ops::log_softmax(x)});
-      for (ops::CeNormalize mode : {ops::CeNormalize::Weights, ops::CeNormalize::Counted, ops::CeNormalize::All}) {
-        ops::CrossEntropyOptions o;
-        o.normalize = mode;
-        std::vector<float> part = joined({ops::cross_entropy(x, labels, o), ops::cross_entropy(x, labels, o, w),
-                                          ops::cross_entropy_backward(g, x, labels, o),
-                                          ops::cross_entropy_backward(g, x, labels, o, w)});
-        v.insert(v.end(), part.begin(), part.end());
-      }
+      const std::vector<float> ce = cross_entropy_every_mode(g, x, labels, w);
+      v.insert(v.end(), ce.begin(), ce.end());
       return v;
     }));
   }
