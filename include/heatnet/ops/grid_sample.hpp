@@ -5,9 +5,9 @@
 // gather: each input pixel lists the (output pixel, corner) pairs that sample it (integer
 // atomics count and place them, a per-pixel sort puts each list in a fixed order), then sums
 // weight * grad_out over its list in that order, so the bits never change from run to run.
-// On CPU devices, same-size grids whose samples stay within a few pixels of their own (a shift
-// or a mild warp) take a local gather with the same order and bits instead; finding out reads
-// one flag from the device (a sync), the one op here that does.
+// Same-size grids whose samples stay within a few pixels of their own (a shift or a mild warp)
+// take a local gather with the same order and bits instead, on every device (measured on
+// lavapipe only); finding out reads one flag from the device (a sync), the one op that does.
 #include "heatnet/tensor/tensor.hpp"
 
 namespace heatnet::ops {
