@@ -26,14 +26,8 @@ void main() {
   if (qx >= pc.Wout / OUTS) return;
   uint hw = pc.Hout * pc.Wout, p = y * pc.Wout + OUTS * qx, g0 = (n * hw + p) / 2u;
   Bilinear b[OUTS];
-  for (uint j = 0; j < OUTS; j += 2u) {
-    vec4 g = imageLoad(grid4, int(g0 + j / 2u));
-    b[j] = bilinear(g.x, g.y);
-    b[j + 1u] = bilinear(g.z, g.w);
-  }
+  const bool local = load_run(g0, b);
   int x0 = b[0].cx, y0 = b[0].cy;
-  bool local = x0 >= 0 && y0 >= 0 && x0 + OUTS < int(pc.Win) && y0 + 1 < int(pc.Hin);
-  for (uint j = 1; j < OUTS; ++j) local = local && b[j].cx == x0 + int(j) && b[j].cy == y0;
   if (local) {
     uint plane = pc.Hin * pc.Win, go0 = (n * pc.C * hw + p) / 4u;
     uint r = uint(x0) & 3u, row0 = (n * pc.C * plane + uint(y0) * pc.Win + uint(x0)) / 4u, row1 = row0 + pc.Win / 4u;
@@ -51,23 +45,11 @@ void main() {
         vec4 q = imageLoad(gout4, int(go0 + c * (hw / 4u) + m));
         for (uint e = 0; e < 4u; ++e) go[4u * m + e] = q[e];
       }
-      for (uint j = 0; j < OUTS; ++j) {
-        Bilinear w = b[j];
-        float x1 = w.x0 + 1.0, y1 = w.y0 + 1.0, v0 = top[j], v1 = top[j + 1u], v2 = bot[j], v3 = bot[j + 1u];
-        gix[j] -= v0 * (y1 - w.iy) * go[j];
-        giy[j] -= v0 * (x1 - w.ix) * go[j];
-        gix[j] += v1 * (y1 - w.iy) * go[j];
-        giy[j] -= v1 * (w.ix - w.x0) * go[j];
-        gix[j] -= v2 * (w.iy - w.y0) * go[j];
-        giy[j] += v2 * (x1 - w.ix) * go[j];
-        gix[j] += v3 * (w.iy - w.y0) * go[j];
-        giy[j] += v3 * (w.ix - w.x0) * go[j];
-      }
+      for (uint j = 0; j < OUTS; ++j) add_grid_terms(b[j], top[j], top[j + 1u], bot[j], bot[j + 1u], go[j], gix[j], giy[j]);
     }
-    float mx = pc.align_corners != 0u ? float(pc.Win - 1u) / 2.0 : float(pc.Win) / 2.0;
-    float my = pc.align_corners != 0u ? float(pc.Hin - 1u) / 2.0 : float(pc.Hin) / 2.0;
+    const vec2 m = grid_scale();
     for (uint j = 0; j < OUTS; j += 2u)
-      ggrid4[g0 + j / 2u] = vec4(gix[j] * mx, giy[j] * my, gix[j + 1u] * mx, giy[j + 1u] * my);
+      ggrid4[g0 + j / 2u] = vec4(gix[j] * m.x, giy[j] * m.y, gix[j + 1u] * m.x, giy[j + 1u] * m.y);
   } else {
     rest[atomicAdd(rest_count, 1u)] = (n * pc.Hout + y) * (pc.Wout / OUTS) + qx;
   }

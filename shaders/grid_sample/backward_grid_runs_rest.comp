@@ -18,8 +18,7 @@ layout(std430, binding = 4) readonly buffer Rest { uint rest_count; uint rest[];
 void main() {
   uint stride = gl_NumWorkGroups.x * gl_NumWorkGroups.y * gl_WorkGroupSize.x;
   uint hw = pc.Hout * pc.Wout, plane = pc.Hin * pc.Win, runs_row = pc.Wout / OUTS;
-  float mx = pc.align_corners != 0u ? float(pc.Win - 1u) / 2.0 : float(pc.Win) / 2.0;
-  float my = pc.align_corners != 0u ? float(pc.Hin - 1u) / 2.0 : float(pc.Hin) / 2.0;
+  const vec2 m = grid_scale();
   for (uint l = hn_global_index(); l < rest_count; l += stride) {
     uint run = rest[l], row = run / runs_row, n = row / pc.Hout, p = (row - n * pc.Hout) * pc.Wout + (run % runs_row) * OUTS;
     uint g0 = (n * hw + p) / 2u;
@@ -34,7 +33,6 @@ void main() {
           inside[k] = corner_inside(b, k, off[k]);
           off[k] = inside[k] ? off[k] : 0u;  // a valid texel; its value is used only inside
         }
-        float x1 = b.x0 + 1.0, y1 = b.y0 + 1.0;
         float gix = 0.0, giy = 0.0;
         for (uint c = 0; c < pc.C; ++c) {
           uint base = (n * pc.C + c) * plane;
@@ -45,17 +43,10 @@ void main() {
           v1 = inside[1] ? v1 : 0.0;
           v2 = inside[2] ? v2 : 0.0;
           v3 = inside[3] ? v3 : 0.0;
-          gix -= v0 * (y1 - b.iy) * go;
-          giy -= v0 * (x1 - b.ix) * go;
-          gix += v1 * (y1 - b.iy) * go;
-          giy -= v1 * (b.ix - b.x0) * go;
-          gix -= v2 * (b.iy - b.y0) * go;
-          giy += v2 * (x1 - b.ix) * go;
-          gix += v3 * (b.iy - b.y0) * go;
-          giy += v3 * (b.ix - b.x0) * go;
+          add_grid_terms(b, v0, v1, v2, v3, go, gix, giy);
         }
-        res[2u * i] = gix * mx;
-        res[2u * i + 1u] = giy * my;
+        res[2u * i] = gix * m.x;
+        res[2u * i + 1u] = giy * m.y;
       }
       ggrid4[g0 + jq] = res;
     }

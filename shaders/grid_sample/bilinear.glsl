@@ -40,4 +40,24 @@ bool corner_inside(Bilinear b, uint k, out uint off) {
   off = uint(y) * pc.Win + uint(x);
   return x >= 0 && y >= 0 && x < int(pc.Win) && y < int(pc.Hin);
 }
+// One channel's share of a sample's grid gradient from its four corner values v (0 outside)
+// and grad_out go: backward_grid.comp's eight terms in its order, so the runs kernels that
+// call this keep its bits.
+void add_grid_terms(Bilinear b, float v0, float v1, float v2, float v3, float go, inout float gix, inout float giy) {
+  float x1 = b.x0 + 1.0, y1 = b.y0 + 1.0;
+  gix -= v0 * (y1 - b.iy) * go;
+  giy -= v0 * (x1 - b.ix) * go;
+  gix += v1 * (y1 - b.iy) * go;
+  giy -= v1 * (b.ix - b.x0) * go;
+  gix -= v2 * (b.iy - b.y0) * go;
+  giy += v2 * (x1 - b.ix) * go;
+  gix += v3 * (b.iy - b.y0) * go;
+  giy += v3 * (b.ix - b.x0) * go;
+}
+// d(pixel coordinate) / d(grid coordinate) along x and y.
+vec2 grid_scale() {
+  return pc.align_corners != 0u ? vec2(float(pc.Win - 1u), float(pc.Hin - 1u)) / 2.0
+                                : vec2(float(pc.Win), float(pc.Hin)) / 2.0;
+}
+
 #endif

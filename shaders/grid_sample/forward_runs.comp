@@ -29,15 +29,9 @@ void main() {
   if (qx >= pc.Wout / OUTS) return;
   uint hw = pc.Hout * pc.Wout, p = y * pc.Wout + OUTS * qx, g0 = (n * hw + p) / 2u;
   Bilinear b[OUTS];
-  for (uint j = 0; j < OUTS; j += 2u) {
-    vec4 g = imageLoad(grid4, int(g0 + j / 2u));
-    b[j] = bilinear(g.x, g.y);
-    b[j + 1u] = bilinear(g.z, g.w);
-  }
+  const bool local = load_run(g0, b);
   uint plane = pc.Hin * pc.Win, out0 = (n * pc.C * hw + p) / 4u;
   int x0 = b[0].cx, y0 = b[0].cy;
-  bool local = x0 >= 0 && y0 >= 0 && x0 + OUTS < int(pc.Win) && y0 + 1 < int(pc.Hin);
-  for (uint j = 1; j < OUTS; ++j) local = local && b[j].cx == x0 + int(j) && b[j].cy == y0;
   if (local) {
     uint r = uint(x0) & 3u, row0 = (n * pc.C * plane + uint(y0) * pc.Win + uint(x0)) / 4u, row1 = row0 + pc.Win / 4u;
     for (uint c = 0; c < pc.C; ++c) {

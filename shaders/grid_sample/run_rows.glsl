@@ -1,4 +1,5 @@
-// The input values of a local run (forward_runs.comp, backward_grid_runs.comp): columns x0 ..
+// A run of OUTS outputs of a row (forward_runs.comp, backward_grid_runs.comp): its samples
+// (load_run) and, for a local run, its input values: columns x0 ..
 // x0 + OUTS of two rows, each row read as TEXELS aligned vec4 texels of src4 from texel row0 /
 // row1 (x0's), the columns picked by selects on r = x0 % 4 (not an index: llvmpipe would
 // spill the array).
@@ -24,5 +25,18 @@ void run_rows(uint row0, uint row1, uint r, out float top[OUTS + 1], out float b
     top[m] = (r & 1u) != 0u ? th[m + 1u] : th[m];
     bot[m] = (r & 1u) != 0u ? uh[m + 1u] : uh[m];
   }
+}
+// The OUTS samples of the run at grid texel g0 (two points a texel of grid4), and whether the
+// run is local: its corners are columns x0 .. x0 + OUTS of rows y0 and y0 + 1, all inside.
+bool load_run(uint g0, out Bilinear b[OUTS]) {
+  for (uint j = 0; j < OUTS; j += 2u) {
+    vec4 g = imageLoad(grid4, int(g0 + j / 2u));
+    b[j] = bilinear(g.x, g.y);
+    b[j + 1u] = bilinear(g.z, g.w);
+  }
+  int x0 = b[0].cx, y0 = b[0].cy;
+  bool local = x0 >= 0 && y0 >= 0 && x0 + OUTS < int(pc.Win) && y0 + 1 < int(pc.Hin);
+  for (uint j = 1; j < OUTS; ++j) local = local && b[j].cx == x0 + int(j) && b[j].cy == y0;
+  return local;
 }
 #endif
