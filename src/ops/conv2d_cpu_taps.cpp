@@ -96,6 +96,19 @@ bool raww_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_
 // pack_shift_vec*_64: the same values); HEATNET_CONV_STORE64_LEGACY=1 brings back vec4 stores.
 bool store64_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CONV_STORE64_LEGACY"); }
 
+// How many workgroups grad-weight's row splits aim for. Each split costs a partial slice's
+// stores (per-lane scatters) and its share of reduce_splits, and splits exist only to feed the
+// device's threads: 4 a thread where there are several (some balance when the cores are
+// shared), none on one thread (1.02-1.16x per CPU-second there over 32). The split count, and
+// so the order of the adds, then follows the thread count: the same bits on every run of one
+// configuration, not across LP_NUM_THREADS. HEATNET_CONV_WSPLIT_LEGACY=1 brings back 32
+// whatever the threads; HEATNET_WGRAD_GROUPS=n sets n, for tuning.
+int64_t wgrad_groups_wanted(const gpu::DeviceProfile& prof) {
+  if (const char* e = std::getenv("HEATNET_WGRAD_GROUPS")) return std::max<int64_t>(1, std::atoll(e));
+  if (!prof.is_cpu || round7_legacy() || detail::env_switch("HEATNET_CONV_WSPLIT_LEGACY")) return 32;
+  return prof.cpu_threads <= 1 ? 1 : 4 * int64_t(prof.cpu_threads);
+}
+
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
 // A convolution as the kernels see it (tap_push.glsl): source C x H x W, output K x P x Q.
@@ -339,9 +352,9 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   gpu::Kernel* kt = part_t ? &dev.kernels().get(pre + "t64" + tname) : nullptr;
   const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
   const uint32_t gy = lane_k ? 1 : u32(kblocks);
-  // Enough workgroups for every core (and a few more for balance), at least 8 rows each.
+  // Row splits (at least 8 rows each) until there are wgrad_groups_wanted() workgroups.
   const int64_t rows = std::min(chunk, g.N) * g.P;
-  const int64_t want = (32 + int64_t(gx) * gy - 1) / (int64_t(gx) * gy);
+  const int64_t want = ceil_div(wgrad_groups_wanted(dev.profile()), int64_t(gx) * gy);
   const int64_t splits = std::clamp<int64_t>(want, 1, std::max<int64_t>(1, rows / 8));
   split_k_rows(dw, part_t ? g.K : 0, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
           [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp, bool transposed) {

@@ -157,3 +157,32 @@ TEST_CASE("conv2d cpu-device in-place 1x1 weights with 16 channels a lane give t
     }));
   }
 }
+
+// Grad-weight's row splits follow the device's threads (none on one thread): one split, many
+// splits and the legacy 32-workgroup rule all match the double reference, and each is the
+// same bits run after run.
+TEST_CASE("conv2d cpu-device grad-weight split counts match the CPU reference") {
+  uint32_t seed = 1400;
+  for (const char* groups : {"1", "4", "64"}) {
+    setenv("HEATNET_WGRAD_GROUPS", groups, 1);
+    for (const ConvShape& s : kShapes) {
+      INFO(describe(s) << " HEATNET_WGRAD_GROUPS=" << groups);
+      Problem p(s, seed += 10);
+      std::vector<double> ref = test::ref_conv_grad_weight(s, test::to_double(test::random_floats(s.y_size(), seed + 2)),
+                                                           test::to_double(test::random_floats(s.x_size(), seed)));
+      const std::vector<float> got = p.grad_weight();
+      CHECK(test::rel_l2(got, ref) <= 1e-5);
+      CHECK(got == p.grad_weight());
+    }
+  }
+  unsetenv("HEATNET_WGRAD_GROUPS");
+  // Test chunks of 8192 floats: batch chunks in groups, each added to the last, with one split.
+  setenv("HEATNET_WGRAD_GROUPS", "1", 1);
+  test::SmallChunks small(8192);
+  const ConvShape s{6, 8, 12, 12, 32, 3, 3, 1, 1, 1, 1, 1, 1};
+  Problem p(s, 79);
+  std::vector<double> ref = test::ref_conv_grad_weight(s, test::to_double(test::random_floats(s.y_size(), 81)),
+                                                       test::to_double(test::random_floats(s.x_size(), 79)));
+  CHECK(test::rel_l2(p.grad_weight(), ref) <= 1e-5);
+  unsetenv("HEATNET_WGRAD_GROUPS");
+}
