@@ -100,3 +100,6 @@ foreach(tile "8;4" "8;8" "16;4" "16;8" "16;16" "16;32" "32;16" "32;8")
     heatnet_shader(NAME conv2d/cpu_wgrad_l${vname}_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} ${vdefs} LANE_K)
   endforeach()
 endforeach()
+# cpu_wgrad_rowtaps_s{NS}_p{PW}_k{TK}_t{TP}: grad-weight at column stride 2 over one padded copy of
+# x, a lane's columns TP whole (c, r) rows of NS taps (the 7x7/2 stem; src/ops/conv2d_cpu_taps.cpp).
+heatnet_shader(NAME conv2d/cpu_wgrad_rowtaps_s7_p3_k16_t3 SOURCE cpu_wgrad_rowtaps.comp DEFINES NS=7 PW=3 TK=16 TP=3)

@@ -99,14 +99,23 @@ bool store64_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CO
 // How many workgroups grad-weight's row splits aim for. Each split costs a partial slice's
 // stores (per-lane scatters) and its share of reduce_splits, and splits exist only to feed the
 // device's threads: 4 a thread where there are several (some balance when the cores are
-// shared), none on one thread (1.02-1.16x per CPU-second there over 32). The split count, and
+// shared), none on one thread (there, over 32: 1.02-1.16x per CPU-second on the short passes,
+// 0.97-1.00x on 3x3 64->64 at batch 4, whose 3 workgroups a split share their rows in
+// cache, presumably). The split count, and
 // so the order of the adds, then follows the thread count: the same bits on every run of one
 // configuration, not across LP_NUM_THREADS. HEATNET_CONV_WSPLIT_LEGACY=1 brings back 32
-// whatever the threads; HEATNET_WGRAD_GROUPS=n sets n, for tuning.
+// whatever the threads (as do GPUs); HEATNET_WGRAD_GROUPS=n sets n, for tuning.
+// HEATNET_CONV_ROUND8_LEGACY=1 (or the seventh round's switch) sets both of the eighth round's
+// switches (WSPLIT below, ROWTAPS at rowtaps_grad_weight), for whole-round before/after runs.
+bool round8_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CONV_ROUND8_LEGACY"); }
 int64_t wgrad_groups_wanted(const gpu::DeviceProfile& prof) {
   if (const char* e = std::getenv("HEATNET_WGRAD_GROUPS")) return std::max<int64_t>(1, std::atoll(e));
-  if (!prof.is_cpu || round7_legacy() || detail::env_switch("HEATNET_CONV_WSPLIT_LEGACY")) return 32;
+  if (!prof.is_cpu || round8_legacy() || detail::env_switch("HEATNET_CONV_WSPLIT_LEGACY")) return 32;
   return prof.cpu_threads <= 1 ? 1 : 4 * int64_t(prof.cpu_threads);
+}
+// Row splits (at least 8 rows each) for `groups` workgroups a split over `rows` (n, p) rows.
+int64_t wgrad_splits(const gpu::DeviceProfile& prof, int64_t groups, int64_t rows) {
+  return std::clamp<int64_t>(ceil_div(wgrad_groups_wanted(prof), groups), 1, std::max<int64_t>(1, rows / 8));
 }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
@@ -293,6 +302,47 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   return true;
 }
 
+// Grad-weight at column stride 2 for the compiled (S, pw) (the 7x7/2 stem): cpu_wgrad_rowtaps
+// reads one padded copy of x, S = 1 in the pack's terms, instead of the S shifted copies, and a
+// lane owns whole (c, r) rows of taps, whose tap vec4s share their raw vec4s (6 gathers for 14
+// tap vec4s a step). The same products in the same order as cpu_wgrad_lwd*, so with the same
+// splits the same bits. HEATNET_CONV_ROWTAPS_LEGACY=1 brings back the pack of S copies.
+constexpr int64_t kRowTapsTK = 16, kRowTapsTP = 3;
+bool rowtaps_grad_weight(const Geometry& g, const Problem& pr, const Tensor& dy, const Tensor& x, const Tensor& dw) {
+  const int64_t q4 = pr.Q4v();
+  if (taps_legacy() || wcols_legacy() || lanek_legacy() || round8_legacy() || detail::env_switch("HEATNET_CONV_ROWTAPS_LEGACY") ||
+      !pr.exact_c || pr.sw != 2 || pr.dw != 1 || pr.S != 7 || pr.pw != 3 || q4 % 2 != 0)
+    return false;
+  gpu::Device& dev = dy.storage()->device();
+  // The padded copy: unit column stride, 4 columns of left padding (pw rounded up to 4), rows of
+  // 2 * Q4v + 2 vec4s (a step reads raw vec4s 2 * q4 .. 2 * q4 + 5).
+  Problem pk = pr;
+  pk.S = 1, pk.sw = 1, pk.dw = 1, pk.pw = 4, pk.Q = 8 * q4 + 8;
+  const int64_t rows_max = kMaxLoopTrips / (q4 + 2);
+  if (rows_max < 1 || !usable(dev, pk, 0)) return false;
+  const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
+  const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pk.pack_per_image()}), 1);
+  const int64_t lanes = ceil_div(g.C * g.R, kRowTapsTP) * ceil_div(g.K, kRowTapsTK);
+  const uint32_t gx = ceil_div(lanes, kLanes);
+  const int64_t rows = std::min(chunk, g.N) * g.P;
+  const int64_t splits = wgrad_splits(dev.profile(), gx, rows);
+  gpu::Kernel& k = dev.kernels().get("conv2d/cpu_wgrad_rowtaps_s7_p3_k" + std::to_string(kRowTapsTK) + "_t" +
+                                     std::to_string(kRowTapsTP));
+  split_k_rows(dw, 0, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
+               [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp, bool) {
+                 Packed xs = pack_shift(pk, x, n0, nb);
+                 Bound yb = bind(dy, n0 * yi, nb * yi);
+                 TapPush push = pr.push();
+                 push.N = u32(nb), push.off0 = yb.off, push.off1 = xs.b.off, push.off2 = out_off;
+                 push.split_rows = ceil_div(nb * g.P, sp), push.cols = u32(pk.Q4v());
+                 dev.stream().dispatch(k,
+                                       {gpu::texel(yb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
+                                        gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT), part.span},
+                                       push, {gx, 1, sp});
+               });
+  return true;
+}
+
 }  // namespace
 
 bool taps_forward(const Geometry& g, const Tensor& x, const Tensor& w, const Tensor* bias, const Tensor& y) {
@@ -318,6 +368,7 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const int64_t q4 = g.Q / 4;
   const int64_t rows_max = kMaxLoopTrips / (q4 + 2);
   if (rows_max < 1 || !usable(dev, pr, 0)) return false;
+  if (rowtaps_grad_weight(g, pr, dy, x, dw)) return true;
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pr.pack_per_image()}), 1);
   const WgradTile tile = wgrad_tile(g.K, g.R == 1 && g.S == 1 && !round5_legacy());
@@ -352,10 +403,8 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   gpu::Kernel* kt = part_t ? &dev.kernels().get(pre + "t64" + tname) : nullptr;
   const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
   const uint32_t gy = lane_k ? 1 : u32(kblocks);
-  // Row splits (at least 8 rows each) until there are wgrad_groups_wanted() workgroups.
   const int64_t rows = std::min(chunk, g.N) * g.P;
-  const int64_t want = ceil_div(wgrad_groups_wanted(dev.profile()), int64_t(gx) * gy);
-  const int64_t splits = std::clamp<int64_t>(want, 1, std::max<int64_t>(1, rows / 8));
+  const int64_t splits = wgrad_splits(dev.profile(), int64_t(gx) * gy, rows);
   split_k_rows(dw, part_t ? g.K : 0, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
           [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp, bool transposed) {
             Packed xs = pack_shift(pr, x, n0, nb);

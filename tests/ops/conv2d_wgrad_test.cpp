@@ -111,6 +111,8 @@ TEST_CASE("conv2d cpu-device grad-weight tiles match the CPU reference") {
 // Partials written [column][k] where C*R*S % 4 != 0 (the stem): the same sums in the same
 // order, so the float stores' bits; with groups of batch chunks too (ACCUMULATE).
 TEST_CASE("conv2d grad-weight transposed partials give the float stores' bits") {
+  // The stem's shapes would take the row-taps kernel (no transposed partials) on both sides.
+  setenv("HEATNET_CONV_ROWTAPS_LEGACY", "1", 1);
   uint32_t seed = 1100;
   for (const ConvShape& s : kShapes) {
     INFO(describe(s));
@@ -120,11 +122,13 @@ TEST_CASE("conv2d grad-weight transposed partials give the float stores' bits") 
   test::SmallChunks small(8192);
   Problem p({6, 3, 24, 24, 16, 7, 7, 2, 2, 3, 3, 1, 1}, 78);
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_PART_T_LEGACY", [&] { return p.grad_weight(); }));
+  unsetenv("HEATNET_CONV_ROWTAPS_LEGACY");
 }
 
 // The shifted pack with all S taps of a row a lane (3x3 padding 1, 3x3 dilation 2 padding 2,
 // the 7x7/2 stem): the same values as pack_shift_vec, so every pass keeps its bits.
 TEST_CASE("conv2d cpu-device all-taps pack gives the per-tap pack's bits") {
+  setenv("HEATNET_CONV_ROWTAPS_LEGACY", "1", 1);  // the stem's grad-weight reads the S-copy pack
   uint32_t seed = 1200;
   for (const ConvShape& s : kShapes) {
     INFO(describe(s));
@@ -138,6 +142,7 @@ TEST_CASE("conv2d cpu-device all-taps pack gives the per-tap pack's bits") {
           .grad_input.to_vector<float>();
     }));
   }
+  unsetenv("HEATNET_CONV_ROWTAPS_LEGACY");
 }
 
 // 1x1 layers with few output cells read their weights in place (RAW_W); 16 output channels a
@@ -185,4 +190,32 @@ TEST_CASE("conv2d cpu-device grad-weight split counts match the CPU reference") 
                                                        test::to_double(test::random_floats(s.x_size(), 79)));
   CHECK(test::rel_l2(p.grad_weight(), ref) <= 1e-5);
   unsetenv("HEATNET_WGRAD_GROUPS");
+}
+
+// Grad-weight at column stride 2 (the stem's 7x7/2, pad 3) over one padded copy of x, a lane's
+// columns whole (c, r) rows of taps: the same products in the same order as the kernel over the
+// pack of S copies, so its bits, with one split and with several, odd widths and ragged
+// channel blocks, in batch chunks too.
+TEST_CASE("conv2d cpu-device stride-2 row-taps grad-weight gives the shifted-pack kernel's bits") {
+  const std::vector<ConvShape> shapes = {
+      {2, 3, 30, 32, 10, 7, 7, 2, 2, 3, 3, 1, 1}, {1, 3, 32, 32, 40, 7, 7, 2, 2, 3, 3, 1, 1},
+      {3, 1, 16, 16, 8, 7, 7, 2, 2, 3, 3, 1, 1},  {1, 4, 17, 48, 64, 7, 7, 2, 2, 3, 3, 1, 1},
+      {2, 3, 64, 64, 64, 7, 7, 2, 2, 3, 3, 1, 1}, {1, 3, 20, 31, 16, 7, 7, 2, 2, 3, 3, 1, 1},  // W % 4 != 0
+  };
+  uint32_t seed = 1500;
+  for (const char* groups : {"1", "64"}) {
+    setenv("HEATNET_WGRAD_GROUPS", groups, 1);
+    for (const ConvShape& s : shapes) {
+      INFO(describe(s) << " HEATNET_WGRAD_GROUPS=" << groups);
+      Problem p(s, seed += 10);
+      CHECK(test::same_bits_as_legacy("HEATNET_CONV_ROWTAPS_LEGACY", [&] { return p.grad_weight(); }));
+      std::vector<double> ref = test::ref_conv_grad_weight(s, test::to_double(test::random_floats(s.y_size(), seed + 2)),
+                                                           test::to_double(test::random_floats(s.x_size(), seed)));
+      CHECK(test::rel_l2(p.grad_weight(), ref) <= 1e-5);
+    }
+  }
+  unsetenv("HEATNET_WGRAD_GROUPS");
+  test::SmallChunks small(8192);
+  Problem p({6, 3, 24, 32, 16, 7, 7, 2, 2, 3, 3, 1, 1}, 1600);
+  CHECK(test::same_bits_as_legacy("HEATNET_CONV_ROWTAPS_LEGACY", [&] { return p.grad_weight(); }));
 }
