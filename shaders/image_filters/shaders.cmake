@@ -18,6 +18,9 @@ heatnet_shader(NAME image_filters/filter_y_quads_texel_border SOURCE filter_y_qu
 # HEATNET_TEXEL_ROUND6_LEGACY=1 keeps the generic taps).
 heatnet_shader(NAME image_filters/filter_y_quads_central_texel SOURCE filter_y_quads.comp DEFINES M=16 TEXEL CENTRAL)
 heatnet_shader(NAME image_filters/filter_y_quads_central_texel_border SOURCE filter_y_quads.comp DEFINES M=16 BORDER TEXEL CENTRAL)
+# Central difference along y streamed, three rows live (HEATNET_MEM13_LEGACY=1 keeps -DCENTRAL above).
+heatnet_shader(NAME image_filters/filter_y_central_texel SOURCE filter_y_central.comp DEFINES M=16)
+heatnet_shader(NAME image_filters/filter_y_central_texel_border SOURCE filter_y_central.comp DEFINES M=16 BORDER)
 # Fused separable filters in one pass (filter_fused.comp; image_filters.cpp): KX x KY taps,
 # WT output vec4s and M rows a lane; the interior without border code, border tiles and the
 # first and last block with -DBORDER.

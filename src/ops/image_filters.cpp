@@ -159,17 +159,23 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
     const Split in = interior(int64_t(r), int64_t(H) + int64_t(r) + 1 - int64_t(kQuadRows) - 4 * int64_t(S), kQuadRows, tiles);
     // Central difference with texel inputs: its taps fixed (filter_y_quads.comp's -DCENTRAL).
     const bool central = texel && !detail::texel_round6_legacy() && taps == std::vector<float>{-0.5f, 0.0f, 0.5f};
-    const std::string variant = (central ? "_central" : "") + tx;
-    gpu::Kernel& inner = dev.kernels().get("image_filters/filter_y_quads" + variant);
-    gpu::Kernel& edge = dev.kernels().get("image_filters/filter_y_quads" + variant + "_border");
+    // ... and streamed, three rows live (filter_y_central.comp, no taps binding; the same bits).
+    const bool streamed = central && !detail::mem13_legacy();
+    const std::string variant = streamed ? "image_filters/filter_y_central_texel"
+                                         : std::string("image_filters/filter_y_quads") + (central ? "_central" : "") + tx;
+    gpu::Kernel& inner = dev.kernels().get(variant);
+    gpu::Kernel& edge = dev.kernels().get(variant + "_border");
     detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
       Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
       const uint32_t np = detail::u32((e - b) * x.dim(1));
       auto go = [&](gpu::Kernel& kern, uint64_t t0, uint64_t t1) {
         if (t1 <= t0) return;
         YPush push{uint32_t(W4), uint32_t(H), np, int32_t(r), int32_t(S), uint32_t(border), uint32_t(t0), uint32_t(t1)};
-        dev.stream().dispatch(kern, {src(xs), k.span(), os.span()}, push,
-                              {uint32_t((W4 + 63) / 64), uint32_t(t1 - t0), np});
+        const uint32_t groups[3] = {uint32_t((W4 + 63) / 64), uint32_t(t1 - t0), np};
+        if (streamed)
+          dev.stream().dispatch(kern, {src(xs), os.span()}, push, {groups[0], groups[1], groups[2]});
+        else
+          dev.stream().dispatch(kern, {src(xs), k.span(), os.span()}, push, {groups[0], groups[1], groups[2]});
       };
       go(edge, 0, in.lo);
       go(inner, in.lo, in.hi);
