@@ -21,3 +21,5 @@ heatnet_shader(NAME resize/bilinear_backward_rows_vec4_texel_exact SOURCE biline
 heatnet_shader(NAME resize/bilinear_backward_x2 SOURCE bilinear_backward_x2.comp DEFINES R=16u)
 # -DX2: the fused forward for an exact x2 (rw = rh = 0.5): parity selects, a row term a row pair.
 heatnet_shader(NAME resize/bilinear_forward_fused_texel_x2 SOURCE bilinear_forward_fused.comp DEFINES R=32u TEXEL X2)
+# Exact x2 forward with two output quads a lane (resize.cpp; HEATNET_MEM13_LEGACY=1 keeps -DX2 above).
+heatnet_shader(NAME resize/bilinear_forward_x2_texel SOURCE bilinear_forward_x2.comp DEFINES R=32u)

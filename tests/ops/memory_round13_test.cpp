@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "heatnet/ops/image_filters.hpp"
+#include "heatnet/ops/resize.hpp"
 #include "small_chunks.hpp"
 #include "support/op_check.hpp"
 #include "support/tensor_values.hpp"
@@ -31,4 +32,17 @@ TEST_CASE("central difference along y streamed keeps its bits") {
         Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
         CHECK(same_bits([&] { return ops::central_difference(x, ops::Axis::Y, b).to_vector<float>(); }));
       }
+}
+
+TEST_CASE("the exact x2 resize forward with two quads a lane keeps its bits") {
+  // One vec4 wide (both edges in one lane), one row high, several bands, plane chunks.
+  const Shape shapes[] = {{1, 1, 1, 4}, {3, 2, 5, 4}, {1, 3, 16, 64}, {2, 2, 33, 8}, {1, 2, 40, 12}};
+  uint32_t seed = 13200;
+  for (int chunks : {0, 1})
+    for (const Shape& s : shapes) {
+      INFO("shape " << shape_string(s) << " small chunks " << chunks);
+      SmallChunks small(chunks ? uint64_t(4 * s[2] * s[3]) * 5 / 2 : 0);  // windows of two and a half output planes
+      Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
+      CHECK(same_bits([&] { return ops::resize_bilinear(x, 2 * s[2], 2 * s[3]).to_vector<float>(); }));
+    }
 }
