@@ -28,6 +28,7 @@ layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
 layout(push_constant) uniform Push {
   uint W4; uint H; uint border; uint xb; uint edge; uint b0; uint b1; uint eb1; uint t0; uint t1;
   float kx[9]; float ky[9];
+  uint planes;  // -DEDGE_PLANES with edge != 0: the planes the lanes cover
 } pc;
 
 #define RX (KX / 2)
@@ -122,10 +123,19 @@ void main() {
   const bool edge = pc.edge != 0u;
   // Normal: (block, tile) flattened, blocks fastest (one division a lane, for 4 WT M outputs).
   const uint nb = pc.b1 - pc.b0;
-  const uint b = edge ? ((i & 1u) != 0u ? pc.eb1 : 0u) : pc.b0 + i % nb;
-  const uint tile = pc.t0 + (edge ? i >> 1 : i / nb);
+#ifdef EDGE_PLANES
+  // -DEDGE_PLANES: the edge lanes (2 a tile) run over (side, tile, plane) flattened, so a group
+  // is busy across planes instead of 2 (t1 - t0) lanes of 64 a plane (llvmpipe runs idle SIMD
+  // rows masked, at full cost); the same lanes' work, so the same bits.
+  const uint per = 2u * (pc.t1 - pc.t0), pl = edge ? i / per : gl_GlobalInvocationID.z, e = edge ? i - pl * per : i;
+  if (edge && pl >= pc.planes) return;
+#else
+  const uint pl = gl_GlobalInvocationID.z, e = i;
+#endif
+  const uint b = edge ? ((e & 1u) != 0u ? pc.eb1 : 0u) : pc.b0 + e % nb;
+  const uint tile = pc.t0 + (edge ? e >> 1 : e / nb);
   if (tile >= pc.t1) return;
-  const uint plane = gl_GlobalInvocationID.z * pc.H * pc.W4;
+  const uint plane = pl * pc.H * pc.W4;
   const int y0 = int(tile) * M, c0 = int(b) * WT;
   // The taps in registers: loads from the push constants would be repeated after every store,
   // which may alias them as far as the compiler knows.

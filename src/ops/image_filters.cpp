@@ -204,6 +204,7 @@ uint64_t fused_rows(uint64_t ky) { return (16 + ky - 1) / ky * ky; }
 struct FusedPush {
   uint32_t W4, H, border, xb, edge, b0, b1, eb1, t0, t1;
   float kx[9], ky[9];
+  uint32_t planes;
 };
 
 // kx along x, then ky along y in one pass (filter_fused.comp) for the tap counts it is built
@@ -245,8 +246,11 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
   const bool split_edges = texel && !detail::mem9_legacy();
   gpu::Kernel& rows_edge =
       split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_rows") : edge;
-  gpu::Kernel& x_edge =
-      split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_x") : edge;
+  // ... whose edge lanes run over (side, tile, plane) flattened (-DEDGE_PLANES: groups busy).
+  const bool edge_planes = split_edges && !detail::mem13_legacy() && (2 * tiles * planes + 63) / 64 <= maxg[0];
+  gpu::Kernel& x_edge = split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_x" +
+                                                        (edge_planes ? "_planes" : ""))
+                                    : edge;
   auto src = [&](const Tensor& t) { return input_arg(t, texel); };
   FusedPush push{};
   push.W4 = uint32_t(W4), push.H = uint32_t(H), push.border = uint32_t(border), push.eb1 = uint32_t(blocks - 1);
@@ -271,8 +275,11 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
     go(rows_edge, false, bx.lo, bx.hi, ty.hi, tiles);
     // The first and last block of every tile, two lanes a tile.
     FusedPush p = push;
-    p.xb = 1, p.edge = 1, p.t0 = 0, p.t1 = uint32_t(tiles);
-    dev.stream().dispatch(x_edge, {src(xs), os.span()}, p, {uint32_t((2 * tiles + 63) / 64), 1, np});
+    p.xb = 1, p.edge = 1, p.t0 = 0, p.t1 = uint32_t(tiles), p.planes = np;
+    if (edge_planes)
+      dev.stream().dispatch(x_edge, {src(xs), os.span()}, p, {uint32_t((2 * tiles * uint64_t(np) + 63) / 64), 1, 1});
+    else
+      dev.stream().dispatch(x_edge, {src(xs), os.span()}, p, {uint32_t((2 * tiles + 63) / 64), 1, np});
   });
   return out;
 }

@@ -26,7 +26,8 @@ inline bool texel_round6_legacy() { return env_switch("HEATNET_TEXEL_ROUND6_LEGA
 // (adaptive average pooling, cross entropy's denominator, the Gaussian blurs; read on every call).
 inline bool mem9_legacy() { return env_switch("HEATNET_MEM9_LEGACY"); }
 // HEATNET_MEM13_LEGACY=1 keeps the kernels the thirteenth (memory-bandwidth) round replaced
-// (central difference along y, the exact x2 resize forward; read on every call).
+// (central difference along y, the exact x2 resize forward, the fused filters' edge lanes;
+// read on every call).
 inline bool mem13_legacy() { return env_switch("HEATNET_MEM13_LEGACY"); }
 
 // Whether `s` can be viewed as texels of `texel_bytes` (16: rgba32f, 4: r32f).
