@@ -171,11 +171,11 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
       auto go = [&](gpu::Kernel& kern, uint64_t t0, uint64_t t1) {
         if (t1 <= t0) return;
         YPush push{uint32_t(W4), uint32_t(H), np, int32_t(r), int32_t(S), uint32_t(border), uint32_t(t0), uint32_t(t1)};
-        const uint32_t groups[3] = {uint32_t((W4 + 63) / 64), uint32_t(t1 - t0), np};
+        const gpu::Groups groups{uint32_t((W4 + 63) / 64), uint32_t(t1 - t0), np};
         if (streamed)
-          dev.stream().dispatch(kern, {src(xs), os.span()}, push, {groups[0], groups[1], groups[2]});
+          dev.stream().dispatch(kern, {src(xs), os.span()}, push, groups);
         else
-          dev.stream().dispatch(kern, {src(xs), k.span(), os.span()}, push, {groups[0], groups[1], groups[2]});
+          dev.stream().dispatch(kern, {src(xs), k.span(), os.span()}, push, groups);
       };
       go(edge, 0, in.lo);
       go(inner, in.lo, in.hi);

@@ -70,7 +70,7 @@ Tensor forward(const Tensor& x, int64_t oh, int64_t ow, bool align, double sh, d
     gpu::Kernel& kft = dev.kernels().get(x2 ? "resize/bilinear_forward_fused_texel_x2" : "resize/bilinear_forward_fused_texel");
     // ... and two output quads a lane (bilinear_forward_x2.comp: three loads for two row terms).
     const bool pairs = x2 && !mem13_legacy();
-    gpu::Kernel& kx2 = dev.kernels().get("resize/bilinear_forward_x2_texel");
+    gpu::Kernel* kx2 = pairs ? &dev.kernels().get("resize/bilinear_forward_x2_texel") : nullptr;
     const uint64_t lanes = uint64_t(g.OW / 4) * ((g.OH + kFusedRows - 1) / kFusedRows);
     const uint32_t pair_groups = uint32_t((uint64_t(g.W / 4) * ((g.OH + kFusedRows - 1) / kFusedRows) + 63) / 64);
     if ((lanes + 63) / 64 > limits[0]) fail(op, "output " + std::to_string(g.OH) + "x" + std::to_string(g.OW) + " exceeds the device's workgroup count");
@@ -82,7 +82,7 @@ Tensor forward(const Tensor& x, int64_t oh, int64_t ow, bool align, double sh, d
         push.count = uint32_t(nq);  // planes
         push.in_off = wx.offset, push.out_off = wy.offset;
         if (pairs && texel_views_ok({wx.span}, 16))
-          s.dispatch(kx2, {vec4_texels(wx.span), wy.span}, push, {pair_groups, 1, uint32_t(nq)});
+          s.dispatch(*kx2, {vec4_texels(wx.span), wy.span}, push, {pair_groups, 1, uint32_t(nq)});
         else if (texel_views_ok({wx.span}, 16))
           s.dispatch(kft, {vec4_texels(wx.span), wy.span}, push, {uint32_t((lanes + 63) / 64), 1, uint32_t(nq)});
         else
