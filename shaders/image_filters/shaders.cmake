@@ -18,6 +18,9 @@ heatnet_shader(NAME image_filters/filter_y_quads_texel_border SOURCE filter_y_qu
 # HEATNET_TEXEL_ROUND6_LEGACY=1 keeps the generic taps).
 heatnet_shader(NAME image_filters/filter_y_quads_central_texel SOURCE filter_y_quads.comp DEFINES M=16 TEXEL CENTRAL)
 heatnet_shader(NAME image_filters/filter_y_quads_central_texel_border SOURCE filter_y_quads.comp DEFINES M=16 BORDER TEXEL CENTRAL)
+# Central difference along y streamed, three rows live (HEATNET_MEM13_LEGACY=1 keeps -DCENTRAL above).
+heatnet_shader(NAME image_filters/filter_y_central_texel SOURCE filter_y_central.comp DEFINES M=16)
+heatnet_shader(NAME image_filters/filter_y_central_texel_border SOURCE filter_y_central.comp DEFINES M=16 BORDER)
 # Fused separable filters in one pass (filter_fused.comp; image_filters.cpp): KX x KY taps,
 # WT output vec4s and M rows a lane; the interior without border code, border tiles and the
 # first and last block with -DBORDER.
@@ -44,4 +47,6 @@ foreach(v "3x1;3;1;16;0;0" "3x3;3;3;18;0;0" "5x5;5;5;20;0;0" "sobel_x;3;3;18;1;2
   heatnet_shader(NAME image_filters/filter_fused_${name}_texel_border_rows SOURCE filter_fused.comp DEFINES ${d} BORDER TEXEL ROWS)
   # -DXFOLD: the x-folding dispatches' fold from two vec4 loads (HEATNET_MEM9_LEGACY=1 off).
   heatnet_shader(NAME image_filters/filter_fused_${name}_texel_border_x SOURCE filter_fused.comp DEFINES ${d} BORDER TEXEL XFOLD)
+  # -DEDGE_PLANES: the edge blocks' lanes flattened over planes (HEATNET_MEM13_LEGACY=1 off).
+  heatnet_shader(NAME image_filters/filter_fused_${name}_texel_border_x_planes SOURCE filter_fused.comp DEFINES ${d} BORDER TEXEL XFOLD EDGE_PLANES)
 endforeach()

@@ -159,17 +159,23 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
     const Split in = interior(int64_t(r), int64_t(H) + int64_t(r) + 1 - int64_t(kQuadRows) - 4 * int64_t(S), kQuadRows, tiles);
     // Central difference with texel inputs: its taps fixed (filter_y_quads.comp's -DCENTRAL).
     const bool central = texel && !detail::texel_round6_legacy() && taps == std::vector<float>{-0.5f, 0.0f, 0.5f};
-    const std::string variant = (central ? "_central" : "") + tx;
-    gpu::Kernel& inner = dev.kernels().get("image_filters/filter_y_quads" + variant);
-    gpu::Kernel& edge = dev.kernels().get("image_filters/filter_y_quads" + variant + "_border");
+    // ... and streamed, three rows live (filter_y_central.comp, no taps binding; the same bits).
+    const bool streamed = central && !detail::mem13_legacy();
+    const std::string variant = streamed ? "image_filters/filter_y_central_texel"
+                                         : std::string("image_filters/filter_y_quads") + (central ? "_central" : "") + tx;
+    gpu::Kernel& inner = dev.kernels().get(variant);
+    gpu::Kernel& edge = dev.kernels().get(variant + "_border");
     detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
       Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
       const uint32_t np = detail::u32((e - b) * x.dim(1));
       auto go = [&](gpu::Kernel& kern, uint64_t t0, uint64_t t1) {
         if (t1 <= t0) return;
         YPush push{uint32_t(W4), uint32_t(H), np, int32_t(r), int32_t(S), uint32_t(border), uint32_t(t0), uint32_t(t1)};
-        dev.stream().dispatch(kern, {src(xs), k.span(), os.span()}, push,
-                              {uint32_t((W4 + 63) / 64), uint32_t(t1 - t0), np});
+        const gpu::Groups groups{uint32_t((W4 + 63) / 64), uint32_t(t1 - t0), np};
+        if (streamed)
+          dev.stream().dispatch(kern, {src(xs), os.span()}, push, groups);
+        else
+          dev.stream().dispatch(kern, {src(xs), k.span(), os.span()}, push, groups);
       };
       go(edge, 0, in.lo);
       go(inner, in.lo, in.hi);
@@ -198,6 +204,7 @@ uint64_t fused_rows(uint64_t ky) { return (16 + ky - 1) / ky * ky; }
 struct FusedPush {
   uint32_t W4, H, border, xb, edge, b0, b1, eb1, t0, t1;
   float kx[9], ky[9];
+  uint32_t planes;
 };
 
 // kx along x, then ky along y in one pass (filter_fused.comp) for the tap counts it is built
@@ -239,8 +246,11 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
   const bool split_edges = texel && !detail::mem9_legacy();
   gpu::Kernel& rows_edge =
       split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_rows") : edge;
-  gpu::Kernel& x_edge =
-      split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_x") : edge;
+  // ... whose edge lanes run over (side, tile, plane) flattened (-DEDGE_PLANES: groups busy).
+  const bool edge_planes = split_edges && !detail::mem13_legacy() && (2 * tiles * planes + 63) / 64 <= maxg[0];
+  gpu::Kernel& x_edge = split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_x" +
+                                                        (edge_planes ? "_planes" : ""))
+                                    : edge;
   auto src = [&](const Tensor& t) { return input_arg(t, texel); };
   FusedPush push{};
   push.W4 = uint32_t(W4), push.H = uint32_t(H), push.border = uint32_t(border), push.eb1 = uint32_t(blocks - 1);
@@ -265,8 +275,11 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
     go(rows_edge, false, bx.lo, bx.hi, ty.hi, tiles);
     // The first and last block of every tile, two lanes a tile.
     FusedPush p = push;
-    p.xb = 1, p.edge = 1, p.t0 = 0, p.t1 = uint32_t(tiles);
-    dev.stream().dispatch(x_edge, {src(xs), os.span()}, p, {uint32_t((2 * tiles + 63) / 64), 1, np});
+    p.xb = 1, p.edge = 1, p.t0 = 0, p.t1 = uint32_t(tiles), p.planes = np;
+    if (edge_planes)
+      dev.stream().dispatch(x_edge, {src(xs), os.span()}, p, {uint32_t((2 * tiles * uint64_t(np) + 63) / 64), 1, 1});
+    else
+      dev.stream().dispatch(x_edge, {src(xs), os.span()}, p, {uint32_t((2 * tiles + 63) / 64), 1, np});
   });
   return out;
 }
