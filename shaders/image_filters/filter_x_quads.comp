@@ -26,30 +26,12 @@ layout(std430, binding = 0) readonly buffer Src { vec4 src[]; };
 #endif
 layout(std430, binding = 1) readonly buffer Taps { vec4 kq[]; };
 layout(std430, binding = 2) writeonly buffer Dst { vec4 dst[]; };
-// Blocks b0 + x < b1 of WT vec4s; rows: planes x H flattened; A: vec4s left of a block its taps reach.
-layout(push_constant) uniform Push { uint W4; uint rows; int A; int S; uint border; uint b0; uint b1; } pc;
+// Blocks b0 + x < b1 of WT vec4s; rows: planes x H flattened; A: vec4s left of a block its taps
+// reach; in_W4: the input's row length in vec4s (W4, or pad_x_quads.comp's padded rows, with A 0).
+layout(push_constant) uniform Push { uint W4; uint rows; int A; int S; uint border; uint b0; uint b1; uint in_W4; } pc;
 
 #ifdef BORDER
-#include "border_map.glsl"
-// Element j (0..7) of the pair a, b.
-float pick(vec4 a, vec4 b, int j) {
-  const vec4 v = j < 4 ? a : b;
-  const int e = j & 3;
-  return e == 0 ? v.x : (e == 1 ? v.y : (e == 2 ? v.z : v.w));
-}
-// Vec4 qv of the row as the border extends it. The four columns fold to four consecutive ones
-// (or one, replicated, or none, zero) within two neighbouring vec4s, so two vec4 loads and
-// selects serve every case without a branch: llvmpipe would run both sides of one.
-vec4 fetch(uint base, int qv) {
-  const int W = 4 * int(pc.W4);
-  ivec4 m;
-  [[unroll]] for (int e = 0; e < 4; ++e) m[e] = border_map(4 * qv + e, W);
-  const int a = max(min(m.x, m.w), 0) / 4, b = min(a + 1, int(pc.W4) - 1);
-  const vec4 va = LD(base + uint(a)), vb = LD(base + uint(b));
-  vec4 v;
-  [[unroll]] for (int e = 0; e < 4; ++e) v[e] = m[e] < 0 ? 0.0 : pick(va, vb, m[e] - 4 * a);
-  return v;
-}
+#include "x_fold_fetch.glsl"
 #else
 vec4 fetch(uint base, int qv) { return LD(base + uint(qv)); }
 #endif
@@ -57,7 +39,7 @@ vec4 fetch(uint base, int qv) { return LD(base + uint(qv)); }
 void main() {
   const uint b = pc.b0 + gl_GlobalInvocationID.x, r = gl_GlobalInvocationID.y;
   if (b >= pc.b1 || r >= pc.rows) return;
-  const uint base = r * pc.W4;
+  const uint base = r * pc.in_W4, out_base = r * pc.W4;
   const int q0 = int(b) * WT, qa = q0 - pc.A;
   vec4 win[WT + 1], h[WT];
   [[unroll]] for (int w = 0; w < WT; ++w) {
@@ -73,5 +55,5 @@ void main() {
     [[unroll]] for (int w = 0; w < WT; ++w) win[w] = win[w + 1];
   }
   [[unroll]] for (int w = 0; w < WT; ++w)
-    if (q0 + w < int(pc.W4)) dst[base + uint(q0 + w)] = h[w];
+    if (q0 + w < int(pc.W4)) dst[out_base + uint(q0 + w)] = h[w];
 }

@@ -14,6 +14,11 @@ heatnet_shader(NAME image_filters/filter_x_quads_texel SOURCE filter_x_quads.com
 heatnet_shader(NAME image_filters/filter_x_quads_texel_border SOURCE filter_x_quads.comp DEFINES WT=8 BORDER TEXEL)
 heatnet_shader(NAME image_filters/filter_y_quads_texel SOURCE filter_y_quads.comp DEFINES M=16 TEXEL)
 heatnet_shader(NAME image_filters/filter_y_quads_texel_border SOURCE filter_y_quads.comp DEFINES M=16 BORDER TEXEL)
+# Rows extended by their border, so that a many-tap x pass runs no border blocks (image_filters.cpp).
+heatnet_shader(NAME image_filters/pad_x_quads SOURCE pad_x_quads.comp)
+heatnet_shader(NAME image_filters/pad_x_quads_texel SOURCE pad_x_quads.comp DEFINES TEXEL)
+heatnet_shader(NAME image_filters/pad_x_quads_plain SOURCE pad_x_quads.comp DEFINES PLAIN)
+heatnet_shader(NAME image_filters/pad_x_quads_plain_texel SOURCE pad_x_quads.comp DEFINES PLAIN TEXEL)
 # -DCENTRAL: central difference along y with its taps fixed (image_filters.cpp, texel inputs;
 # HEATNET_TEXEL_ROUND6_LEGACY=1 keeps the generic taps).
 heatnet_shader(NAME image_filters/filter_y_quads_central_texel SOURCE filter_y_quads.comp DEFINES M=16 TEXEL CENTRAL)

@@ -70,8 +70,22 @@ gpu::Arg input_arg(const Tensor& x, bool texel) { return texel ? detail::vec4_te
 struct XPush {
   uint32_t W4, rows;
   int32_t A, S;
-  uint32_t border, b0, b1;
+  uint32_t border, b0, b1, in_W4;
 };
+struct PadPush {
+  uint32_t W4, rows;
+  int32_t A;
+  uint32_t P4, border, j0, n0, j1, n;
+};
+
+// From this many tap quads on, the x pass first pads its rows (pad_x_quads.comp) and runs every
+// block as an interior one. The 51-tap blur's border kernel (14 quads) took 467 of its 1048 ms
+// of device time (HEATNET_PROFILE, bench shape) for an eighth of the x outputs; a copy costs far
+// less than that, but doubles the traffic of a few-tap, memory-bound pass.
+constexpr uint64_t kPadMinQuads = 6;
+// HEATNET_FILTER_PAD_LEGACY=1: border blocks through the -DBORDER kernel whatever the taps (read
+// on every call, for the bit tests).
+bool legacy_pad() { return detail::env_switch("HEATNET_FILTER_PAD_LEGACY"); }
 struct YPush {
   uint32_t W4, H, planes;
   int32_t r, S;
@@ -133,19 +147,40 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
     gpu::Kernel& edge = dev.kernels().get("image_filters/filter_x_quads" + tx + "_border");
     // In vec4 columns: [0, c0) and [c1, W4) border, [c0, c1) interior.
     const uint64_t c0 = in.lo * kQuadBlock, c1 = std::min<uint64_t>(in.hi * kQuadBlock, W4);
+    // Padded rows: every block's reads, vec4s -A .. blocks WT + S - 1 - A, shifted by A.
+    const uint64_t P4 = blocks * kQuadBlock + S;
+    const bool pad = S >= kPadMinQuads && !legacy_pad();
     detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
       Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
       const uint32_t nr = detail::u32((e - b) * x.dim(1) * x.dim(2));
+      if (pad && nr <= maxg[1]) {
+        Tensor padded(dev, {int64_t(nr), int64_t(P4 * 4)});
+        // The row itself [A, A + W4) copied, the rest [0, A) and [A + W4, P4) folded.
+        auto pad_part = [&](const char* kernel, uint64_t j0, uint64_t n0, uint64_t j1, uint64_t n) {
+          PadPush pp{uint32_t(W4), nr, int32_t(A), uint32_t(P4), uint32_t(border),
+                     uint32_t(j0), uint32_t(n0), uint32_t(j1), uint32_t(n)};
+          dev.stream().dispatch(dev.kernels().get(std::string("image_filters/") + kernel + tx), {src(xs), padded.span()}, pp,
+                                {uint32_t((n + 63) / 64), nr, 1});
+        };
+        pad_part("pad_x_quads_plain", A, W4, 0, W4);
+        pad_part("pad_x_quads", 0, A, A + W4, P4 - W4);
+        const bool ptexel = texel && detail::texel_views_ok({padded.span()}, 16);
+        XPush push{uint32_t(W4), nr, 0, int32_t(S), uint32_t(border), 0, uint32_t(blocks), uint32_t(P4)};
+        dev.stream().dispatch(dev.kernels().get("image_filters/filter_x_quads" + std::string(ptexel ? "_texel" : "")),
+                              {input_arg(padded, ptexel), k.span(), os.span()}, push,
+                              {uint32_t(blocks + 7) / 8, (nr + 7) / 8, 1});
+        return;
+      }
       // Border blocks: groups of 1 block x 64 rows; interior: 8 blocks x 8 rows.
       auto border_cols = [&](uint64_t from, uint64_t to) {
         if (to <= from) return;
         const uint64_t b0 = from / kQuadBlock, b1 = (to + kQuadBlock - 1) / kQuadBlock;
-        XPush push{uint32_t(W4), nr, int32_t(A), int32_t(S), uint32_t(border), uint32_t(b0), uint32_t(b1)};
+        XPush push{uint32_t(W4), nr, int32_t(A), int32_t(S), uint32_t(border), uint32_t(b0), uint32_t(b1), uint32_t(W4)};
         dev.stream().dispatch(edge, {src(xs), k.span(), os.span()}, push, {uint32_t(b1 - b0), (nr + 63) / 64, 1});
       };
       border_cols(0, c0);
       if (in.hi > in.lo) {
-        XPush push{uint32_t(W4), nr, int32_t(A), int32_t(S), uint32_t(border), uint32_t(in.lo), uint32_t(in.hi)};
+        XPush push{uint32_t(W4), nr, int32_t(A), int32_t(S), uint32_t(border), uint32_t(in.lo), uint32_t(in.hi), uint32_t(W4)};
         dev.stream().dispatch(inner, {src(xs), k.span(), os.span()}, push,
                               {uint32_t(in.hi - in.lo + 7) / 8, (nr + 7) / 8, 1});
       }

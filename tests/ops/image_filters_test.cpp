@@ -153,3 +153,24 @@ TEST_CASE("the texel-buffer filter kernels give the storage-buffer kernels' bits
                                   [&] { return ops::gaussian_blur(x, k, k == 51 ? 8.0 : 0.0, b).to_vector<float>(); }));
     }
 }
+
+TEST_CASE("the padded many-tap x pass gives the border kernels' bits") {
+  // From 6 tap quads on, the x pass pads its rows (pad_x_quads.comp) and runs every block as an
+  // interior one; HEATNET_FILTER_PAD_LEGACY=1 runs the border blocks through -DBORDER. The same
+  // taps in the same order: the same bits. Widths: a block and a half (the right block past the
+  // row), a single vec4 (folds only), interior blocks between border ones, every border; both
+  // input kinds (68 wide: texel views; the 4-wide storage-buffer rows also go through them).
+  const Shape shapes[] = {{1, 3, 7, 132}, {2, 1, 5, 48}, {1, 2, 3, 4}, {1, 1, 9, 68}};
+  uint32_t seed = 1100;
+  for (const Shape& s : shapes)
+    for (Border b : kBorders) {
+      INFO("shape " << shape_string(s) << " border " << int(b));
+      Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
+      std::vector<float> taps(25);  // 7 quads, asymmetric
+      for (size_t i = 0; i < taps.size(); ++i) taps[i] = float(i % 7) - 2.5f;
+      CHECK(same_bits_as_legacy("HEATNET_FILTER_PAD_LEGACY",
+                                [&] { return ops::filter1d(x, taps, Axis::X, b).to_vector<float>(); }));
+      CHECK(same_bits_as_legacy("HEATNET_FILTER_PAD_LEGACY",
+                                [&] { return ops::gaussian_blur(x, 51, 8.0, b).to_vector<float>(); }));
+    }
+}
