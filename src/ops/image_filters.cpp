@@ -130,7 +130,14 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
   // border_map.glsl folds once: reflect-101 needs the radius within L - 1.
   const uint64_t L = axis == Axis::X ? W : H;
   if (border == Border::Reflect101 && L > 1 && r > L - 1) return {};
-  const int64_t rows = detail::batch_rows(op, {&x});
+  // Along x: A vec4s left of a block its taps reach, S tap quads; with S >= kPadMinQuads the
+  // padded rows (P4 vec4s: every block's reads, -A .. blocks WT + S - 1 - A, shifted by A) bound
+  // the batch slices too.
+  const uint64_t A = (r + 3) / 4, SX = (4 * A - r + taps.size() + 3) / 4, blocks = (W4 + kQuadBlock - 1) / kQuadBlock,
+                 P4 = blocks * kQuadBlock + SX;
+  const uint64_t padded_sample = uint64_t(x.dim(1) * x.dim(2)) * P4 * 16;
+  const bool pad = axis == Axis::X && SX >= kPadMinQuads && !legacy_pad() && padded_sample <= dev.profile().max_storage_range;
+  const int64_t rows = detail::batch_rows(op, {&x}, pad ? padded_sample : 0);
   const uint64_t planes = uint64_t(std::min(rows, x.dim(0)) * x.dim(1));
   const auto& maxg = dev.profile().max_workgroup_count;
   Tensor out(dev, x.shape());
@@ -138,7 +145,7 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
   const std::string tx = texel ? "_texel" : "";
   auto src = [&](const Tensor& t) { return input_arg(t, texel); };
   if (axis == Axis::X) {
-    const uint64_t A = (r + 3) / 4, S = (4 * A - r + taps.size() + 3) / 4, blocks = (W4 + kQuadBlock - 1) / kQuadBlock;
+    const uint64_t S = SX;
     if (S > detail::kMaxLoopTrips || (planes * H + 7) / 8 > maxg[1]) return {};
     Tensor k = tap_quads(x, taps, 4 * A - r);
     // Interior blocks: the first vec4 read, b WT - A, at least 0; the last, b WT + WT + S - 1 - A, below W4.
@@ -147,9 +154,6 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
     gpu::Kernel& edge = dev.kernels().get("image_filters/filter_x_quads" + tx + "_border");
     // In vec4 columns: [0, c0) and [c1, W4) border, [c0, c1) interior.
     const uint64_t c0 = in.lo * kQuadBlock, c1 = std::min<uint64_t>(in.hi * kQuadBlock, W4);
-    // Padded rows: every block's reads, vec4s -A .. blocks WT + S - 1 - A, shifted by A.
-    const uint64_t P4 = blocks * kQuadBlock + S;
-    const bool pad = S >= kPadMinQuads && !legacy_pad();
     detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
       Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
       const uint32_t nr = detail::u32((e - b) * x.dim(1) * x.dim(2));
