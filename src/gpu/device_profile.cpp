@@ -2,10 +2,8 @@
 // and choosing one from HEATNET_DEVICE.
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
 #include <cstring>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "gpu/device_internal.hpp"
@@ -116,13 +114,6 @@ DeviceProfile read_profile(VkPhysicalDevice physical, bool force_staging) {
   d.device_id = p.deviceID;
   d.api_version = p.apiVersion;
   d.is_cpu = p.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  if (d.is_cpu) {
-    // llvmpipe runs compute on LP_NUM_THREADS threads (default: the cores; 0: on the submitting
-    // thread), at most 16; other CPU drivers are taken to use the cores.
-    const char* lp = std::getenv("LP_NUM_THREADS");
-    const long n = lp && *lp ? std::atol(lp) : long(std::thread::hardware_concurrency());
-    d.cpu_threads = uint32_t(std::clamp<long>(n, 1, 16));
-  }
   d.subgroup_size = subgroup.subgroupSize;
   d.max_shared_memory = l.maxComputeSharedMemorySize;
   d.max_workgroup_invocations = l.maxComputeWorkGroupInvocations;

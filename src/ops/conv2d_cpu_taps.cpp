@@ -96,26 +96,22 @@ bool raww_legacy() { return round5_legacy() || detail::env_switch("HEATNET_CONV_
 // pack_shift_vec*_64: the same values); HEATNET_CONV_STORE64_LEGACY=1 brings back vec4 stores.
 bool store64_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CONV_STORE64_LEGACY"); }
 
-// How many workgroups grad-weight's row splits aim for. Each split costs a partial slice's
-// stores (per-lane scatters) and its share of reduce_splits, and splits exist only to feed the
-// device's threads: 4 a thread where there are several (some balance when the cores are
-// shared), none on one thread (there, over 32: 1.02-1.16x per CPU-second on the short passes,
-// 0.97-1.00x on 3x3 64->64 at batch 4, whose 3 workgroups a split share their rows in
-// cache, presumably). The split count, and
-// so the order of the adds, then follows the thread count: the same bits on every run of one
-// configuration, not across LP_NUM_THREADS. HEATNET_CONV_WSPLIT_LEGACY=1 brings back 32
-// whatever the threads (as do GPUs); HEATNET_WGRAD_GROUPS=n sets n, for tuning.
-// HEATNET_CONV_ROUND8_LEGACY=1 (or the seventh round's switch) sets both of the eighth round's
-// switches (WSPLIT below, ROWTAPS at rowtaps_grad_weight), for whole-round before/after runs.
+// How many workgroups grad-weight's row splits aim for: 32, enough for every core and a few more
+// for balance, whatever the device's threads, so that the order of the adds (and the bits) does
+// not follow LP_NUM_THREADS. HEATNET_WGRAD_GROUPS=n sets n (tuning, tests). A rule sized to the
+// threads (4 a thread, none on one) measured 1.04-1.18x on the short batch-1 passes, but its
+// other bits at two threads turned the tiny demo's HeatNet night result below the RGB
+// teacher's, and made results differ across thread counts: dropped (ARCHITECTURE, eighth round).
+// HEATNET_CONV_ROUND8_LEGACY=1 (or the seventh round's switch) keeps the stem's 7-copy pack
+// (ROWTAPS at rowtaps_grad_weight), for before/after runs.
 bool round8_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CONV_ROUND8_LEGACY"); }
-int64_t wgrad_groups_wanted(const gpu::DeviceProfile& prof) {
+int64_t wgrad_groups_wanted() {
   if (const char* e = std::getenv("HEATNET_WGRAD_GROUPS")) return std::max<int64_t>(1, std::atoll(e));
-  if (!prof.is_cpu || round8_legacy() || detail::env_switch("HEATNET_CONV_WSPLIT_LEGACY")) return 32;
-  return prof.cpu_threads <= 1 ? 1 : 4 * int64_t(prof.cpu_threads);
+  return 32;
 }
 // Row splits (at least 8 rows each) for `groups` workgroups a split over `rows` (n, p) rows.
-int64_t wgrad_splits(const gpu::DeviceProfile& prof, int64_t groups, int64_t rows) {
-  return std::clamp<int64_t>(ceil_div(wgrad_groups_wanted(prof), groups), 1, std::max<int64_t>(1, rows / 8));
+int64_t wgrad_splits(int64_t groups, int64_t rows) {
+  return std::clamp<int64_t>(ceil_div(wgrad_groups_wanted(), groups), 1, std::max<int64_t>(1, rows / 8));
 }
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
@@ -325,7 +321,7 @@ bool rowtaps_grad_weight(const Geometry& g, const Problem& pr, const Tensor& dy,
   const int64_t lanes = ceil_div(g.C * g.R, kRowTapsTP) * ceil_div(g.K, kRowTapsTK);
   const uint32_t gx = ceil_div(lanes, kLanes);
   const int64_t rows = std::min(chunk, g.N) * g.P;
-  const int64_t splits = wgrad_splits(dev.profile(), gx, rows);
+  const int64_t splits = wgrad_splits(gx, rows);
   gpu::Kernel& k = dev.kernels().get("conv2d/cpu_wgrad_rowtaps_s7_p3_k" + std::to_string(kRowTapsTK) + "_t" +
                                      std::to_string(kRowTapsTP));
   split_k_rows(dw, 0, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
@@ -404,7 +400,7 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
   const uint32_t gy = lane_k ? 1 : u32(kblocks);
   const int64_t rows = std::min(chunk, g.N) * g.P;
-  const int64_t splits = wgrad_splits(dev.profile(), int64_t(gx) * gy, rows);
+  const int64_t splits = wgrad_splits(int64_t(gx) * gy, rows);
   split_k_rows(dw, part_t ? g.K : 0, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
           [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp, bool transposed) {
             Packed xs = pack_shift(pr, x, n0, nb);

@@ -24,7 +24,6 @@ struct DeviceProfile {
   uint32_t device_id = 0;
   uint32_t api_version = 0;
   bool is_cpu = false;       // software rasteriser (lavapipe): selects the CPU-device kernels
-  uint32_t cpu_threads = 0;  // CPU devices: the threads that run the shaders (lavapipe: LP_NUM_THREADS or the cores)
   bool unified_memory = false;  // device-local memory the host can map coherently: no staging
   uint64_t device_memory_bytes = 0;  // size of the largest device-local heap
   uint32_t subgroup_size = 0;
