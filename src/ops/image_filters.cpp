@@ -81,7 +81,8 @@ struct PadPush {
 // From this many tap quads on, the x pass first pads its rows (pad_x_quads.comp) and runs every
 // block as an interior one. The 51-tap blur's border kernel (14 quads) took 467 of its 1048 ms
 // of device time (HEATNET_PROFILE, bench shape) for an eighth of the x outputs; a copy costs far
-// less than that, but doubles the traffic of a few-tap, memory-bound pass.
+// less than that, but doubles the traffic of a few-tap, memory-bound pass. Measured at 14 quads
+// only (1.14x); 6 is a guess between the 3-tap passes and the 51-tap one.
 constexpr uint64_t kPadMinQuads = 6;
 // HEATNET_FILTER_PAD_LEGACY=1: border blocks through the -DBORDER kernel whatever the taps (read
 // on every call, for the bit tests).

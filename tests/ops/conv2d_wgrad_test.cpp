@@ -45,6 +45,10 @@ struct Problem {
     return ops::conv2d_backward(dy, x, w, false, true, false, params_of(s), ConvPath::CpuDevice)
         .grad_weight.to_vector<float>();
   }
+  // The double reference of grad_weight() on this problem's own x and dy.
+  std::vector<double> reference_grad_weight() const {
+    return test::ref_conv_grad_weight(s, test::to_double(dy.to_vector<float>()), test::to_double(x.to_vector<float>()));
+  }
   std::vector<float> grad_bias() const {
     return ops::conv2d_backward(dy, x, w, false, false, true, params_of(s), ConvPath::CpuDevice)
         .grad_bias.to_vector<float>();
@@ -100,8 +104,7 @@ TEST_CASE("conv2d cpu-device grad-weight tiles match the CPU reference") {
     for (const ConvShape& s : kShapes) {
       INFO(describe(s) << " HEATNET_CONV_WTILE_LEGACY=" << legacy);
       Problem p(s, seed += 10);
-      std::vector<double> ref = test::ref_conv_grad_weight(s, test::to_double(test::random_floats(s.y_size(), seed + 2)),
-                                                           test::to_double(test::random_floats(s.x_size(), seed)));
+      std::vector<double> ref = p.reference_grad_weight();
       CHECK(test::rel_l2(p.grad_weight(), ref) <= 1e-5);
     }
   }
@@ -163,9 +166,8 @@ TEST_CASE("conv2d cpu-device in-place 1x1 weights with 16 channels a lane give t
   }
 }
 
-// Grad-weight's row splits follow the device's threads (none on one thread): one split, many
-// splits and the legacy 32-workgroup rule all match the double reference, and each is the
-// same bits run after run.
+// Grad-weight's row splits (HEATNET_WGRAD_GROUPS; 32 workgroups by default): one split and many
+// all match the double reference, and each is the same bits run after run.
 TEST_CASE("conv2d cpu-device grad-weight split counts match the CPU reference") {
   uint32_t seed = 1400;
   for (const char* groups : {"1", "4", "64"}) {
@@ -173,8 +175,7 @@ TEST_CASE("conv2d cpu-device grad-weight split counts match the CPU reference") 
     for (const ConvShape& s : kShapes) {
       INFO(describe(s) << " HEATNET_WGRAD_GROUPS=" << groups);
       Problem p(s, seed += 10);
-      std::vector<double> ref = test::ref_conv_grad_weight(s, test::to_double(test::random_floats(s.y_size(), seed + 2)),
-                                                           test::to_double(test::random_floats(s.x_size(), seed)));
+      std::vector<double> ref = p.reference_grad_weight();
       const std::vector<float> got = p.grad_weight();
       CHECK(test::rel_l2(got, ref) <= 1e-5);
       CHECK(got == p.grad_weight());
@@ -186,8 +187,7 @@ TEST_CASE("conv2d cpu-device grad-weight split counts match the CPU reference") 
   test::SmallChunks small(8192);
   const ConvShape s{6, 8, 12, 12, 32, 3, 3, 1, 1, 1, 1, 1, 1};
   Problem p(s, 79);
-  std::vector<double> ref = test::ref_conv_grad_weight(s, test::to_double(test::random_floats(s.y_size(), 81)),
-                                                       test::to_double(test::random_floats(s.x_size(), 79)));
+  std::vector<double> ref = p.reference_grad_weight();
   CHECK(test::rel_l2(p.grad_weight(), ref) <= 1e-5);
   unsetenv("HEATNET_WGRAD_GROUPS");
 }
@@ -209,8 +209,7 @@ TEST_CASE("conv2d cpu-device stride-2 row-taps grad-weight gives the shifted-pac
       INFO(describe(s) << " HEATNET_WGRAD_GROUPS=" << groups);
       Problem p(s, seed += 10);
       CHECK(test::same_bits_as_legacy("HEATNET_CONV_ROWTAPS_LEGACY", [&] { return p.grad_weight(); }));
-      std::vector<double> ref = test::ref_conv_grad_weight(s, test::to_double(test::random_floats(s.y_size(), seed + 2)),
-                                                           test::to_double(test::random_floats(s.x_size(), seed)));
+      std::vector<double> ref = p.reference_grad_weight();
       CHECK(test::rel_l2(p.grad_weight(), ref) <= 1e-5);
     }
   }
