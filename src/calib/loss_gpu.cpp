@@ -99,12 +99,26 @@ struct GpuLoss::Impl {
   // storage-buffer kernels stay the oracle and the GPU path (HEATNET_CALIB_LEGACY=1 forces
   // them; read per loss, so tests can compare).
   bool fast = false;
+  // The blur through ops::filter1d's vec4 passes where the rows are whole vec4s (fast CPU path;
+  // HEATNET_CALIB_BLUR_LEGACY=1, read when the loss is made, keeps blur.comp).
+  bool ops_blur = false;
+  std::vector<float> tap_list;
   gpu::Groups row_groups(uint32_t local, uint32_t rows_per_group, int images) const {
     return {uint32_t((W + local - 1) / local), uint32_t((uint32_t(images) * H + rows_per_group - 1) / rows_per_group), 1};
   }
 
   void run_blur(Chunk& ch, const Tensor& in, const Tensor& out) {
     gpu::Stream& st = dev.stream();
+    if (ops_blur) {
+      // ops' vec4 passes (filter_x_quads / filter_y_quads): the same products added in the same
+      // order as blur.comp (zeros, then the taps from the first), so the same bits, at about a
+      // third of the r25 kernel's time (a vec4 texel a load against one float: session 14).
+      const Tensor planes = in.reshape({ch.images, 1, H, W});
+      const Tensor bx = ops::filter1d(planes, tap_list, ops::Axis::X, ops::Border::Zero);
+      const Tensor by = ops::filter1d(bx, tap_list, ops::Axis::Y, ops::Border::Zero);
+      st.copy(by.span(), out.span());
+      return;
+    }
     // The paper's 51 taps have their own unrolled kernels (blur.comp, RADIUS).
     const char* variant = !fast ? "" : radius == 25 ? "_r25" : "_texel";
     gpu::Kernel& kx = dev.kernels().get(std::string("calib/blur_x") + variant);
@@ -133,6 +147,7 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
   impl_->radius = cfg.blur_taps / 2;
   std::vector<float> wpad(kBlurTapFloats, 0.0f);  // zero-padded by OUT - 1 each side (blur.comp)
   for (size_t t = 0; t < k.size(); ++t) wpad[t + kBlurOut - 1] = float(k[t]);
+  impl_->tap_list.assign(k.begin(), k.end());
   impl_->taps = Tensor(dev, {kBlurTapFloats});
   impl_->taps.upload(wpad.data());
   for (int done = 0; done < max_batch; done += impl_->per_chunk) {
@@ -163,6 +178,7 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
     for (const Tensor* t : {&ch.depth, &ch.redge, &ch.thermal, &ch.sampled, &ch.e, &ch.c, &ch.tmp, &ch.blurred, &ch.grad_e,
                             &ch.mixed})
       if (t->defined() && !ops::detail::texel_view_ok(t->span(), 4)) impl_->fast = false;
+  impl_->ops_blur = impl_->fast && W % 4 == 0 && !ops::detail::env_switch("HEATNET_CALIB_BLUR_LEGACY");
   gpu::Kernel& kg = dev.kernels().get(impl_->fast ? "calib/param_grad_rows" : "calib/param_grad");
   for (Impl::Chunk& ch : impl_->chunks) {
     const uint64_t m = uint64_t(n) * uint64_t(ch.images);
@@ -177,6 +193,7 @@ GpuLoss::GpuLoss(gpu::Device& dev, int W, int H, int Wt, int Ht, int max_batch, 
 GpuLoss::~GpuLoss() = default;
 
 bool GpuLoss::fast_kernels() const { return impl_->fast; }
+bool GpuLoss::ops_blur() const { return impl_->ops_blur; }
 
 void GpuLoss::forget_uploads() {
   for (Impl::Chunk& ch : impl_->chunks) {

@@ -166,6 +166,30 @@ TEST_CASE("calib loss: the fast kernels (texel reads, row layout, the blur unrol
   }
 }
 
+TEST_CASE("calib loss: the blur through ops' vec4 passes gives blur.comp's bits") {
+  for (int taps : {51, 21}) {
+    for (EdgeScale scale : {EdgeScale::Fixed, EdgeScale::Centred}) {
+      INFO(taps << " taps, " << name(scale));
+      Scene s = make_scene(48, 36, 40, 32, 3, 11);  // 48 columns: whole vec4 rows
+      s.cfg.edge_scale = scale;
+      s.cfg.blur_taps = taps;
+      s.cfg.blur_sigma = 3;
+      const ThermalParams p = perturbed(s.truth);
+      GpuLoss vec4_blur(gpu::Device::global(), 48, 36, 40, 32, 3, s.cfg);
+      setenv("HEATNET_CALIB_BLUR_LEGACY", "1", 1);
+      GpuLoss own_blur(gpu::Device::global(), 48, 36, 40, 32, 3, s.cfg);
+      unsetenv("HEATNET_CALIB_BLUR_LEGACY");
+      if (gpu::Device::global().profile().is_cpu) REQUIRE(vec4_blur.ops_blur());
+      REQUIRE(!own_blur.ops_blur());
+      vec4_blur.set_batch(ptrs(s));
+      own_blur.set_batch(ptrs(s));
+      ParamVec g_vec4, g_own;
+      CHECK(vec4_blur.evaluate(p, &g_vec4) == own_blur.evaluate(p, &g_own));
+      CHECK(g_vec4 == g_own);
+    }
+  }
+}
+
 TEST_CASE("calib loss pairs: RGB edges are kept only where the pixel and its four neighbours have depth") {
   const Scene s = make_scene(40, 30, 30, 24, 1, 7);
   const LossPair& p = s.pairs[0];

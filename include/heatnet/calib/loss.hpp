@@ -127,6 +127,9 @@ class GpuLoss {
   // Whether this loss runs the fast kernels (texel reads, row layout: CPU devices) or the flat
   // storage-buffer ones (GPUs, HEATNET_CALIB_LEGACY=1).
   bool fast_kernels() const;
+  // Whether its blur runs as ops::filter1d's vec4 passes (fast kernels with whole vec4 rows) or
+  // as calib's own blur.comp (HEATNET_CALIB_BLUR_LEGACY=1); the same bits either way.
+  bool ops_blur() const;
   // Loss of the current batch and, if grad is given, its 14 gradients.
   double evaluate(const ThermalParams& params, ParamVec* grad = nullptr);
 
