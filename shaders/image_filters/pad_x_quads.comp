@@ -7,7 +7,10 @@
 // rest folded: the fold costs about twice a copy. Why: the border kernel's fold in every tap step
 // made its eighth of a 51-tap pass's outputs cost as much as the other seven eighths (perf), while
 // this copy costs one more read and write of the image.
-layout(local_size_x = 64) in;  // a vector: 8 consecutive padded vec4s of one row
+// 8 consecutive padded vec4s by 8 rows: the folded part is only 2A vec4s a row, and llvmpipe
+// runs a workgroup's 8-lane vectors whether or not their lanes return early (64 lanes along one
+// row left 50 of 64 idle there).
+layout(local_size_x = 8, local_size_y = 8) in;
 #ifdef TEXEL
 layout(rgba32f, binding = 0) readonly uniform imageBuffer srct;
 #define LD(i) imageLoad(srct, int(i))

@@ -158,14 +158,14 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
     detail::for_pieces(x.dim(0), rows, [&](int64_t b, int64_t e) {
       Tensor xs = x.slice_rows(b, e), os = out.slice_rows(b, e);
       const uint32_t nr = detail::u32((e - b) * x.dim(1) * x.dim(2));
-      if (pad && nr <= maxg[1]) {
+      if (pad) {  // (nr + 7) / 8 groups: checked above
         Tensor padded(dev, {int64_t(nr), int64_t(P4 * 4)});
         // The row itself [A, A + W4) copied, the rest [0, A) and [A + W4, P4) folded.
         auto pad_part = [&](const char* kernel, uint64_t j0, uint64_t n0, uint64_t j1, uint64_t n) {
           PadPush pp{uint32_t(W4), nr, int32_t(A), uint32_t(P4), uint32_t(border),
                      uint32_t(j0), uint32_t(n0), uint32_t(j1), uint32_t(n)};
           dev.stream().dispatch(dev.kernels().get(std::string("image_filters/") + kernel + tx), {src(xs), padded.span()}, pp,
-                                {uint32_t((n + 63) / 64), nr, 1});
+                                {uint32_t((n + 7) / 8), (nr + 7) / 8, 1});
         };
         pad_part("pad_x_quads_plain", A, W4, 0, W4);
         pad_part("pad_x_quads", 0, A, A + W4, P4 - W4);
