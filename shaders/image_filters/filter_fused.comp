@@ -1,6 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
+#ifdef STORE64W
+#extension GL_ARB_gpu_shader_int64 : require
+#endif
 // A separable KX x KY correlation in one pass (widths a multiple of 4, KX in 3..9, KY odd):
 // x along rows first, then y, as two filter1d passes would, without the intermediate image
 // (two passes move twice the bytes). A lane owns a block of WT output vec4s and M rows: for
@@ -22,7 +25,15 @@ layout(rgba32f, binding = 0) readonly uniform imageBuffer srct;
 layout(std430, binding = 0) readonly buffer Src { vec4 src[]; };
 #define LD(i) src[i]
 #endif
+#ifdef STORE64W
+// -DSTORE64W (WT even, W4 even; the interior and -DROWS): two output vec4s as one u64vec4,
+// since llvmpipe stores a storage buffer one component at a time in a per-lane loop: a quarter
+// of the stores' lane loops (the same bits).
+layout(std430, binding = 1) writeonly buffer Dst { u64vec4 dst8[]; };
+#define PACK2(v) packUint2x32(floatBitsToUint(v))
+#else
 layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
+#endif
 // Normal: blocks b0 .. b1 - 1 of row tiles t0 .. t1 - 1. edge != 0: (tile t0 + x / 2, block 0
 // or eb1), tiles below t1. M is a multiple of KY. xb: fold x (the first and last block, or narrow images).
 layout(push_constant) uniform Push {
@@ -155,19 +166,30 @@ void main() {
       const int y = y0 + g * KY + j;
       xrow(plane, y + RY, c0, kx, win[(KY - 1 + j) % KY]);
       const uint row = plane + uint(y) * pc.W4 + uint(c0);
+      vec4 acc[WT];
       [[unroll]] for (int w = 0; w < WT; ++w) {
 #if YT == 0
-        vec4 acc = vec4(0.0);
-        [[unroll]] for (int t = 0; t < KY; ++t) acc += ky[t] * win[(j + t) % KY][w];
+        acc[w] = vec4(0.0);
+        [[unroll]] for (int t = 0; t < KY; ++t) acc[w] += ky[t] * win[(j + t) % KY][w];
 #else
-        const vec4 acc = TAPS3(YT, win[j % KY][w], win[(j + 1) % KY][w], win[(j + 2) % KY][w]);
-#endif
-#ifdef BORDER
-        if (y < int(pc.H) && c0 + w < int(pc.W4)) dst[row + uint(w)] = acc;
-#else
-        dst[row + uint(w)] = acc;
+        acc[w] = TAPS3(YT, win[j % KY][w], win[(j + 1) % KY][w], win[(j + 2) % KY][w]);
 #endif
       }
+#ifdef STORE64W
+#ifdef BORDER
+      if (y < int(pc.H))  // -DROWS: interior blocks, every column inside
+#endif
+        [[unroll]] for (int w = 0; w < WT; w += 2)
+          dst8[(row + uint(w)) / 2u] = u64vec4(PACK2(acc[w].xy), PACK2(acc[w].zw), PACK2(acc[w + 1].xy), PACK2(acc[w + 1].zw));
+#else
+      [[unroll]] for (int w = 0; w < WT; ++w) {
+#ifdef BORDER
+        if (y < int(pc.H) && c0 + w < int(pc.W4)) dst[row + uint(w)] = acc[w];
+#else
+        dst[row + uint(w)] = acc[w];
+#endif
+      }
+#endif
     }
   }
 }

@@ -54,4 +54,7 @@ foreach(v "3x1;3;1;16;0;0" "3x3;3;3;18;0;0" "5x5;5;5;20;0;0" "sobel_x;3;3;18;1;2
   heatnet_shader(NAME image_filters/filter_fused_${name}_texel_border_x SOURCE filter_fused.comp DEFINES ${d} BORDER TEXEL XFOLD)
   # -DEDGE_PLANES: the edge blocks' lanes flattened over planes (HEATNET_MEM13_LEGACY=1 off).
   heatnet_shader(NAME image_filters/filter_fused_${name}_texel_border_x_planes SOURCE filter_fused.comp DEFINES ${d} BORDER TEXEL XFOLD EDGE_PLANES)
+  # -DSTORE64W: the interior's and border rows' stores as u64vec4 pairs (HEATNET_MEM14_LEGACY=1 off).
+  heatnet_shader(NAME image_filters/filter_fused_${name}_texel_w SOURCE filter_fused.comp DEFINES ${d} TEXEL STORE64W)
+  heatnet_shader(NAME image_filters/filter_fused_${name}_texel_border_rows_w SOURCE filter_fused.comp DEFINES ${d} BORDER TEXEL ROWS STORE64W)
 endforeach()

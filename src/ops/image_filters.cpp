@@ -279,13 +279,16 @@ Tensor run_fused(const Tensor& x, const std::vector<float>& kx, const std::vecto
   const bool split_x = bx.lo == 1 && bx.hi + 1 == blocks && blocks >= 3;
   const bool texel = texel_input(x, rows);
   const std::string tx = texel ? "_texel" : "";
-  gpu::Kernel& inner = dev.kernels().get("image_filters/filter_fused_" + variant + tx);
-  gpu::Kernel& edge = dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border");
   // The border row tiles of the interior blocks without the x fold (-DROWS), and the x fold
   // from two vec4 loads for the rest (-DXFOLD): the same bits.
   const bool split_edges = texel && !detail::mem9_legacy();
+  // Two output vec4s a u64vec4 store (-DSTORE64W; pairs start at even vec4s: W4 and WT even).
+  const bool wide = split_edges && !detail::mem14_legacy() && dev.profile().int64 && W4 % 2 == 0 && WT % 2 == 0;
+  const std::string w = wide ? "_w" : "";
+  gpu::Kernel& inner = dev.kernels().get("image_filters/filter_fused_" + variant + tx + w);
+  gpu::Kernel& edge = dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border");
   gpu::Kernel& rows_edge =
-      split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_rows") : edge;
+      split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_rows" + w) : edge;
   // ... whose edge lanes run over (side, tile, plane) flattened (-DEDGE_PLANES: groups busy).
   const bool edge_planes = split_edges && !detail::mem13_legacy() && (2 * tiles * planes + 63) / 64 <= maxg[0];
   gpu::Kernel& x_edge = split_edges ? dev.kernels().get("image_filters/filter_fused_" + variant + tx + "_border_x" +
