@@ -14,17 +14,30 @@
 // displacements) are listed for gather_local_rest.comp: llvmpipe runs a branch no lane of a
 // SIMD row takes, masked (and a loop at least once), so a second path here costs every run.
 // -DSTORE64 stores the gradient as 64-bit pairs (llvmpipe stores one component at a time; the
-// same bits). Groups: (runs / 64, H / ROWS rounded up, N).
-layout(local_size_x = 64) in;
+// same bits). -DSTORE64W (with -DSTORE64) stores a row's 8 gradients as one u64vec4 (half the
+// stores again). -DGROUP_ROWS=G: G lanes' row runs a group along y, so a group is G ROWS rows
+// (llvmpipe's fixed cost is per group; the same lanes' work, the same bits).
+// Groups: (runs / 64, H / (ROWS G) rounded up, N).
+#ifndef GROUP_ROWS
+#define GROUP_ROWS 1
+#endif
+layout(local_size_x = 64, local_size_y = GROUP_ROWS) in;
 layout(rgba32f, binding = 0) readonly uniform imageBuffer gout4;  // four floats a texel
 layout(rgba32f, binding = 1) readonly uniform imageBuffer grid4;  // two grid points a texel
 layout(std430, binding = 2) readonly buffer Window { ivec4 window[]; };
-#ifdef STORE64
+#ifdef STORE64W
+layout(std430, binding = 3) writeonly buffer Out { u64vec4 gin8[]; };  // o even: W % 8 == 0
+#define PACK2(v) packUint2x32(floatBitsToUint(v))
+#define STORE8(o, a, b) gin8[(o) / 2u] = u64vec4(PACK2(a.xy), PACK2(a.zw), PACK2(b.xy), PACK2(b.zw))
+#elif defined(STORE64)
 layout(std430, binding = 3) writeonly buffer Out { u64vec2 gin4[]; };
 #define STORE4(i, v) gin4[i] = u64vec2(packUint2x32(floatBitsToUint(v.xy)), packUint2x32(floatBitsToUint(v.zw)))
 #else
 layout(std430, binding = 3) writeonly buffer Out { vec4 gin4[]; };
 #define STORE4(i, v) gin4[i] = v
+#endif
+#ifndef STORE8
+#define STORE8(o, a, b) STORE4(o, a); STORE4((o) + 1u, b)
 #endif
 layout(std430, binding = 4) buffer Rest { uint far_flag; uint rest_count; uint rest[]; };  // runs for gather_local_rest.comp
 layout(push_constant) uniform Push {
@@ -42,8 +55,8 @@ layout(push_constant) uniform Push {
 #define TEXEL(v, i) imageLoad(v, clamp(i, 0, imageSize(v) - 1))
 
 void main() {
-  uint rx = gl_GlobalInvocationID.x, qy = ROWS * gl_WorkGroupID.y, n = gl_WorkGroupID.z;  // rows qy .. qy + ROWS - 1
-  if (rx >= pc.Win / 8u) return;
+  uint rx = gl_GlobalInvocationID.x, qy = ROWS * gl_GlobalInvocationID.y, n = gl_WorkGroupID.z;  // rows qy .. qy + ROWS - 1
+  if (rx >= pc.Win / 8u || qy >= pc.Hin) return;
   int W = int(pc.Win), H = int(pc.Hin), hw = H * W, qx0 = 8 * int(rx);
   uint rows_here = min(ROWS, pc.Hin - qy);
   ivec4 win = window[(n * pc.tiles_y + qy / TILE) * pc.tiles_x + uint(qx0) / TILE];  // both rows' tile
@@ -101,8 +114,7 @@ void main() {
         }
         if (i < rows_here) {
           uint o = out0 + c * uint(hw / 4) + i * uint(W / 4);
-          STORE4(o, acc[0]);
-          STORE4(o + 1u, acc[1]);
+          STORE8(o, acc[0], acc[1]);
         }
       }
     }

@@ -7,6 +7,9 @@
 // the tile, and the tile's gradient gathers from a window of that range. A displacement that
 // large, or a range wider than MAX_SPREAD, sets `far` (integer OR: the same value in any
 // order), and the sorted gather (bucket_fill, scan, bucket_sort, gather_input) runs instead.
+// -DMIXED_BIT also sets bit 1 where a window is not one displacement (several, or none: the
+// runs gather_local.comp lists), so the host, which reads the flag anyway, skips
+// gather_local_rest.comp where no run is listed (its groups cost even when they return at once).
 // Groups: (tile columns / 64, tile rows, N).
 layout(local_size_x = 64) in;
 #define TILE 16
@@ -31,5 +34,8 @@ void main() {
   bool far = own.x < -(TILE - 1) || own.y > TILE - 2 || own.z < -(TILE - 1) || own.w > TILE - 2;
   bool wide = r.x <= r.y && (r.y - r.x > MAX_SPREAD || r.w - r.z > MAX_SPREAD);
   if (far || wide) atomicOr(far_flag, 1u);
+#ifdef MIXED_BIT
+  if (!(r.x == r.y && r.z == r.w)) atomicOr(far_flag, 2u);
+#endif
   window[(n * int(pc.tiles_y) + ty) * int(pc.tiles_x) + tx] = r;
 }

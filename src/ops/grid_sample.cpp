@@ -193,13 +193,22 @@ bool local_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, 
   s.fill(ctl.slice_rows(0, 2).span(), 0);
   s.dispatch(dev.kernels().get("grid_sample/local_boxes"), {detail::vec4_texels(grid.span()), boxes.span()}, p,
              gpu::Groups{(p.Wout / 8 + 63) / 64, ty, p.N});
-  s.dispatch(dev.kernels().get("grid_sample/local_route"), {boxes.span(), window.span(), ctl.span()},
-             RoutePush{p.Wout / 8, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
-  if (ctl.slice_rows(0, 1).to_vector<int32_t>()[0] != 0) return false;  // the sync: see above
+  // HEATNET_MEM14_LEGACY=1: the route without its bit for listed runs, the gather with a
+  // u64vec2 store a vec4 and one lanes' row a group (the same bits).
+  const bool mem14 = !detail::mem14_legacy();
+  s.dispatch(dev.kernels().get(mem14 ? "grid_sample/local_route_mixed" : "grid_sample/local_route"),
+             {boxes.span(), window.span(), ctl.span()}, RoutePush{p.Wout / 8, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
+  const int32_t flag = ctl.slice_rows(0, 1).to_vector<int32_t>()[0];  // the sync: see above
+  if ((flag & 1) != 0) return false;
   const uint32_t rows = 2;  // ROWS in gather_local.comp (4 spilled: no faster)
-  s.dispatch(dev.kernels().get(dev.profile().int64 ? "grid_sample/gather_local_64" : "grid_sample/gather_local"),
+  const bool wide = mem14 && dev.profile().int64;
+  const uint32_t group_rows = wide ? 4 : 1;  // GROUP_ROWS of gather_local_64w
+  const uint32_t lane_rows = (p.Hin + rows - 1) / rows;
+  s.dispatch(dev.kernels().get(wide ? "grid_sample/gather_local_64w"
+                               : dev.profile().int64 ? "grid_sample/gather_local_64" : "grid_sample/gather_local"),
              {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), ctl.span()},
-             LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, (p.Hin + rows - 1) / rows, p.N});
+             LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, (lane_rows + group_rows - 1) / group_rows, p.N});
+  if (mem14 && (flag & 2) == 0) return true;  // every window one displacement: no run listed
   gpu::Kernel& kr = dev.kernels().get("grid_sample/gather_local_rest");
   const uint64_t per = rest_runs_per_invocation(kLocalRestTrips * p.C + 2);
   s.dispatch(kr, {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), ctl.span()},
