@@ -18,6 +18,8 @@ heatnet_shader(NAME grid_sample/gather_local_64 SOURCE gather_local.comp DEFINES
 # One u64vec4 store a row and 4 lanes' rows a group, and the route's bit for listed runs
 # (HEATNET_MEM14_LEGACY=1 keeps the two above).
 heatnet_shader(NAME grid_sample/gather_local_64w SOURCE gather_local.comp DEFINES STORE64 STORE64W GROUP_ROWS=4)
+# The shift path streamed down 16 rows a lane for C <= 4 (HEATNET_MEM14_LEGACY=1 off).
+heatnet_shader(NAME grid_sample/gather_local_stream SOURCE gather_local_stream.comp)
 heatnet_shader(NAME grid_sample/local_route_mixed SOURCE local_route.comp DEFINES MIXED_BIT)
 heatnet_shader(NAME grid_sample/backward_grid_runs SOURCE backward_grid_runs.comp DEFINES OUTS=8)
 heatnet_shader(NAME grid_sample/backward_grid_runs_rest SOURCE backward_grid_runs_rest.comp DEFINES OUTS=8)

@@ -166,6 +166,7 @@ void gather_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin,
 // 10 ms on the bench shape), so the host reads the flag: this is the one op that syncs.
 bool last_input_local = false;  // for grid_sample_last_input_was_local
 constexpr uint32_t kLocalTile = 16;  // TILE in local_boxes/local_route/gather_local.comp
+constexpr uint32_t kStreamRows = 16, kStreamChannels = 4;  // ROWS and CMAX in gather_local_stream.comp
 // gather_local_rest.comp loops at most C (1 + 78 x 9) + 1 times a run (windows of at most
 // 13 x 6 samples with MAX_SPREAD 4 in local_route.comp; C <= 32 leaves one run an invocation).
 constexpr uint64_t kLocalRestTrips = 703;
@@ -200,14 +201,23 @@ bool local_input(const Tensor& grad_out, const Tensor& grid, const Tensor& gin, 
              {boxes.span(), window.span(), ctl.span()}, RoutePush{p.Wout / 8, tx, ty}, gpu::Groups{(tx + 63) / 64, ty, p.N});
   const int32_t flag = ctl.slice_rows(0, 1).to_vector<int32_t>()[0];  // the sync: see above
   if ((flag & 1) != 0) return false;
-  const uint32_t rows = 2;  // ROWS in gather_local.comp (4 spilled: no faster)
   const bool wide = mem14 && dev.profile().int64;
-  const uint32_t group_rows = wide ? 4 : 1;  // GROUP_ROWS of gather_local_64w
-  const uint32_t lane_rows = (p.Hin + rows - 1) / rows;
-  s.dispatch(dev.kernels().get(wide ? "grid_sample/gather_local_64w"
-                               : dev.profile().int64 ? "grid_sample/gather_local_64" : "grid_sample/gather_local"),
-             {detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(), gin.span(), ctl.span()},
-             LocalPush{p, tx, ty}, gpu::Groups{(p.Win / 8 + 63) / 64, (lane_rows + group_rows - 1) / group_rows, p.N});
+  const std::vector<gpu::Arg> args{detail::vec4_texels(grad_out.span()), detail::vec4_texels(grid.span()), window.span(),
+                                   gin.span(), ctl.span()};
+  const LocalPush lp{p, tx, ty};
+  // C <= 4 with 64-bit stores: the shift path streamed down 16 rows a lane (the same bits).
+  if (wide && p.C <= kStreamChannels) {
+    s.dispatch_raw(dev.kernels().get("grid_sample/gather_local_stream", {gpu::SpecConstant::u32(0, p.C)}), args, &lp,
+                   sizeof(lp), gpu::Groups{(p.Win / 8 + 63) / 64, (p.Hin + kStreamRows - 1) / kStreamRows, p.N});
+  } else {
+    const uint32_t rows = 2;  // ROWS in gather_local.comp (4 spilled: no faster)
+    const uint32_t group_rows = wide ? 4 : 1;  // GROUP_ROWS of gather_local_64w
+    const uint32_t lane_rows = (p.Hin + rows - 1) / rows;
+    s.dispatch_raw(dev.kernels().get(wide ? "grid_sample/gather_local_64w"
+                                     : dev.profile().int64 ? "grid_sample/gather_local_64" : "grid_sample/gather_local"),
+                   args, &lp, sizeof(lp),
+                   gpu::Groups{(p.Win / 8 + 63) / 64, (lane_rows + group_rows - 1) / group_rows, p.N});
+  }
   if (mem14 && (flag & 2) == 0) return true;  // every window one displacement: no run listed
   gpu::Kernel& kr = dev.kernels().get("grid_sample/gather_local_rest");
   const uint64_t per = rest_runs_per_invocation(kLocalRestTrips * p.C + 2);

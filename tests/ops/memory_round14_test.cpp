@@ -1,8 +1,9 @@
 // The fourteenth memory-bandwidth round's kernels give the bits of the kernels they replace
 // (HEATNET_MEM14_LEGACY=1): the fused filters' u64vec4 pair stores (even and odd vec4 widths,
 // border row tiles, plane chunks) and the grid-sample local input gradient's wide stores, its
-// groups of several lanes' rows (heights that leave groups part empty) and its skipped rest
-// dispatch (shifts, windows of several displacements). Their double references
+// groups of several lanes' rows (heights that leave groups part empty), its skipped rest
+// dispatch (shifts, windows of several displacements) and its shift path streamed down 16 rows
+// a lane for up to 4 channels (5 take the 2-row kernel). Their double references
 // are in the ops' own tests.
 #include <catch2/catch.hpp>
 
@@ -64,10 +65,11 @@ TEST_CASE("the grid-sample local input gradient's wide stores, groups and skippe
     float sx, sy, angle;
   };
   // Shifts (no run listed), a rotation (listed runs), a long shift, heights that are not whole
-  // groups, rows of more than one group.
+  // lanes or groups, rows of more than one group, 1-5 channels.
   const Case cases[] = {{{2, 3, 37, 48}, 2.56f, -1.28f, 0.0f}, {{1, 2, 9, 16}, -1.5f, 0.7f, 0.0f},
                         {{2, 3, 37, 48}, 0.4f, 0.7f, 0.03f},   {{1, 2, 40, 64}, 12.0f, -11.0f, 0.0f},
-                        {{1, 3, 20, 560}, 1.3f, 2.2f, 0.0f},   {{1, 1, 256, 512}, 2.56f, -1.28f, 0.0f}};
+                        {{1, 3, 20, 560}, 1.3f, 2.2f, 0.0f},   {{1, 1, 256, 512}, 2.56f, -1.28f, 0.0f},
+                        {{1, 4, 24, 32}, -0.6f, 0.3f, 0.0f},   {{1, 5, 21, 40}, 0.8f, -2.4f, 0.0f}};
   uint32_t seed = 14200;
   for (const Case& c : cases)
     for (bool align : {false, true}) {
