@@ -27,8 +27,8 @@ layout(std430, binding = 0) readonly buffer Src { vec4 src[]; };
 #endif
 #ifdef STORE64W
 // -DSTORE64W (WT even, W4 even; the interior and -DROWS): two output vec4s as one u64vec4,
-// since llvmpipe stores a storage buffer one component at a time in a per-lane loop: a quarter
-// of the stores' lane loops (the same bits).
+// since llvmpipe stores a storage buffer one component at a time in a per-lane loop: half the
+// stores' lane loops (4 components instead of 8; the same bits).
 layout(std430, binding = 1) writeonly buffer Dst { u64vec4 dst8[]; };
 #define PACK2(v) packUint2x32(floatBitsToUint(v))
 #else
