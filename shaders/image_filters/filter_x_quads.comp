@@ -24,7 +24,14 @@ layout(rgba32f, binding = 0) readonly uniform imageBuffer srct;
 layout(std430, binding = 0) readonly buffer Src { vec4 src[]; };
 #define LD(i) src[i]
 #endif
+#ifdef UBO_TAPS
+// -DUBO_TAPS=n: the tap quads from a uniform buffer of n (the host pads them): gallivm reads a
+// storage buffer lane by lane with a bounds check even at a uniform index, a uniform buffer at a
+// uniform index with one load (the padded 51-tap pass, session 14: 9.5 -> 8.8 ms).
+layout(std140, binding = 1) uniform Taps { vec4 kq[UBO_TAPS]; };
+#else
 layout(std430, binding = 1) readonly buffer Taps { vec4 kq[]; };
+#endif
 layout(std430, binding = 2) writeonly buffer Dst { vec4 dst[]; };
 // Blocks b0 + x < b1 of WT vec4s; rows: planes x H flattened; A: vec4s left of a block its taps
 // reach; in_W4: the input's row length in vec4s (W4, or pad_x_quads.comp's padded rows, with A 0).

@@ -84,6 +84,7 @@ struct PadPush {
 // less than that, but doubles the traffic of a few-tap, memory-bound pass. Measured at 14 quads
 // only (1.14x); 6 is a guess between the 3-tap passes and the 51-tap one.
 constexpr uint64_t kPadMinQuads = 6;
+constexpr uint64_t kUboTapQuads = 256;  // filter_x_quads_padded's -DUBO_TAPS
 // HEATNET_FILTER_PAD_LEGACY=1: border blocks through the -DBORDER kernel whatever the taps (read
 // on every call, for the bit tests).
 bool legacy_pad() { return detail::env_switch("HEATNET_FILTER_PAD_LEGACY"); }
@@ -99,8 +100,8 @@ bool legacy_filters() {  // HEATNET_FILTER_LEGACY=1: filter1d.comp's scalar pass
 }
 
 // Taps four at a time, `lead` zeros first and zeros after up to a multiple of 4.
-Tensor tap_quads(const Tensor& on, const std::vector<float>& taps, size_t lead) {
-  const size_t n = (lead + taps.size() + 3) / 4 * 4;
+Tensor tap_quads(const Tensor& on, const std::vector<float>& taps, size_t lead, size_t min_quads = 0) {
+  const size_t n = std::max((lead + taps.size() + 3) / 4 * 4, 4 * min_quads);
   Tensor k(detail::device_of(on), {int64_t(n)});
   gpu::Stream& s = detail::stream_of(on);
   s.fill(k.span(), 0u);
@@ -148,7 +149,11 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
   if (axis == Axis::X) {
     const uint64_t S = SX;
     if (S > detail::kMaxLoopTrips || (planes * H + 7) / 8 > maxg[1]) return {};
-    Tensor k = tap_quads(x, taps, 4 * A - r);
+    // The padded pass's tap quads from a uniform buffer of kUboTapQuads (filter_x_quads.comp's
+    // -DUBO_TAPS; HEATNET_MEM14_LEGACY=1: the storage-buffer kernel, the same bits).
+    const bool ubo_taps = pad && S <= kUboTapQuads && !detail::mem14_legacy() &&
+                          kUboTapQuads * 16 <= dev.profile().max_uniform_range;
+    Tensor k = tap_quads(x, taps, 4 * A - r, ubo_taps ? kUboTapQuads : 0);
     // Interior blocks: the first vec4 read, b WT - A, at least 0; the last, b WT + WT + S - 1 - A, below W4.
     const Split in = interior(int64_t(A), int64_t(W4) - int64_t(kQuadBlock + S) + int64_t(A), kQuadBlock, blocks);
     gpu::Kernel& inner = dev.kernels().get("image_filters/filter_x_quads" + tx);
@@ -171,7 +176,8 @@ Tensor run_quads(const Tensor& x, const std::vector<float>& taps, Axis axis, Bor
         pad_part("pad_x_quads", 0, A, A + W4, P4 - W4);
         const bool ptexel = texel && detail::texel_views_ok({padded.span()}, 16);
         XPush push{uint32_t(W4), nr, 0, int32_t(S), uint32_t(border), 0, uint32_t(blocks), uint32_t(P4)};
-        dev.stream().dispatch(dev.kernels().get("image_filters/filter_x_quads" + std::string(ptexel ? "_texel" : "")),
+        const std::string kernel = std::string("image_filters/filter_x_quads") + (ubo_taps ? "_padded" : "") + (ptexel ? "_texel" : "");
+        dev.stream().dispatch(dev.kernels().get(kernel),
                               {input_arg(padded, ptexel), k.span(), os.span()}, push,
                               {uint32_t(blocks + 7) / 8, (nr + 7) / 8, 1});
         return;
