@@ -30,7 +30,8 @@ inline bool mem9_legacy() { return env_switch("HEATNET_MEM9_LEGACY"); }
 // read on every call).
 inline bool mem13_legacy() { return env_switch("HEATNET_MEM13_LEGACY"); }
 // HEATNET_MEM14_LEGACY=1 keeps the kernels the fourteenth round replaced (the grid-sample local
-// input gradient's stores, groups and rest dispatch; the fused filters' stores; read on every call).
+// input gradient's stores, groups and rest dispatch; the fused filters' stores; the padded x
+// pass's uniform-buffer taps; read on every call).
 inline bool mem14_legacy() { return env_switch("HEATNET_MEM14_LEGACY"); }
 
 // Whether `s` can be viewed as texels of `texel_bytes` (16: rgba32f, 4: r32f).
