@@ -9,6 +9,7 @@
 
 #include "heatnet/ops/image_filters.hpp"
 #include "heatnet/ops/resize.hpp"
+#include "fused_filter_bits.hpp"
 #include "small_chunks.hpp"
 #include "support/op_check.hpp"
 #include "support/tensor_values.hpp"
@@ -50,18 +51,6 @@ TEST_CASE("the exact x2 resize forward with two quads a lane keeps its bits") {
 TEST_CASE("the fused filters' edge blocks flattened over planes keep their bits") {
   // Several planes and tiles (edge lanes crossing planes within a group), one tile, narrow
   // images (every lane folds x, the plane from z), every fused variant and border, plane chunks.
-  const Shape shapes[] = {{2, 3, 70, 132}, {1, 5, 9, 40}, {3, 2, 33, 16}, {1, 2, 9, 4}, {2, 33, 20, 24}};
-  uint32_t seed = 13300;
-  for (int chunks : {0, 1})
-    for (const Shape& s : shapes)
-      for (ops::Border b : {ops::Border::Zero, ops::Border::Replicate, ops::Border::Reflect101}) {
-        INFO("shape " << shape_string(s) << " border " << int(b) << " small chunks " << chunks);
-        SmallChunks small(chunks ? uint64_t(s[1] * s[2] * s[3]) : 0);  // one sample a window
-        Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
-        CHECK(same_bits([&] {
-          return joined({ops::sobel(x, ops::Axis::X, b), ops::sobel(x, ops::Axis::Y, b),
-                         ops::central_difference(x, ops::Axis::X, b), ops::gaussian_blur(x, 3, 0.0, b),
-                         ops::gaussian_blur(x, 5, 1.0, b)});
-        }));
-      }
+  check_fused_filters_keep_bits("HEATNET_MEM13_LEGACY", {{2, 3, 70, 132}, {1, 5, 9, 40}, {3, 2, 33, 16}, {1, 2, 9, 4}, {2, 33, 20, 24}},
+                                13300);
 }

@@ -13,6 +13,7 @@
 
 #include "heatnet/ops/grid_sample.hpp"
 #include "heatnet/ops/image_filters.hpp"
+#include "fused_filter_bits.hpp"
 #include "small_chunks.hpp"
 #include "support/op_check.hpp"
 #include "support/tensor_values.hpp"
@@ -43,20 +44,8 @@ std::vector<float> warp(int64_t N, int64_t H, int64_t W, float sx, float sy, flo
 
 TEST_CASE("the fused filters' pair stores keep their bits") {
   // Even vec4 widths (pair stores) with several tiles, odd ones (vec4 stores), one tile, plane chunks.
-  const Shape shapes[] = {{2, 3, 70, 136}, {1, 2, 45, 132}, {1, 5, 9, 40}, {3, 2, 33, 16}, {1, 1, 256, 512}};
-  uint32_t seed = 14100;
-  for (int chunks : {0, 1})
-    for (const Shape& s : shapes)
-      for (ops::Border b : {ops::Border::Zero, ops::Border::Replicate, ops::Border::Reflect101}) {
-        INFO("shape " << shape_string(s) << " border " << int(b) << " small chunks " << chunks);
-        SmallChunks small(chunks ? uint64_t(s[1] * s[2] * s[3]) : 0);  // one sample a window
-        Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
-        CHECK(same_bits([&] {
-          return joined({ops::sobel(x, ops::Axis::X, b), ops::sobel(x, ops::Axis::Y, b),
-                         ops::central_difference(x, ops::Axis::X, b), ops::gaussian_blur(x, 3, 0.0, b),
-                         ops::gaussian_blur(x, 5, 1.0, b)});
-        }));
-      }
+  check_fused_filters_keep_bits("HEATNET_MEM14_LEGACY", {{2, 3, 70, 136}, {1, 2, 45, 132}, {1, 5, 9, 40}, {3, 2, 33, 16}, {1, 1, 256, 512}},
+                                14100);
 }
 
 TEST_CASE("the grid-sample local input gradient's wide stores, groups and skipped rest keep their bits") {
