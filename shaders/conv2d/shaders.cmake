@@ -51,6 +51,9 @@ endforeach()
 heatnet_shader(NAME conv2d/pack_taps SOURCE pack_taps.comp)
 heatnet_shader(NAME conv2d/pack_taps_grid SOURCE pack_taps_grid.comp)
 heatnet_shader(NAME conv2d/pack_taps_1x1 SOURCE pack_taps_1x1.comp)
+# pack_taps_quad_rs{RS}[_dgrad]: 4 output x 4 source channels a lane, vec4 loads (3x3 layers).
+heatnet_shader(NAME conv2d/pack_taps_quad_rs9 SOURCE pack_taps_quad.comp DEFINES RS=9)
+heatnet_shader(NAME conv2d/pack_taps_quad_rs9_dgrad SOURCE pack_taps_quad.comp DEFINES RS=9 DGRAD)
 # _1x1 variants drop the tap loops. a_ / f_ (the defaults): each accumulator takes a step's four
 # products in one run (ACC_MAJOR); f_ runs (channels, taps) as one flat loop. The plain names
 # are the older kernels (HEATNET_CONV_TAPS_LEGACY=1).

@@ -224,7 +224,16 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
     return packed;
   }
   const bool vec1x1 = g.R == 1 && g.S == 1 && g.C % 4 == 0 && g.K % 4 == 0 && wb.off % 4 == 0;
-  if (!taps_legacy() && vec1x1 && pb.off % 4 == 0 && blocks <= 65535) {
+  // pack_taps_quad: 3x3 with channel counts % 4 == 0, a lane 4 x 4 channels from vec4 loads, 64-bit
+  // stores (the same values as pack_taps_grid); HEATNET_CONV_QPACK_LEGACY=1 keeps pack_taps_grid.
+  const bool quad = !taps_legacy() && !detail::env_switch("HEATNET_CONV_QPACK_LEGACY") && g.R * g.S == 9 &&
+                    g.C % 4 == 0 && g.K % 4 == 0 && wb.off % 4 == 0 && pb.off % 4 == 0 && dev.profile().int64 &&
+                    blocks * tm / 4 <= 65535;
+  if (quad) {
+    gpu::Kernel& k = dev.kernels().get(dgrad ? "conv2d/pack_taps_quad_rs9_dgrad" : "conv2d/pack_taps_quad_rs9");
+    dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), bb.span, pb.span}, push,
+                          {ceil_div(pr.Cp() / 4, kLanes), u32(blocks * tm / 4), 1});
+  } else if (!taps_legacy() && vec1x1 && pb.off % 4 == 0 && blocks <= 65535) {
     gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_1x1");
     dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), bb.span, pb.span}, push,
                           {ceil_div(pr.Cp() / 4, kLanes), 2, u32(blocks)});
