@@ -1,13 +1,14 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
-// CPU-device (lavapipe) grad-weight for column stride 2 (the 7x7/2 stem) over ONE padded copy
-// of x instead of the S shifted copies (tap_push.glsl's pack with S = 1, sw = 1, pw = LPAD):
+// CPU-device (lavapipe) grad-weight over ONE padded copy of x instead of the S shifted copies
+// (tap_push.glsl's pack with S = 1, sw = 1, pw = LPAD), compiled for the column stride SW,
+// taps NS, dilation DW and padding PW (the 7x7/2 stem; 3x3 at stride 1):
 //   xp[n][c][row][e] = x[n][c][row - ph][e - LPAD]   (zero outside), pc.cols vec4s a row.
-// A lane owns TP whole (c, r) rows of NS taps. The NS tap vec4s of a column vec4 q4,
-//   x[2q + s - PW] for q = 4*q4 .. 4*q4 + 3,
-// all lie in the raw vec4s 2*q4 .. 2*q4 + 3 of xp, so a (c, r) row takes 6 gathers for the
-// 14 tap vec4s of a step of two column vec4s (14 before); picking components is free in
+// A lane owns TP whole (c, r) rows of NS taps. The NS tap vec4s of column vec4s q4 and q4 + 1,
+//   x[SW*q + DW*s - PW] for q = 4*q4 .. 4*q4 + 7,
+// all lie in the RAW raw vec4s from SW*q4 of xp, so a (c, r) row takes RAW gathers for the
+// 2*NS tap vec4s of a step (the stem 6 for 14, 3x3 4 for 6); picking components is free in
 // llvmpipe's SoA code. Otherwise as cpu_wgrad_x.comp's PAIRS kernel (lanes over channel
 // block and column group, two column vec4s a trip, a float sum a column): the same products
 // added in the same order, so its bits.
@@ -24,9 +25,16 @@
 #ifndef PW
 #define PW 3
 #endif
+#ifndef SW
+#define SW 2
+#endif
+#ifndef DW
+#define DW 1
+#endif
 #define LPAD ((PW + 3) / 4 * 4)
 #define TC (TP * NS)
-#define RAW 6  // raw vec4s a step: element 8 + 6 + (NS - 1) + LPAD - PW < 4 * RAW
+// raw vec4s a step: the last element read, 7*SW + (NS - 1)*DW + LPAD - PW, is in the last one
+#define RAW ((7 * SW + (NS - 1) * DW + LPAD - PW) / 4 + 1)
 layout(local_size_x = 64) in;
 layout(rgba32f, binding = 0) readonly uniform imageBuffer dy;  // rows of Q4v vec4s
 layout(rgba32f, binding = 1) readonly uniform imageBuffer xp;  // the padded copy of x
@@ -65,13 +73,14 @@ void main() {
   for (int step = 0; step < steps; ++step) {
     vec4 a[TP][RAW];
     [[unroll]] for (int j = 0; j < TP; j++)
-      [[unroll]] for (int m = 0; m < RAW; m++) a[j][m] = imageLoad(xp, xb[j] + ximg + xrow + 2 * q4 + m);
+      [[unroll]] for (int m = 0; m < RAW; m++) a[j][m] = imageLoad(xp, xb[j] + ximg + xrow + SW * q4 + m);
     vec4 v0[TC], v1[TC];
     [[unroll]] for (int j = 0; j < TP; j++)
       [[unroll]] for (int s = 0; s < NS; s++) {
-        const int e = s + LPAD - PW;  // tap s of column q = 4*q4: element e + 2*(q - 4*q4)
-        v0[j * NS + s] = vec4(RAW_AT(a, j, e), RAW_AT(a, j, e + 2), RAW_AT(a, j, e + 4), RAW_AT(a, j, e + 6));
-        v1[j * NS + s] = vec4(RAW_AT(a, j, e + 8), RAW_AT(a, j, e + 10), RAW_AT(a, j, e + 12), RAW_AT(a, j, e + 14));
+        const int e = DW * s + LPAD - PW;  // tap s of column q = 4*q4: element e + SW*(q - 4*q4)
+        v0[j * NS + s] = vec4(RAW_AT(a, j, e), RAW_AT(a, j, e + SW), RAW_AT(a, j, e + 2 * SW), RAW_AT(a, j, e + 3 * SW));
+        v1[j * NS + s] = vec4(RAW_AT(a, j, e + 4 * SW), RAW_AT(a, j, e + 5 * SW), RAW_AT(a, j, e + 6 * SW),
+                              RAW_AT(a, j, e + 7 * SW));
       }
     [[unroll]] for (int t = 0; t < TK; t++) {
       vec4 g0 = imageLoad(dy, dyrow + kofs[t] + q4), g1 = imageLoad(dy, dyrow + kofs[t] + q4 + 1);

@@ -103,6 +103,15 @@ foreach(tile "8;4" "8;8" "16;4" "16;8" "16;16" "16;32" "32;16" "32;8")
     heatnet_shader(NAME conv2d/cpu_wgrad_l${vname}_k${tk}_c${tc} SOURCE cpu_wgrad_x.comp DEFINES TK=${tk} TC=${tc} ${vdefs} LANE_K)
   endforeach()
 endforeach()
-# cpu_wgrad_rowtaps_s{NS}_p{PW}_k{TK}_t{TP}: grad-weight at column stride 2 over one padded copy of
-# x, a lane's columns TP whole (c, r) rows of NS taps (the 7x7/2 stem; src/ops/conv2d_cpu_taps.cpp).
-heatnet_shader(NAME conv2d/cpu_wgrad_rowtaps_s7_p3_k16_t3 SOURCE cpu_wgrad_rowtaps.comp DEFINES NS=7 PW=3 TK=16 TP=3)
+# cpu_wgrad_rowtaps_w{SW}_s{NS}_d{DW}_p{PW}_k{TK}_t{TP}: grad-weight over one padded copy of x, a
+# lane's columns TP whole (c, r) rows of NS taps (src/ops/conv2d_cpu_taps.cpp lists the same: the
+# 7x7/2 stem; 3x3 padding 1; 3x3 dilation 2 padding 2).
+foreach(t "2;7;1;3;3" "1;3;1;1;5" "1;3;2;2;5")
+  list(GET t 0 sw)
+  list(GET t 1 s)
+  list(GET t 2 dw)
+  list(GET t 3 pw)
+  list(GET t 4 tp)
+  heatnet_shader(NAME conv2d/cpu_wgrad_rowtaps_w${sw}_s${s}_d${dw}_p${pw}_k16_t${tp} SOURCE cpu_wgrad_rowtaps.comp
+                 DEFINES SW=${sw} NS=${s} DW=${dw} PW=${pw} TK=16 TP=${tp})
+endforeach()

@@ -105,6 +105,9 @@ bool store64_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CO
 // HEATNET_CONV_ROUND8_LEGACY=1 (or the seventh round's switch) keeps the stem's 7-copy pack
 // (ROWTAPS at rowtaps_grad_weight), for before/after runs.
 bool round8_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CONV_ROUND8_LEGACY"); }
+// HEATNET_CONV_ROUND9_LEGACY=1 (or an earlier round's switch) sets both switches of the ninth
+// round (QPACK, ROWTAPS3: the 3x3 weight pack and grad-weight), for whole-round before/after runs.
+bool round9_legacy() { return round8_legacy() || detail::env_switch("HEATNET_CONV_ROUND9_LEGACY"); }
 int64_t wgrad_groups_wanted() {
   if (const char* e = std::getenv("HEATNET_WGRAD_GROUPS")) return std::max<int64_t>(1, std::atoll(e));
   return 32;
@@ -226,9 +229,9 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
   const bool vec1x1 = g.R == 1 && g.S == 1 && g.C % 4 == 0 && g.K % 4 == 0 && wb.off % 4 == 0;
   // pack_taps_quad: 3x3 with channel counts % 4 == 0, a lane 4 x 4 channels from vec4 loads, 64-bit
   // stores (the same values as pack_taps_grid); HEATNET_CONV_QPACK_LEGACY=1 keeps pack_taps_grid.
-  const bool quad = !taps_legacy() && !detail::env_switch("HEATNET_CONV_QPACK_LEGACY") && g.R * g.S == 9 &&
-                    g.C % 4 == 0 && g.K % 4 == 0 && wb.off % 4 == 0 && pb.off % 4 == 0 && dev.profile().int64 &&
-                    blocks * tm / 4 <= 65535;
+  const bool quad = !taps_legacy() && !round9_legacy() && !detail::env_switch("HEATNET_CONV_QPACK_LEGACY") &&
+                    g.R * g.S == 9 && g.C % 4 == 0 && g.K % 4 == 0 && wb.off % 4 == 0 && pb.off % 4 == 0 &&
+                    dev.profile().int64 && blocks * tm / 4 <= 65535;
   if (quad) {
     gpu::Kernel& k = dev.kernels().get(dgrad ? "conv2d/pack_taps_quad_rs9_dgrad" : "conv2d/pack_taps_quad_rs9");
     dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), bb.span, pb.span}, push,
@@ -307,32 +310,48 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   return true;
 }
 
-// Grad-weight at column stride 2 for the compiled (S, pw) (the 7x7/2 stem): cpu_wgrad_rowtaps
-// reads one padded copy of x, S = 1 in the pack's terms, instead of the S shifted copies, and a
-// lane owns whole (c, r) rows of taps, whose tap vec4s share their raw vec4s (6 gathers for 14
-// tap vec4s a step). The same products in the same order as cpu_wgrad_lwd*, so with the same
-// splits the same bits. HEATNET_CONV_ROWTAPS_LEGACY=1 brings back the pack of S copies.
-constexpr int64_t kRowTapsTK = 16, kRowTapsTP = 3;
-bool rowtaps_grad_weight(const Geometry& g, const Problem& pr, const Tensor& dy, const Tensor& x, const Tensor& dw) {
+// Grad-weight for the compiled (sw, S, dw, pw) (the 7x7/2 stem; 3x3 at stride 1, padding 1 or
+// dilation 2 padding 2): cpu_wgrad_rowtaps reads one padded copy of x, S = 1 in the pack's terms,
+// instead of the S shifted copies, and a lane owns whole (c, r) rows of taps, whose tap vec4s share
+// their raw vec4s (a step's 14 tap vec4s from 6 gathers on the stem, 6 from 4 at 3x3). The same
+// products in the same order as cpu_wgrad_lwd* / wd*, so with the same splits the same bits: the
+// 3x3 ones take the batch chunk and split count of the per-tap kernel they replace (`chunk`,
+// `splits`), the stem its own (as measured in the eighth round). HEATNET_CONV_ROWTAPS_LEGACY=1
+// brings back the S-copy pack for all, HEATNET_CONV_ROWTAPS3_LEGACY=1 for the 3x3 ones.
+constexpr int64_t kRowTapsTK = 16;
+struct RowTaps {
+  int sw, S, dw, pw;
+  int64_t tp;  // (c, r) rows a lane
+};
+constexpr RowTaps kRowTaps[] = {{2, 7, 1, 3, 3}, {1, 3, 1, 1, 5}, {1, 3, 2, 2, 5}};
+bool rowtaps_grad_weight(const Geometry& g, const Problem& pr, const Tensor& dy, const Tensor& x, const Tensor& dw,
+                         int64_t chunk, int64_t splits) {
   const int64_t q4 = pr.Q4v();
   if (taps_legacy() || wcols_legacy() || lanek_legacy() || round8_legacy() || detail::env_switch("HEATNET_CONV_ROWTAPS_LEGACY") ||
-      !pr.exact_c || pr.sw != 2 || pr.dw != 1 || pr.S != 7 || pr.pw != 3 || q4 % 2 != 0)
+      !pr.exact_c || q4 % 2 != 0)
     return false;
+  const RowTaps* rt = nullptr;
+  for (const RowTaps& t : kRowTaps)
+    if (t.sw == pr.sw && t.S == pr.S && t.dw == pr.dw && t.pw == pr.pw) rt = &t;
+  const bool stem = rt && rt->sw == 2;
+  if (!rt || (!stem && (round9_legacy() || detail::env_switch("HEATNET_CONV_ROWTAPS3_LEGACY")))) return false;
   gpu::Device& dev = dy.storage()->device();
-  // The padded copy: unit column stride, 4 columns of left padding (pw rounded up to 4), rows of
-  // 2 * Q4v + 2 vec4s (a step reads raw vec4s 2 * q4 .. 2 * q4 + 5).
+  // The padded copy: unit column stride, pw rounded up to 4 columns of left padding, rows of
+  // sw * (Q4v - 2) + RAW vec4s (the last step reads raw vec4s from sw * (Q4v - 2); RAW as the shader).
+  const int64_t lpad = (pr.pw + 3) / 4 * 4, raw = (7 * pr.sw + (pr.S - 1) * pr.dw + lpad - pr.pw) / 4 + 1;
   Problem pk = pr;
-  pk.S = 1, pk.sw = 1, pk.dw = 1, pk.pw = 4, pk.Q = 8 * q4 + 8;
+  pk.S = 1, pk.sw = 1, pk.dw = 1, pk.pw = int(lpad), pk.Q = 4 * (pr.sw * (q4 - 2) + raw);
   const int64_t rows_max = kMaxLoopTrips / (q4 + 2);
   if (rows_max < 1 || !usable(dev, pk, 0)) return false;
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
-  const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pk.pack_per_image()}), 1);
-  const int64_t lanes = ceil_div(g.C * g.R, kRowTapsTP) * ceil_div(g.K, kRowTapsTK);
+  if (stem) chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pk.pack_per_image()}), 1);
+  const int64_t lanes = ceil_div(g.C * g.R, rt->tp) * ceil_div(g.K, kRowTapsTK);
   const uint32_t gx = ceil_div(lanes, kLanes);
   const int64_t rows = std::min(chunk, g.N) * g.P;
-  const int64_t splits = wgrad_splits(gx, rows);
-  gpu::Kernel& k = dev.kernels().get("conv2d/cpu_wgrad_rowtaps_s7_p3_k" + std::to_string(kRowTapsTK) + "_t" +
-                                     std::to_string(kRowTapsTP));
+  if (stem) splits = wgrad_splits(gx, rows);
+  gpu::Kernel& k = dev.kernels().get("conv2d/cpu_wgrad_rowtaps_w" + std::to_string(rt->sw) + "_s" + std::to_string(rt->S) +
+                                     "_d" + std::to_string(rt->dw) + "_p" + std::to_string(rt->pw) + "_k" +
+                                     std::to_string(kRowTapsTK) + "_t" + std::to_string(rt->tp));
   split_k_rows(dw, 0, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
                [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp, bool) {
                  Packed xs = pack_shift(pk, x, n0, nb);
@@ -373,7 +392,6 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const int64_t q4 = g.Q / 4;
   const int64_t rows_max = kMaxLoopTrips / (q4 + 2);
   if (rows_max < 1 || !usable(dev, pr, 0)) return false;
-  if (rowtaps_grad_weight(g, pr, dy, x, dw)) return true;
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   const int64_t chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pr.pack_per_image()}), 1);
   const WgradTile tile = wgrad_tile(g.K, g.R == 1 && g.S == 1 && !round5_legacy());
@@ -410,6 +428,7 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const uint32_t gy = lane_k ? 1 : u32(kblocks);
   const int64_t rows = std::min(chunk, g.N) * g.P;
   const int64_t splits = wgrad_splits(int64_t(gx) * gy, rows);
+  if (rowtaps_grad_weight(g, pr, dy, x, dw, chunk, splits)) return true;
   split_k_rows(dw, part_t ? g.K : 0, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
           [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp, bool transposed) {
             Packed xs = pack_shift(pr, x, n0, nb);
