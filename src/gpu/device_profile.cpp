@@ -126,6 +126,7 @@ DeviceProfile read_profile(VkPhysicalDevice physical, bool force_staging) {
   d.max_texel_elements = l.maxTexelBufferElements;
   d.max_push_constants = l.maxPushConstantsSize;
   d.storage_offset_alignment = l.minStorageBufferOffsetAlignment;
+  d.uniform_offset_alignment = l.minUniformBufferOffsetAlignment;
   d.texel_offset_alignment = l.minTexelBufferOffsetAlignment;
   d.float_atomic_add = has_atomic_float && atomic_float.shaderBufferFloat32AtomicAdd;
   d.fp16_arithmetic = f12.shaderFloat16;

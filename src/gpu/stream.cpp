@@ -182,11 +182,13 @@ void Stream::dispatch_raw(const Kernel& k, std::span<const Arg> args, const void
              std::to_string(profile.max_texel_elements) + " (split the work)");
       if (offset % profile.texel_offset_alignment) fail(which + " offset is not texel-aligned");
     } else {
-      uint64_t limit = b.type == BindingType::StorageBuffer ? profile.max_storage_range : profile.max_uniform_range;
+      const bool storage = b.type == BindingType::StorageBuffer;
+      uint64_t limit = storage ? profile.max_storage_range : profile.max_uniform_range;
       if (arg.span.bytes > limit)
         fail(which + " range of " + std::to_string(arg.span.bytes) + " bytes exceeds the device's " +
              std::to_string(limit) + " (split the work into chunks)");
-      if (offset % profile.storage_offset_alignment) fail(which + " offset is not aligned");
+      if (offset % (storage ? profile.storage_offset_alignment : profile.uniform_offset_alignment))
+        fail(which + " offset is not aligned");
     }
   }
   if (groups.x == 0 || groups.y == 0 || groups.z == 0) return;

@@ -2,6 +2,8 @@
 // that do not match the shader.
 #include <catch2/catch.hpp>
 
+#include <array>
+
 #include "heatnet/error.hpp"
 #include "heatnet/gpu/device.hpp"
 #include "heatnet/gpu/kernel.hpp"
@@ -70,6 +72,23 @@ TEST_CASE("a dispatch whose push constants do not match the shader's block is re
   REQUIRE_THROWS_WITH(device.stream().dispatch(add, {a.span()}, PushTooBig{64, 1, 0}, {1, 1, 1}),
                       Contains("push-constant block is 8 bytes") && Contains("gave 12"));
   REQUIRE_THROWS_AS(device.stream().dispatch(add, {a.span()}, {1, 1, 1}), KernelMismatchError);
+}
+
+TEST_CASE("a uniform-buffer binding off the device's uniform offset alignment is refused") {
+  Device& device = Device::global();
+  // The padded x pass's taps are a uniform block of 256 vec4s (binding 1).
+  Kernel& k = device.kernels().get("image_filters/filter_x_quads_padded");
+  const uint64_t align = device.profile().uniform_offset_alignment, storage = device.profile().storage_offset_alignment;
+  REQUIRE(align >= 4);
+  // Where uniform bindings need more than storage ones (many GPUs: 256 against 16), an offset
+  // only storage-aligned; elsewhere (lavapipe: 16 and 16) one word in.
+  const uint64_t off = align > storage ? storage : 4;
+  Tensor src = Tensor::zeros({64}), dst({64}), taps = Tensor::zeros({int64_t(1024 + align / 4)});
+  std::array<uint32_t, 8> push{};  // XPush: 32 bytes
+  const uint64_t before = device.stream().stats().dispatches;
+  REQUIRE_THROWS_WITH(device.stream().dispatch(k, {src.span(), taps.span().sub(off, 4096), dst.span()}, push, {1, 1, 1}),
+                      Contains("offset is not aligned"));
+  CHECK(device.stream().stats().dispatches == before);
 }
 
 TEST_CASE("texel bindings need a format and buffer bindings must not have one") {

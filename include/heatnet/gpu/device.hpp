@@ -36,6 +36,7 @@ struct DeviceProfile {
   uint64_t max_texel_elements = 0;   // maxTexelBufferElements
   uint32_t max_push_constants = 0;
   uint64_t storage_offset_alignment = 0;
+  uint64_t uniform_offset_alignment = 0;  // minUniformBufferOffsetAlignment
   uint64_t texel_offset_alignment = 0;
   double timestamp_period_ns = 0;    // 0 when the queue has no timestamps
   bool float_atomic_add = false;     // VK_EXT_shader_atomic_float, shaderBufferFloat32AtomicAdd
