@@ -4,7 +4,8 @@
 // The rows of x extended by their border for filter_x_quads.comp with many taps: padded vec4 j of
 // a row is the row's vec4 j - A as the border folds it (the border blocks' own fetch), so every
 // block of the filter runs the interior kernel. The row's own vec4s are copied by -DPLAIN, the
-// rest folded: the fold costs about twice a copy. Why: the border kernel's fold in every tap step
+// rest folded (two loads and selects a vec4, several times a copy's cost per vec4, but only 2A
+// vec4s a row). Why: the border kernel's fold in every tap step
 // made its eighth of a 51-tap pass's outputs cost as much as the other seven eighths (perf), while
 // this copy costs one more read and write of the image.
 // 8 consecutive padded vec4s by 8 rows: the folded part is only 2A vec4s a row, and llvmpipe

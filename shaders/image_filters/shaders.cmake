@@ -14,10 +14,10 @@ heatnet_shader(NAME image_filters/filter_x_quads_texel SOURCE filter_x_quads.com
 heatnet_shader(NAME image_filters/filter_x_quads_texel_border SOURCE filter_x_quads.comp DEFINES WT=8 BORDER TEXEL)
 heatnet_shader(NAME image_filters/filter_y_quads_texel SOURCE filter_y_quads.comp DEFINES M=16 TEXEL)
 heatnet_shader(NAME image_filters/filter_y_quads_texel_border SOURCE filter_y_quads.comp DEFINES M=16 BORDER TEXEL)
-# Rows extended by their border, so that a many-tap x pass runs no border blocks (image_filters.cpp).
 # The padded many-tap x pass (pad_x_quads.comp first): taps from a uniform buffer of 256 quads.
 heatnet_shader(NAME image_filters/filter_x_quads_padded SOURCE filter_x_quads.comp DEFINES WT=8 UBO_TAPS=256)
 heatnet_shader(NAME image_filters/filter_x_quads_padded_texel SOURCE filter_x_quads.comp DEFINES WT=8 UBO_TAPS=256 TEXEL)
+# Rows extended by their border, so that a many-tap x pass runs no border blocks (image_filters.cpp).
 heatnet_shader(NAME image_filters/pad_x_quads SOURCE pad_x_quads.comp)
 heatnet_shader(NAME image_filters/pad_x_quads_texel SOURCE pad_x_quads.comp DEFINES TEXEL)
 heatnet_shader(NAME image_filters/pad_x_quads_plain SOURCE pad_x_quads.comp DEFINES PLAIN)
