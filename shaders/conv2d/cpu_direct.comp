@@ -42,10 +42,16 @@ layout(std430, binding = 2) writeonly buffer Out { float o[]; };
 void main() {
   const uint groups = (pc.Q4v + TN - 1) / TN;  // TN-vec4 column groups per row
   const uint cells = pc.N * pc.P * groups;
-  const uint cell = gl_GlobalInvocationID.x;  // (n, p, column group)
+  // flags & 4: channel blocks along x and cell groups along y, so that llvmpipe, which hands
+  // each of its threads a contiguous run of a dispatch's workgroups, splits the work by
+  // image (or rows) as the pack pass and the layers around it do: a thread then reads the half
+  // of the pack it may itself have written, not all of it, half written on the other core.
+  const bool blocks_x = (pc.flags & 4u) != 0u;
+  const uint block = blocks_x ? gl_WorkGroupID.x : gl_WorkGroupID.y;
+  const uint cell = (blocks_x ? gl_WorkGroupID.y : gl_WorkGroupID.x) * 64u + gl_LocalInvocationID.x;  // (n, p, column group)
   if (cell >= cells) return;
   const uint g = cell % groups, p = (cell / groups) % pc.P, n = cell / (groups * pc.P);
-  const uint m0 = gl_WorkGroupID.y * TM;
+  const uint m0 = block * TM;
 #ifdef KFLAT
   // The reduction is (c, r, s) itself, 4 consecutive entries a step (pack_taps_grid with the
   // weights read as 1 x 1 of C*R*S channels): the pack has C channels, none padded.
@@ -54,7 +60,7 @@ void main() {
 #else
   const int rows = int(pc.R * pc.S * pc.Cp);  // this workgroup's weight block: rows + bias
 #endif
-  const int wbase = int(pc.off1 / 4u) + int(gl_WorkGroupID.y) * (rows + 1) * TM4;
+  const int wbase = int(pc.off1 / 4u) + int(block) * (rows + 1) * TM4;
   // Column vec4s past the row's end read a valid neighbour (clamped) and are not stored.
   int qofs[TN];
   [[unroll]] for (int u = 0; u < TN; u++) qofs[u] = int(min(g * TN + uint(u), pc.Q4v - 1u));
