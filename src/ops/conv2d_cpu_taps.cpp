@@ -28,13 +28,20 @@ constexpr int64_t kLanes = 64;  // local_size_x of the kernels
 struct DirectTile {
   int64_t tm, tn;
 };
-DirectTile direct_tile(int64_t K, int64_t q4v, bool exact_c) {
+bool round10_legacy();
+DirectTile direct_tile(int64_t K, int64_t q4v, bool exact_c, bool one_tap) {
   if (const char* e = std::getenv("HEATNET_CONV_TILE")) {
     DirectTile t{};
     if (std::sscanf(e, "m%" SCNd64 "_n%" SCNd64, &t.tm, &t.tn) == 2) return t;
   }
   // cpu_direct_k_ (the stem): m16_n4 measured 1.25x faster than m32_n2 there.
   if (exact_c && K > 8 && q4v >= 4) return {16, 4};
+  // The flat-tap kernel (3x3 and other taps): m16_n4 (the same count of accumulators, 16 x and
+  // 16 weight vec4s a step instead of 8 and 32) measured as fast as m32_n2 with the host quiet
+  // and 1.4-1.5x faster when the host slowed m32_n2 by half (the same bits: a tile only picks
+  // which outputs a lane sums). HEATNET_CONV_TILE3_LEGACY=1 keeps m32_n2.
+  if (!exact_c && !one_tap && K > 8 && q4v >= 4 && !round10_legacy() && !detail::env_switch("HEATNET_CONV_TILE3_LEGACY"))
+    return {16, 4};
   return {K <= 8 ? 8 : K <= 16 ? 16 : 32, q4v >= 2 ? 2 : 1};
 }
 struct WgradTile {
@@ -260,7 +267,7 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   gpu::Device& dev = src.storage()->device();
   pr.exact_c = !dgrad && pr.C % 4 != 0 && pr.R * pr.S > 1 && !taps_legacy() && !flatk_legacy();
   if (!usable(dev, pr, pr.exact_c ? pr.CRS4() / 4 : (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
-  DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.exact_c);
+  DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.exact_c, pr.R == 1 && pr.S == 1);
   const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
   // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
   // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid

@@ -1,7 +1,9 @@
 // conv2d on the cpu-device path, tenth round: cpu_direct with its channel blocks along workgroup x
 // and its cell groups along y (flags & 4), so that llvmpipe's per-thread runs of workgroups split
 // the work by image and rows like the pack before it, computes the same sums in the same order:
-// the bits of the older order (HEATNET_CONV_BLOCKS_X_LEGACY=1) for every cpu_direct variant.
+// the bits of the older order (HEATNET_CONV_BLOCKS_X_LEGACY=1) for every cpu_direct variant; the
+// flat-tap kernel's m16_n4 tile, the bits of m32_n2 (HEATNET_CONV_TILE3_LEGACY=1): a tile only
+// picks which outputs a lane sums, each in the same order.
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -29,6 +31,7 @@ void check_blocks_x(const ConvShape& s, uint32_t seed) {
   Tensor dy = Tensor::from({s.N, s.K, s.P(), s.Q()}, test::random_floats(s.y_size(), seed + 3));
   auto forward = [&] { return ops::conv2d(x, w, &b, p, ConvPath::CpuDevice).to_vector<float>(); };
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_BLOCKS_X_LEGACY", forward));
+  CHECK(test::same_bits_as_legacy("HEATNET_CONV_TILE3_LEGACY", forward));
   const std::vector<double> wd = test::to_double(w.to_vector<float>()), bd = test::to_double(b.to_vector<float>());
   CHECK(test::rel_l2(forward(), test::ref_conv_forward(s, test::to_double(x.to_vector<float>()), wd, &bd)) <= 1e-5);
   if (s.sh != 1 || s.sw != 1) return;  // cpu_direct takes grad-input at stride 1 only
@@ -36,6 +39,7 @@ void check_blocks_x(const ConvShape& s, uint32_t seed) {
     return ops::conv2d_backward(dy, x, w, true, false, false, p, ConvPath::CpuDevice).grad_input.to_vector<float>();
   };
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_BLOCKS_X_LEGACY", grad_input));
+  CHECK(test::same_bits_as_legacy("HEATNET_CONV_TILE3_LEGACY", grad_input));
   CHECK(test::rel_l2(grad_input(), test::ref_conv_grad_input(s, test::to_double(dy.to_vector<float>()), wd)) <= 1e-5);
 }
 }  // namespace
