@@ -112,6 +112,8 @@ foreach(t "2;7;1;3;3" "1;3;1;1;5" "1;3;2;2;5")
   list(GET t 2 dw)
   list(GET t 3 pw)
   list(GET t 4 tp)
-  heatnet_shader(NAME conv2d/cpu_wgrad_rowtaps_w${sw}_s${s}_d${dw}_p${pw}_k16_t${tp} SOURCE cpu_wgrad_rowtaps.comp
-                 DEFINES SW=${sw} NS=${s} DW=${dw} PW=${pw} TK=16 TP=${tp})
+  foreach(tk 8 16)  # 8 the default, 16 the ninth round's (HEATNET_CONV_ROWTAPS_K16_LEGACY)
+    heatnet_shader(NAME conv2d/cpu_wgrad_rowtaps_w${sw}_s${s}_d${dw}_p${pw}_k${tk}_t${tp} SOURCE cpu_wgrad_rowtaps.comp
+                   DEFINES SW=${sw} NS=${s} DW=${dw} PW=${pw} TK=${tk} TP=${tp})
+  endforeach()
 endforeach()

@@ -342,7 +342,14 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
 // 3x3 ones take the batch chunk and split count of the per-tap kernel they replace (`chunk`,
 // `splits`), the stem its own (as measured in the eighth round). HEATNET_CONV_ROWTAPS_LEGACY=1
 // brings back the S-copy pack for all, HEATNET_CONV_ROWTAPS3_LEGACY=1 for the 3x3 ones.
-constexpr int64_t kRowTapsTK = 16;
+// A lane's output channels: 8 (tenth round) measured 1.20-1.36x faster than 16 on the stem and
+// 1.05-1.10x on the 3x3 layers (one thread, the host slowing the larger tile; half of a lane's
+// sums on the stack), the same bits (a tile only picks which sums a lane makes, and the splits
+// stay: one workgroup of lanes a split either way on the stem). HEATNET_CONV_ROWTAPS_K16_LEGACY=1
+// keeps 16.
+int64_t rowtaps_tk() {
+  return round10_legacy() || detail::env_switch("HEATNET_CONV_ROWTAPS_K16_LEGACY") ? 16 : 8;
+}
 struct RowTaps {
   int sw, S, dw, pw;
   int64_t tp;  // (c, r) rows a lane
@@ -369,13 +376,14 @@ bool rowtaps_grad_weight(const Geometry& g, const Problem& pr, const Tensor& dy,
   if (rows_max < 1 || !usable(dev, pk, 0)) return false;
   const int64_t xi = g.C * g.H * g.W, yi = g.K * g.P * g.Q;
   if (stem) chunk = batch_chunk(dev.profile(), g.N, std::max({xi, yi, pk.pack_per_image()}), 1);
-  const int64_t lanes = ceil_div(g.C * g.R, rt->tp) * ceil_div(g.K, kRowTapsTK);
+  const int64_t tk = rowtaps_tk(), tp = rt->tp;
+  const int64_t lanes = ceil_div(g.C * g.R, tp) * ceil_div(g.K, tk);
   const uint32_t gx = ceil_div(lanes, kLanes);
   const int64_t rows = std::min(chunk, g.N) * g.P;
   if (stem) splits = wgrad_splits(gx, rows);
   gpu::Kernel& k = dev.kernels().get("conv2d/cpu_wgrad_rowtaps_w" + std::to_string(rt->sw) + "_s" + std::to_string(rt->S) +
                                      "_d" + std::to_string(rt->dw) + "_p" + std::to_string(rt->pw) + "_k" +
-                                     std::to_string(kRowTapsTK) + "_t" + std::to_string(rt->tp));
+                                     std::to_string(tk) + "_t" + std::to_string(tp));
   split_k_rows(dw, 0, g.N, chunk, splits, (rows + rows_max - 1) / rows_max,
                [&](int64_t n0, int64_t nb, const Bound& part, uint32_t out_off, uint32_t sp, bool) {
                  Packed xs = pack_shift(pk, x, n0, nb);

@@ -1,4 +1,4 @@
-// conv2d on the cpu-device path, tenth round: cpu_direct with its channel blocks along workgroup x
+// conv2d on the cpu-device path, tenth round. cpu_direct with its channel blocks along workgroup x
 // and its cell groups along y (flags & 4), so that llvmpipe's per-thread runs of workgroups split
 // the work by image and rows like the pack before it, computes the same sums in the same order:
 // the bits of the older order (HEATNET_CONV_BLOCKS_X_LEGACY=1) for every cpu_direct variant; the
@@ -60,4 +60,33 @@ TEST_CASE("conv2d cpu-device direct kernels with channel blocks along x give the
 TEST_CASE("conv2d cpu-device direct kernels with channel blocks along x keep their bits in batch chunks") {
   test::SmallChunks small(16384);  // at most two images a chunk
   check_blocks_x({5, 8, 16, 16, 16, 3, 3, 1, 1, 1, 1, 1, 1}, 2100);
+}
+
+// Row-taps grad-weight with 8 output channels a lane instead of 16 makes the same sums in the same
+// order: the bits of HEATNET_CONV_ROWTAPS_K16_LEGACY=1, for the stem and both 3x3 kinds, ragged
+// channel blocks, one split and several.
+TEST_CASE("conv2d cpu-device row-taps grad-weight with 8 channels a lane gives the 16-channel bits") {
+  const std::vector<ConvShape> shapes = {
+      {2, 3, 24, 24, 20, 7, 7, 2, 2, 3, 3, 1, 1}, {1, 1, 32, 32, 64, 7, 7, 2, 2, 3, 3, 1, 1},
+      {2, 12, 16, 16, 20, 3, 3, 1, 1, 1, 1, 1, 1}, {1, 16, 20, 24, 12, 3, 3, 1, 1, 2, 2, 2, 2},
+  };
+  uint32_t seed = 2300;
+  for (const char* groups : {"1", "64"}) {
+    setenv("HEATNET_WGRAD_GROUPS", groups, 1);
+    for (const ConvShape& s : shapes) {
+      INFO(std::to_string(s.N) + "x" + std::to_string(s.C) + "x" + std::to_string(s.H) + " K=" + std::to_string(s.K) +
+           " " + std::to_string(s.R) + "x" + std::to_string(s.S) + " HEATNET_WGRAD_GROUPS=" + groups);
+      const ops::Conv2dParams p{s.sh, s.sw, s.ph, s.pw, s.dh, s.dw};
+      Tensor x = Tensor::from({s.N, s.C, s.H, s.W}, test::random_floats(s.x_size(), seed += 10));
+      Tensor dy = Tensor::from({s.N, s.K, s.P(), s.Q()}, test::random_floats(s.y_size(), seed + 1));
+      Tensor w = Tensor::from({s.K, s.C, s.R, s.S}, test::random_floats(s.w_size(), seed + 2));
+      auto grad_weight = [&] {
+        return ops::conv2d_backward(dy, x, w, false, true, false, p, ConvPath::CpuDevice).grad_weight.to_vector<float>();
+      };
+      CHECK(test::same_bits_as_legacy("HEATNET_CONV_ROWTAPS_K16_LEGACY", grad_weight));
+      CHECK(test::rel_l2(grad_weight(), test::ref_conv_grad_weight(s, test::to_double(dy.to_vector<float>()),
+                                                                   test::to_double(x.to_vector<float>()))) <= 1e-5);
+    }
+  }
+  unsetenv("HEATNET_WGRAD_GROUPS");
 }
