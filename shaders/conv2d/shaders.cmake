@@ -122,3 +122,10 @@ foreach(tile "32;16" "64;16" "128;16" "256;16" "16;16" "32;8" "32;32" "64;8")
   list(GET tile 1 tc)
   heatnet_shader(NAME conv2d/cpu_wgrad_short_k${tk}_c${tc}_s8 SOURCE cpu_wgrad_short.comp DEFINES TK=${tk} TC=${tc} NSTEP=8)
 endforeach()
+# cpu_direct_short_m{TM}_n{TN}_c{NC}: 1x1 grad-input with a reduction of exactly NC channels,
+# each output channel through the whole reduction (src/ops/conv2d_cpu_taps.cpp).
+foreach(tile "128;1" "128;2" "128;4" "128;8" "64;8" "32;8" "64;4" "256;8")
+  list(GET tile 0 tm)
+  list(GET tile 1 tn)
+  heatnet_shader(NAME conv2d/cpu_direct_short_m${tm}_n${tn}_c128 SOURCE cpu_direct_short.comp DEFINES TM=${tm} TN=${tn} NC=128)
+endforeach()

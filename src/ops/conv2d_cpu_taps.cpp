@@ -133,6 +133,10 @@ ShortTile short_tile() {
   return {128, 16};
 }
 
+// cpu_direct_short's compiled reduction length (source channels) and output channels a
+// workgroup (shaders.cmake lists the tiles; column vec4s a lane: 8, or fewer on short rows).
+constexpr int64_t kShortC = 128, kShortTM = 128;
+
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
 // A convolution as the kernels see it (tap_push.glsl): source C x H x W, output K x P x Q.
@@ -267,6 +271,21 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
   return packed;
 }
 
+// 1x1 w (K x C, channel counts % 4 == 0) as C rows of K, for cpu_direct_short's grad-input:
+// pack_taps_1x1's forward layout with the roles of K and C swapped, one block (plus its zero bias row).
+Tensor weights_by_output_1x1(const Geometry& g, const Tensor& w) {
+  gpu::Device& dev = w.storage()->device();
+  Tensor packed(dev, {(g.C + 1) * g.K});
+  Bound wb = bind(w), pb = bind(packed);
+  TapPush push{};
+  push.C = u32(g.C), push.K = u32(g.K), push.R = 1, push.S = 1, push.Cp = u32(g.C);
+  push.cols = u32(g.K / 4), push.off0 = wb.off, push.off1 = 0, push.off2 = pb.off, push.flags = 0;
+  gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_1x1");
+  dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), wb.span, pb.span}, push,
+                        {ceil_div(g.C / 4, kLanes), 2, 1});
+  return packed;
+}
+
 // out = conv(src, packed weights) as `pr` describes; out is N x K x P x Q.
 bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, const Tensor* bias,
             const Tensor& out, bool dgrad) {
@@ -274,7 +293,8 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   pr.exact_c = !dgrad && pr.C % 4 != 0 && pr.R * pr.S > 1 && !taps_legacy() && !flatk_legacy();
   if (!usable(dev, pr, pr.exact_c ? pr.CRS4() / 4 : (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
   DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.exact_c);
-  const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
+  int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn);
+  const int64_t out_img = pr.K * pr.P * pr.Q;
   // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
   // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid
   // cpu_direct is 1.6-1.9x faster than cpu_tile, so only the legacy kernels keep the rule.
@@ -292,13 +312,25 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   if (raw && tile.tm == 32 && !std::getenv("HEATNET_CONV_TILE") && !round7_legacy() &&
       !detail::env_switch("HEATNET_CONV_RAWTILE_LEGACY"))
     tile.tm = 16;
-  Tensor wp = raw ? Tensor() : pack_taps(g, pr, w, bias, dgrad, tile.tm);
+  // 1x1 grad-input whose reduction is exactly kShortC channels (1x1 512->128), not RAW_W:
+  // cpu_direct_short over w^T, the loop turned round (the same bits), kShortTM output channels a
+  // workgroup unless HEATNET_CONV_TILE says; HEATNET_CONV_DSHORT_LEGACY=1 keeps cpu_direct_va_1x1.
+  const bool short_c = dgrad && one_tap && !raw && !taps_legacy() && !vecout_legacy() && pr.C == kShortC &&
+                       pr.K % 4 == 0 && pr.Q % 4 == 0 && bind(out).off % 4 == 0 && bind(w).off % 4 == 0 &&
+                       !detail::env_switch("HEATNET_CONV_DSHORT_LEGACY");
+  if (short_c && !std::getenv("HEATNET_CONV_TILE")) {
+    tile = {kShortTM, pr.Q4v() >= 8 ? 8 : pr.Q4v() >= 4 ? 4 : pr.Q4v() >= 2 ? 2 : 1};
+    cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn);
+  }
+  Tensor wp = raw ? Tensor() : short_c ? weights_by_output_1x1(g, w) : pack_taps(g, pr, w, bias, dgrad, tile.tm);
   // vec4 stores: whole rows of 4-aligned columns in every chunk's binding. Measured 1.06-1.7x
   // faster on the 1x1 and flat-K kernels, 0.7-0.9x on the flat-tap (3x3) kernel, which keeps
   // float stores.
   const bool vec_out = !taps_legacy() && !vecout_legacy() && (one_tap || pr.exact_c) && pr.Q % 4 == 0 &&
                        bind(out).off % 4 == 0;
   gpu::Kernel& k =
+      short_c ? dev.kernels().get("conv2d/cpu_direct_short_m" + std::to_string(tile.tm) + "_n" + std::to_string(tile.tn) +
+                                  "_c" + std::to_string(kShortC)) :
       dev.kernels().get(std::string("conv2d/cpu_direct_") +
                         (vec_out ? "v" : "") +
                         (taps_legacy() ? "" : pr.exact_c ? "k_" : raw ? (dgrad ? "rd_" : "ra_") : one_tap ? "a_" : "f_") +

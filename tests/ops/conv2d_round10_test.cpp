@@ -1,7 +1,9 @@
-// conv2d on the cpu-device path, tenth round (1x1 layers): grad-weight over split slices of
-// exactly 8 column-vec4 pairs with the loop turned round (cpu_wgrad_short) adds the same products
-// in the same order as cpu_wgrad_wdv64w, so its bits (HEATNET_CONV_WSHORT_LEGACY=1 brings that
-// back), and matches the double reference.
+// conv2d on the cpu-device path, tenth round (1x1 layers), loops turned round: grad-weight over
+// split slices of exactly 8 column-vec4 pairs (cpu_wgrad_short) adds the same products in the
+// same order as cpu_wgrad_wdv64w, grad-input reducing over exactly 128 channels
+// (cpu_direct_short) the same as cpu_direct_va_1x1, so each keeps the bits of the kernel its
+// switch brings back (HEATNET_CONV_WSHORT_LEGACY, HEATNET_CONV_DSHORT_LEGACY), and both match the
+// double reference.
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -42,6 +44,9 @@ struct Problem {
         x(Tensor::from({s.N, s.C, s.H, s.W}, test::random_floats(s.x_size(), seed))),
         w(Tensor::from({s.K, s.C, s.R, s.S}, test::random_floats(s.w_size(), seed + 1))),
         dy(Tensor::from({s.N, s.K, s.P(), s.Q()}, test::random_floats(s.y_size(), seed + 3))) {}
+  std::vector<float> grad_input() const {
+    return ops::conv2d_backward(dy, x, w, true, false, false, p, ConvPath::CpuDevice).grad_input.to_vector<float>();
+  }
   std::vector<float> grad_weight() const {
     return ops::conv2d_backward(dy, x, w, false, true, false, p, ConvPath::CpuDevice).grad_weight.to_vector<float>();
   }
@@ -69,4 +74,26 @@ TEST_CASE("conv2d cpu-device short 1x1 grad-weight gives the step-loop kernel's 
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_WSHORT_LEGACY", [&] { return pr.grad_weight(); }));
   // Repeatable.
   CHECK(pr.grad_weight() == pr.grad_weight());
+}
+
+// Grad-input reducing over exactly 128 channels (the forward's K), outputs in blocks of 128
+// channels: ragged blocks (C = 64, 136), rows of 8, 4, 3, 2 and 1 column vec4s (every compiled
+// column count), a batch of 2, batch chunks.
+TEST_CASE("conv2d cpu-device short 1x1 grad-input gives the channel-loop kernel's bits") {
+  const std::vector<ConvShape> shapes = {
+      {2, 64, 8, 32, 128, 1, 1}, {1, 136, 4, 16, 128, 1, 1}, {1, 32, 6, 12, 128, 1, 1},
+      {1, 8, 8, 8, 128, 1, 1},   {1, 16, 4, 4, 128, 1, 1},   {1, 256, 8, 32, 128, 1, 1},
+  };
+  uint32_t seed = 2400;
+  for (const ConvShape& s : shapes) {
+    INFO(describe(s));
+    Problem pr(s, seed += 10);
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_DSHORT_LEGACY", [&] { return pr.grad_input(); }));
+    const std::vector<double> ref =
+        test::ref_conv_grad_input(s, test::to_double(pr.dy.to_vector<float>()), test::to_double(pr.w.to_vector<float>()));
+    CHECK(test::rel_l2(pr.grad_input(), ref) <= 1e-5);
+  }
+  test::SmallChunks small(8192);
+  Problem pr({3, 16, 4, 8, 128, 1, 1}, 2500);  // dy: 4096 floats an image
+  CHECK(test::same_bits_as_legacy("HEATNET_CONV_DSHORT_LEGACY", [&] { return pr.grad_input(); }));
 }
