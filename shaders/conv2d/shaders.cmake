@@ -117,10 +117,11 @@ foreach(t "2;7;1;3;3" "1;3;1;1;5" "1;3;2;2;5")
 endforeach()
 # cpu_wgrad_short_k{TK}_c{TC}_s{NSTEP}: 1x1 grad-weight over split slices of exactly NSTEP
 # column-vec4 pairs, each channel's sums through the whole slice (src/ops/conv2d_cpu_taps.cpp).
-foreach(tile "32;16" "64;16" "128;16" "256;16" "16;16" "32;8" "32;32" "64;8")
+foreach(tile "32;16;8" "64;16;8" "128;16;8" "256;16;8" "32;8;8" "64;8;8" "128;8;8")
   list(GET tile 0 tk)
   list(GET tile 1 tc)
-  heatnet_shader(NAME conv2d/cpu_wgrad_short_k${tk}_c${tc}_s8 SOURCE cpu_wgrad_short.comp DEFINES TK=${tk} TC=${tc} NSTEP=8)
+  list(GET tile 2 ns)
+  heatnet_shader(NAME conv2d/cpu_wgrad_short_k${tk}_c${tc}_s${ns} SOURCE cpu_wgrad_short.comp DEFINES TK=${tk} TC=${tc} NSTEP=${ns})
 endforeach()
 # cpu_direct_short_m{TM}_n{TN}_c{NC}: 1x1 grad-input with a reduction of exactly NC channels,
 # each output channel through the whole reduction (src/ops/conv2d_cpu_taps.cpp).

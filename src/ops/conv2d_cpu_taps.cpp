@@ -117,15 +117,18 @@ int64_t wgrad_splits(int64_t groups, int64_t rows) {
   return std::clamp<int64_t>(ceil_div(wgrad_groups_wanted(), groups), 1, std::max<int64_t>(1, rows / 8));
 }
 
-// cpu_wgrad_short's compiled slice length (column-vec4 pairs) and tiles (shaders.cmake);
-// HEATNET_WSHORT_TILE="k32_c16" picks another compiled one, for tuning. On 1x1 2048->2048 @8x8
-// b1, against k128_c16: k32_c16 0.87-0.88x, k64_c16 0.94x, k256_c16 1.00-1.03x (a lane's x
-// operands, gathered once, serve more channels; 32 workgroups stay enough for the threads).
-constexpr int64_t kShortSteps = 8;
+// cpu_wgrad_short's compiled slice lengths (column-vec4 pairs) and their tiles (shaders.cmake;
+// {0, 0}: none); HEATNET_WSHORT_TILE="k32_c16" picks another compiled one, for tuning. On 1x1
+// 2048->2048 @8x8 b1 (8 steps), against k128_c16: k32_c16 0.87-0.88x, k64_c16 0.94x, k256_c16
+// 1.00-1.03x (a lane's x operands, gathered once, serve more channels; 32 workgroups stay
+// enough for the threads). Not taken: 32 steps (1x1 512->128 @32x32 b1, 2048->2048 @8x8 b4;
+// k128_c8) measured 1.02-1.30x in 13 launches but 0.71-0.87x in 2 (the new kernel alone slow
+// in those processes); 64 steps (512->128 b4) 0.96-1.04x.
 struct ShortTile {
   int64_t tk, tc;
 };
-ShortTile short_tile() {
+ShortTile short_tile(int64_t steps) {
+  if (steps != 8) return {0, 0};
   if (const char* e = std::getenv("HEATNET_WSHORT_TILE")) {
     ShortTile t{};
     if (std::sscanf(e, "k%" SCNd64 "_c%" SCNd64, &t.tk, &t.tc) == 2) return t;
@@ -472,14 +475,10 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const bool part_t = !vec_part && !taps_legacy() && !wcols_legacy() && dev.profile().int64 && !store64_legacy() &&
                       g.K % 4 == 0 && tile.tk % 4 == 0 && !detail::env_switch("HEATNET_CONV_PART_T_LEGACY");
   gpu::Kernel* kt = part_t ? &dev.kernels().get(pre + "t64" + tname) : nullptr;
-  // 1x1 slices of exactly kShortSteps column-vec4 pairs (1x1 2048->2048 @8x8 at batch 1): the
-  // loop turned round, each channel's sums through the whole slice (cpu_wgrad_short, the same
-  // bits as kw); HEATNET_CONV_WSHORT_LEGACY=1 keeps kw.
-  const ShortTile st = short_tile();
-  gpu::Kernel* ks = kw && g.R == 1 && g.S == 1 && !detail::env_switch("HEATNET_CONV_WSHORT_LEGACY")
-                        ? &dev.kernels().get("conv2d/cpu_wgrad_short_k" + std::to_string(st.tk) + "_c" +
-                                             std::to_string(st.tc) + "_s" + std::to_string(kShortSteps))
-                        : nullptr;
+  // 1x1 slices of 8 column-vec4 pairs (1x1 2048->2048 @8x8 at batch 1): the loop
+  // turned round, each channel's sums through the whole slice (cpu_wgrad_short, the same bits as
+  // kw); HEATNET_CONV_WSHORT_LEGACY=1 keeps kw.
+  const bool short_ok = kw && g.R == 1 && g.S == 1 && q4 % 2 == 0 && !detail::env_switch("HEATNET_CONV_WSHORT_LEGACY");
   const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
   const uint32_t gy = lane_k ? 1 : u32(kblocks);
   const int64_t rows = std::min(chunk, g.N) * g.P;
@@ -492,9 +491,12 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
             TapPush push = pr.push();
             push.N = u32(nb), push.off0 = yb.off, push.off1 = xs.b.off, push.off2 = out_off;
             push.split_rows = ceil_div(nb * g.P, sp);
-            if (ks && !transposed && out_off % 8 == 0 && nb * g.P == int64_t(push.split_rows) * sp &&
-                push.split_rows * q4 == 2 * kShortSteps) {
-              dev.stream().dispatch(*ks,
+            const int64_t steps = push.split_rows * q4 / 2;
+            const ShortTile st = short_tile(steps);
+            if (short_ok && st.tk && !transposed && out_off % 8 == 0 && nb * g.P == int64_t(push.split_rows) * sp) {
+              gpu::Kernel& ks = dev.kernels().get("conv2d/cpu_wgrad_short_k" + std::to_string(st.tk) + "_c" +
+                                                  std::to_string(st.tc) + "_s" + std::to_string(steps));
+              dev.stream().dispatch(ks,
                                     {gpu::texel(yb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
                                      gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT), part.span},
                                     push, {ceil_div(g.C, st.tc * kLanes), ceil_div(g.K, st.tk), sp});

@@ -26,7 +26,8 @@ namespace {
 // past C (C = 24, 40), slices of other lengths (12x12, 32x32, 16x16: the step-loop kernel).
 const std::vector<ConvShape> kShapes = {
     {1, 64, 8, 8, 80, 1, 1},  {2, 24, 8, 8, 40, 1, 1},   {1, 40, 4, 16, 36, 1, 1}, {1, 16, 16, 16, 24, 1, 1, 2, 2},
-    {1, 16, 12, 12, 8, 1, 1}, {2, 32, 32, 32, 16, 1, 1}, {1, 8, 8, 8, 8, 1, 1},
+    {1, 16, 12, 12, 8, 1, 1}, {2, 32, 32, 32, 16, 1, 1}, {1, 8, 8, 8, 8, 1, 1},  {1, 32, 8, 32, 40, 1, 1},  // 32 steps: the step-loop kernel
+    {1, 16, 16, 4, 16, 1, 1},  // Q4v = 1: not the new kernel
 };
 
 std::string describe(const ConvShape& s) {
@@ -56,8 +57,8 @@ struct Problem {
 
 TEST_CASE("conv2d cpu-device short 1x1 grad-weight gives the step-loop kernel's bits") {
   uint32_t seed = 2200;
-  for (const char* tile : {"k128_c16", "k32_c16", "k64_c8", "k32_c32"}) {
-    setenv("HEATNET_WSHORT_TILE", tile, 1);
+  for (const char* tile : {"", "k128_c16", "k64_c8", "k128_c8"}) {
+    setenv("HEATNET_WSHORT_TILE", tile, 1);  // "": the defaults
     for (const ConvShape& s : kShapes) {
       INFO(describe(s) << " " << tile);
       Problem pr(s, seed += 10);
@@ -68,6 +69,13 @@ TEST_CASE("conv2d cpu-device short 1x1 grad-weight gives the step-loop kernel's 
     }
   }
   unsetenv("HEATNET_WSHORT_TILE");
+  // One split of 4 rows of 4 vec4s over 2 images (rows and images wrapping inside the slice).
+  setenv("HEATNET_WGRAD_GROUPS", "1", 1);
+  {
+    Problem pr({2, 16, 2, 16, 24, 1, 1}, 2290);
+    CHECK(test::same_bits_as_legacy("HEATNET_CONV_WSHORT_LEGACY", [&] { return pr.grad_weight(); }));
+  }
+  unsetenv("HEATNET_WGRAD_GROUPS");
   // Batch chunks of one image, each chunk's slice added to the previous ones (ACCUMULATE).
   test::SmallChunks small(8192);
   Problem pr({3, 32, 8, 8, 32, 1, 1}, 2300);
