@@ -108,6 +108,9 @@ bool round8_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CON
 // HEATNET_CONV_ROUND9_LEGACY=1 (or an earlier round's switch) sets both switches of the ninth
 // round (QPACK, ROWTAPS3: the 3x3 weight pack and grad-weight), for whole-round before/after runs.
 bool round9_legacy() { return round8_legacy() || detail::env_switch("HEATNET_CONV_ROUND9_LEGACY"); }
+// HEATNET_CONV_ROUND10_LEGACY=1 (or an earlier round's switch) sets both switches of the tenth
+// round (WSHORT, DSHORT: the 1x1 loops turned round), for whole-round before/after runs.
+bool round10_legacy() { return round9_legacy() || detail::env_switch("HEATNET_CONV_ROUND10_LEGACY"); }
 int64_t wgrad_groups_wanted() {
   if (const char* e = std::getenv("HEATNET_WGRAD_GROUPS")) return std::max<int64_t>(1, std::atoll(e));
   return 32;
@@ -320,7 +323,7 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   // workgroup unless HEATNET_CONV_TILE says; HEATNET_CONV_DSHORT_LEGACY=1 keeps cpu_direct_va_1x1.
   const bool short_c = dgrad && one_tap && !raw && !taps_legacy() && !vecout_legacy() && pr.C == kShortC &&
                        pr.K % 4 == 0 && pr.Q % 4 == 0 && bind(out).off % 4 == 0 && bind(w).off % 4 == 0 &&
-                       !detail::env_switch("HEATNET_CONV_DSHORT_LEGACY");
+                       !round10_legacy() && !detail::env_switch("HEATNET_CONV_DSHORT_LEGACY");
   if (short_c && !std::getenv("HEATNET_CONV_TILE")) {
     tile = {kShortTM, pr.Q4v() >= 8 ? 8 : pr.Q4v() >= 4 ? 4 : pr.Q4v() >= 2 ? 2 : 1};
     cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn);
@@ -478,7 +481,8 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   // 1x1 slices of 8 column-vec4 pairs (1x1 2048->2048 @8x8 at batch 1): the loop
   // turned round, each channel's sums through the whole slice (cpu_wgrad_short, the same bits as
   // kw); HEATNET_CONV_WSHORT_LEGACY=1 keeps kw.
-  const bool short_ok = kw && g.R == 1 && g.S == 1 && q4 % 2 == 0 && !detail::env_switch("HEATNET_CONV_WSHORT_LEGACY");
+  const bool short_ok = kw && g.R == 1 && g.S == 1 && q4 % 2 == 0 && !round10_legacy() &&
+                        !detail::env_switch("HEATNET_CONV_WSHORT_LEGACY");
   const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
   const uint32_t gy = lane_k ? 1 : u32(kblocks);
   const int64_t rows = std::min(chunk, g.N) * g.P;

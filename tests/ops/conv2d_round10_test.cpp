@@ -105,3 +105,10 @@ TEST_CASE("conv2d cpu-device short 1x1 grad-input gives the channel-loop kernel'
   Problem pr({3, 16, 4, 8, 128, 1, 1}, 2500);  // dy: 4096 floats an image
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_DSHORT_LEGACY", [&] { return pr.grad_input(); }));
 }
+
+// The round's switch brings back both old kernels (the same bits).
+TEST_CASE("conv2d cpu-device tenth round switch gives the old kernels' bits") {
+  Problem wg({1, 64, 8, 8, 80, 1, 1}, 2600), gi({1, 32, 8, 32, 128, 1, 1}, 2610);
+  CHECK(test::same_bits_as_legacy("HEATNET_CONV_ROUND10_LEGACY", [&] { return wg.grad_weight(); }));
+  CHECK(test::same_bits_as_legacy("HEATNET_CONV_ROUND10_LEGACY", [&] { return gi.grad_input(); }));
+}
