@@ -115,10 +115,9 @@ foreach(t "2;7;1;3;3" "1;3;1;1;5" "1;3;2;2;5")
   heatnet_shader(NAME conv2d/cpu_wgrad_rowtaps_w${sw}_s${s}_d${dw}_p${pw}_k16_t${tp} SOURCE cpu_wgrad_rowtaps.comp
                  DEFINES SW=${sw} NS=${s} DW=${dw} PW=${pw} TK=16 TP=${tp})
 endforeach()
-# cpu_wgrad_short_k{TK}_c{TC}_s{NSTEP}: 1x1 grad-weight over split slices of exactly NSTEP (8, 32)
+# cpu_wgrad_short_k{TK}_c{TC}_s{NSTEP}: 1x1 grad-weight over split slices of exactly NSTEP
 # column-vec4 pairs, each channel's sums through the whole slice (src/ops/conv2d_cpu_taps.cpp).
-foreach(tile "32;16;8" "64;16;8" "128;16;8" "256;16;8" "32;8;8" "64;8;8" "128;8;8" "128;8;32" "128;16;32"
-        "64;8;32")
+foreach(tile "32;16;8" "64;16;8" "128;16;8" "256;16;8" "32;8;8" "64;8;8" "128;8;8")
   list(GET tile 0 tk)
   list(GET tile 1 tc)
   list(GET tile 2 ns)

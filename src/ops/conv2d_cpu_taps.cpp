@@ -124,20 +124,19 @@ int64_t wgrad_splits(int64_t groups, int64_t rows) {
 // {0, 0}: none); HEATNET_WSHORT_TILE="k32_c16" picks another compiled one, for tuning. On 1x1
 // 2048->2048 @8x8 b1 (8 steps), against k128_c16: k32_c16 0.87-0.88x, k64_c16 0.94x, k256_c16
 // 1.00-1.03x (a lane's x operands, gathered once, serve more channels; 32 workgroups stay
-// enough for the threads). 32 steps (1x1 512->128 @32x32 b1, 2048->2048 @8x8 b4): k128_c8 (twice
-// the x of k128_c16 a lane holds, which measured 0.88-0.90x of it; k64_c8 0.91-0.92x). Not taken:
-// 64 steps (512->128 b4, k128_c8) 0.96-1.04x, and processes that had run it ran the 32-step
-// kernel slow in 2 of 6 launches (0.71-0.87x; without it none slow in 9).
+// enough for the threads). Not taken: 32 steps (1x1 512->128 @32x32 b1, 2048->2048 @8x8 b4;
+// k128_c8) measured 1.02-1.30x in 13 launches but 0.71-0.87x in 2 (the new kernel alone slow
+// in those processes); 64 steps (512->128 b4) 0.96-1.04x.
 struct ShortTile {
   int64_t tk, tc;
 };
 ShortTile short_tile(int64_t steps) {
-  if (steps != 8 && steps != 32) return {0, 0};
+  if (steps != 8) return {0, 0};
   if (const char* e = std::getenv("HEATNET_WSHORT_TILE")) {
     ShortTile t{};
     if (std::sscanf(e, "k%" SCNd64 "_c%" SCNd64, &t.tk, &t.tc) == 2) return t;
   }
-  return {128, steps == 8 ? 16 : 8};
+  return {128, 16};
 }
 
 // cpu_direct_short's compiled reduction length (source channels) and output channels a
@@ -479,7 +478,7 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const bool part_t = !vec_part && !taps_legacy() && !wcols_legacy() && dev.profile().int64 && !store64_legacy() &&
                       g.K % 4 == 0 && tile.tk % 4 == 0 && !detail::env_switch("HEATNET_CONV_PART_T_LEGACY");
   gpu::Kernel* kt = part_t ? &dev.kernels().get(pre + "t64" + tname) : nullptr;
-  // 1x1 slices of 8 or 32 column-vec4 pairs (1x1 2048->2048 @8x8 at batch 1: 8): the loop
+  // 1x1 slices of 8 column-vec4 pairs (1x1 2048->2048 @8x8 at batch 1): the loop
   // turned round, each channel's sums through the whole slice (cpu_wgrad_short, the same bits as
   // kw); HEATNET_CONV_WSHORT_LEGACY=1 keeps kw.
   const bool short_ok = kw && g.R == 1 && g.S == 1 && q4 % 2 == 0 && !round10_legacy() &&

@@ -1,5 +1,5 @@
 // conv2d on the cpu-device path, tenth round (1x1 layers), loops turned round: grad-weight over
-// split slices of exactly 8 or 32 column-vec4 pairs (cpu_wgrad_short) adds the same products in the
+// split slices of exactly 8 column-vec4 pairs (cpu_wgrad_short) adds the same products in the
 // same order as cpu_wgrad_wdv64w, grad-input reducing over exactly 128 channels
 // (cpu_direct_short) the same as cpu_direct_va_1x1, so each keeps the bits of the kernel its
 // switch brings back (HEATNET_CONV_WSHORT_LEGACY, HEATNET_CONV_DSHORT_LEGACY), and both match the
@@ -22,13 +22,12 @@ using heatnet::test::ConvShape;
 namespace {
 
 // 1x1 layers: 8x8 (one slice of 8 rows of 2 vec4s at batch 1, two at batch 2), 4x16 (8 steps
-// over 4 rows of 4 vec4s), 8x32 and 32x32 (slices of 32 steps: one, eight), stride 2 (a pack),
-// ragged 32- and 16-channel blocks and column groups past C (C = 24, 40), and Q4v odd (12x12)
-// or 1 (16x4): the step-loop kernel.
+// over 4 rows of 4 vec4s), stride 2 (a pack), ragged 32- and 16-channel blocks and column groups
+// past C (C = 24, 40), slices of other lengths (12x12, 32x32, 16x16: the step-loop kernel).
 const std::vector<ConvShape> kShapes = {
     {1, 64, 8, 8, 80, 1, 1},  {2, 24, 8, 8, 40, 1, 1},   {1, 40, 4, 16, 36, 1, 1}, {1, 16, 16, 16, 24, 1, 1, 2, 2},
-    {1, 16, 12, 12, 8, 1, 1}, {2, 32, 32, 32, 16, 1, 1}, {1, 8, 8, 8, 8, 1, 1},    {1, 32, 8, 32, 40, 1, 1},
-    {1, 16, 16, 4, 16, 1, 1},
+    {1, 16, 12, 12, 8, 1, 1}, {2, 32, 32, 32, 16, 1, 1}, {1, 8, 8, 8, 8, 1, 1},  {1, 32, 8, 32, 40, 1, 1},  // 32 steps: the step-loop kernel
+    {1, 16, 16, 4, 16, 1, 1},  // Q4v = 1: not the new kernel
 };
 
 std::string describe(const ConvShape& s) {
@@ -70,12 +69,10 @@ TEST_CASE("conv2d cpu-device short 1x1 grad-weight gives the step-loop kernel's 
     }
   }
   unsetenv("HEATNET_WSHORT_TILE");
-  // One split of 4 rows of 4 vec4s over 2 images, and of 32 rows of 2 vec4s over 4 (32 steps):
-  // rows and images wrapping inside the slice.
+  // One split of 4 rows of 4 vec4s over 2 images (rows and images wrapping inside the slice).
   setenv("HEATNET_WGRAD_GROUPS", "1", 1);
-  for (const ConvShape& s : {ConvShape{2, 16, 2, 16, 24, 1, 1}, ConvShape{4, 16, 8, 8, 24, 1, 1}}) {
-    INFO(describe(s));
-    Problem pr(s, 2290);
+  {
+    Problem pr({2, 16, 2, 16, 24, 1, 1}, 2290);
     CHECK(test::same_bits_as_legacy("HEATNET_CONV_WSHORT_LEGACY", [&] { return pr.grad_weight(); }));
   }
   unsetenv("HEATNET_WGRAD_GROUPS");
