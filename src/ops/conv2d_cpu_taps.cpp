@@ -125,8 +125,9 @@ int64_t wgrad_splits(int64_t groups, int64_t rows) {
 // 2048->2048 @8x8 b1 (8 steps), against k128_c16: k32_c16 0.87-0.88x, k64_c16 0.94x, k256_c16
 // 1.00-1.03x (a lane's x operands, gathered once, serve more channels; 32 workgroups stay
 // enough for the threads). Not taken: 32 steps (1x1 512->128 @32x32 b1, 2048->2048 @8x8 b4;
-// k128_c8) measured 1.02-1.30x in 13 launches but 0.71-0.87x in 2 (the new kernel alone slow
-// in those processes); 64 steps (512->128 b4) 0.96-1.04x.
+// k128_c8) measured 1.02-1.52x in most launches but 0.71-0.93x in 4 of 25 (2 of 3 whole bench
+// runs: the new kernel alone slow in those processes, 80-83 against 52 ms); 64 steps (512->128
+// b4) 0.96-1.04x.
 struct ShortTile {
   int64_t tk, tc;
 };
