@@ -85,12 +85,14 @@ TEST_CASE("conv2d cpu-device short 1x1 grad-weight gives the step-loop kernel's 
 }
 
 // Grad-input reducing over exactly 128 channels (the forward's K), outputs in blocks of 128
-// channels: ragged blocks (C = 64, 136), rows of 8, 4, 3, 2 and 1 column vec4s (every compiled
-// column count), a batch of 2, batch chunks.
+// channels: ragged blocks (C = 64, 136, 8), rows of 8, 4, 3, 2 and 1 column vec4s (every column
+// count the host picks), batches; more than 16 output cells each (fewer take RAW_W instead), and
+// one with 16 (RAW_W); batch chunks.
 TEST_CASE("conv2d cpu-device short 1x1 grad-input gives the channel-loop kernel's bits") {
   const std::vector<ConvShape> shapes = {
-      {2, 64, 8, 32, 128, 1, 1}, {1, 136, 4, 16, 128, 1, 1}, {1, 32, 6, 12, 128, 1, 1},
-      {1, 8, 8, 8, 128, 1, 1},   {1, 16, 4, 4, 128, 1, 1},   {1, 256, 8, 32, 128, 1, 1},
+      {2, 64, 8, 32, 128, 1, 1}, {3, 136, 4, 16, 128, 1, 1}, {3, 32, 6, 12, 128, 1, 1},
+      {3, 8, 8, 8, 128, 1, 1},   {5, 16, 4, 4, 128, 1, 1},   {1, 256, 8, 32, 128, 1, 1},
+      {2, 16, 8, 8, 128, 1, 1},
   };
   uint32_t seed = 2400;
   for (const ConvShape& s : shapes) {
@@ -102,7 +104,7 @@ TEST_CASE("conv2d cpu-device short 1x1 grad-input gives the channel-loop kernel'
     CHECK(test::rel_l2(pr.grad_input(), ref) <= 1e-5);
   }
   test::SmallChunks small(8192);
-  Problem pr({3, 16, 4, 8, 128, 1, 1}, 2500);  // dy: 4096 floats an image
+  Problem pr({6, 16, 4, 8, 128, 1, 1}, 2500);  // dy: 4096 floats an image
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_DSHORT_LEGACY", [&] { return pr.grad_input(); }));
 }
 
