@@ -117,3 +117,18 @@ foreach(t "2;7;1;3;3" "1;3;1;1;5" "1;3;2;2;5")
                    DEFINES SW=${sw} NS=${s} DW=${dw} PW=${pw} TK=${tk} TP=${tp})
   endforeach()
 endforeach()
+# cpu_wgrad_short_k{TK}_c{TC}_s{NSTEP}: 1x1 grad-weight over split slices of exactly NSTEP
+# column-vec4 pairs, each channel's sums through the whole slice (src/ops/conv2d_cpu_taps.cpp).
+foreach(tile "32;16;8" "64;16;8" "128;16;8" "256;16;8" "32;8;8" "64;8;8" "128;8;8")
+  list(GET tile 0 tk)
+  list(GET tile 1 tc)
+  list(GET tile 2 ns)
+  heatnet_shader(NAME conv2d/cpu_wgrad_short_k${tk}_c${tc}_s${ns} SOURCE cpu_wgrad_short.comp DEFINES TK=${tk} TC=${tc} NSTEP=${ns})
+endforeach()
+# cpu_direct_short_m{TM}_n{TN}_c{NC}: 1x1 grad-input with a reduction of exactly NC channels,
+# each output channel through the whole reduction (src/ops/conv2d_cpu_taps.cpp).
+foreach(tile "128;1" "128;2" "128;4" "128;8" "64;8" "32;8" "64;4" "256;8")
+  list(GET tile 0 tm)
+  list(GET tile 1 tn)
+  heatnet_shader(NAME conv2d/cpu_direct_short_m${tm}_n${tn}_c128 SOURCE cpu_direct_short.comp DEFINES TM=${tm} TN=${tn} NC=128)
+endforeach()

@@ -115,8 +115,9 @@ bool round8_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CON
 // HEATNET_CONV_ROUND9_LEGACY=1 (or an earlier round's switch) sets both switches of the ninth
 // round (QPACK, ROWTAPS3: the 3x3 weight pack and grad-weight), for whole-round before/after runs.
 bool round9_legacy() { return round8_legacy() || detail::env_switch("HEATNET_CONV_ROUND9_LEGACY"); }
-// HEATNET_CONV_ROUND10_LEGACY=1 (or an earlier round's switch) sets the tenth round's switch
-// (BLOCKS_X: cpu_direct's channel blocks along x), for whole-round before/after runs.
+// HEATNET_CONV_ROUND10_LEGACY=1 (or an earlier round's switch) sets every switch of the tenth
+// round (BLOCKS_X: cpu_direct's channel blocks along x; TILE3, ROWTAPS_K16: the 3x3 and stem
+// tiles; WSHORT, DSHORT: the 1x1 loops turned round), for whole-round before/after runs.
 bool round10_legacy() { return round9_legacy() || detail::env_switch("HEATNET_CONV_ROUND10_LEGACY"); }
 int64_t wgrad_groups_wanted() {
   if (const char* e = std::getenv("HEATNET_WGRAD_GROUPS")) return std::max<int64_t>(1, std::atoll(e));
@@ -126,6 +127,30 @@ int64_t wgrad_groups_wanted() {
 int64_t wgrad_splits(int64_t groups, int64_t rows) {
   return std::clamp<int64_t>(ceil_div(wgrad_groups_wanted(), groups), 1, std::max<int64_t>(1, rows / 8));
 }
+
+// cpu_wgrad_short's compiled slice lengths (column-vec4 pairs) and their tiles (shaders.cmake;
+// {0, 0}: none); HEATNET_WSHORT_TILE="k32_c16" picks another compiled one, for tuning. On 1x1
+// 2048->2048 @8x8 b1 (8 steps), against k128_c16: k32_c16 0.87-0.88x, k64_c16 0.94x, k256_c16
+// 1.00-1.03x (a lane's x operands, gathered once, serve more channels; 32 workgroups stay
+// enough for the threads). Not taken: 32 steps (1x1 512->128 @32x32 b1, 2048->2048 @8x8 b4;
+// k128_c8) measured 1.02-1.52x in most launches but 0.71-0.93x in 4 of 25 (2 of 3 whole bench
+// runs: the new kernel alone slow in those processes, 80-83 against 52 ms); 64 steps (512->128
+// b4) 0.96-1.04x.
+struct ShortTile {
+  int64_t tk, tc;
+};
+ShortTile short_tile(int64_t steps) {
+  if (steps != 8) return {0, 0};
+  if (const char* e = std::getenv("HEATNET_WSHORT_TILE")) {
+    ShortTile t{};
+    if (std::sscanf(e, "k%" SCNd64 "_c%" SCNd64, &t.tk, &t.tc) == 2) return t;
+  }
+  return {128, 16};
+}
+
+// cpu_direct_short's compiled reduction length (source channels) and output channels a
+// workgroup (shaders.cmake lists the tiles; column vec4s a lane: 8, or fewer on short rows).
+constexpr int64_t kShortC = 128, kShortTM = 128;
 
 int64_t round4(int64_t v) { return (v + 3) / 4 * 4; }
 
@@ -261,6 +286,21 @@ Tensor pack_taps(const Geometry& g, const Problem& pr, const Tensor& w, const Te
   return packed;
 }
 
+// 1x1 w (K x C, channel counts % 4 == 0) as C rows of K, for cpu_direct_short's grad-input:
+// pack_taps_1x1's forward layout with the roles of K and C swapped, one block (plus its zero bias row).
+Tensor weights_by_output_1x1(const Geometry& g, const Tensor& w) {
+  gpu::Device& dev = w.storage()->device();
+  Tensor packed(dev, {(g.C + 1) * g.K});
+  Bound wb = bind(w), pb = bind(packed);
+  TapPush push{};
+  push.C = u32(g.C), push.K = u32(g.K), push.R = 1, push.S = 1, push.Cp = u32(g.C);
+  push.cols = u32(g.K / 4), push.off0 = wb.off, push.off1 = 0, push.off2 = pb.off, push.flags = 0;
+  gpu::Kernel& k = dev.kernels().get("conv2d/pack_taps_1x1");
+  dev.stream().dispatch(k, {gpu::texel(wb.span, VK_FORMAT_R32G32B32A32_SFLOAT), wb.span, pb.span}, push,
+                        {ceil_div(g.C / 4, kLanes), 2, 1});
+  return packed;
+}
+
 // out = conv(src, packed weights) as `pr` describes; out is N x K x P x Q.
 bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, const Tensor* bias,
             const Tensor& out, bool dgrad) {
@@ -268,7 +308,8 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   pr.exact_c = !dgrad && pr.C % 4 != 0 && pr.R * pr.S > 1 && !taps_legacy() && !flatk_legacy();
   if (!usable(dev, pr, pr.exact_c ? pr.CRS4() / 4 : (pr.Cp() / 4) * (pr.R * pr.S + pr.R + 1))) return false;
   DirectTile tile = direct_tile(pr.K, pr.Q4v(), pr.exact_c, pr.R == 1 && pr.S == 1);
-  const int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn), out_img = pr.K * pr.P * pr.Q;
+  int64_t cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn);
+  const int64_t out_img = pr.K * pr.P * pr.Q;
   // Few output pixels and a long reduction (1x1 2048->2048 at 8x8, one image): the older
   // cpu_tile measured 1.6x faster there with the legacy weight pack; with pack_taps_grid
   // cpu_direct is 1.6-1.9x faster than cpu_tile, so only the legacy kernels keep the rule.
@@ -286,13 +327,25 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   if (raw && tile.tm == 32 && !std::getenv("HEATNET_CONV_TILE") && !round7_legacy() &&
       !detail::env_switch("HEATNET_CONV_RAWTILE_LEGACY"))
     tile.tm = 16;
-  Tensor wp = raw ? Tensor() : pack_taps(g, pr, w, bias, dgrad, tile.tm);
+  // 1x1 grad-input whose reduction is exactly kShortC channels (1x1 512->128), not RAW_W:
+  // cpu_direct_short over w^T, the loop turned round (the same bits), kShortTM output channels a
+  // workgroup unless HEATNET_CONV_TILE says; HEATNET_CONV_DSHORT_LEGACY=1 keeps cpu_direct_va_1x1.
+  const bool short_c = dgrad && one_tap && !raw && !taps_legacy() && !vecout_legacy() && pr.C == kShortC &&
+                       pr.K % 4 == 0 && pr.Q % 4 == 0 && bind(out).off % 4 == 0 && bind(w).off % 4 == 0 &&
+                       !round10_legacy() && !detail::env_switch("HEATNET_CONV_DSHORT_LEGACY");
+  if (short_c && !std::getenv("HEATNET_CONV_TILE")) {
+    tile = {kShortTM, pr.Q4v() >= 8 ? 8 : pr.Q4v() >= 4 ? 4 : pr.Q4v() >= 2 ? 2 : 1};
+    cells = pr.P * ((pr.Q4v() + tile.tn - 1) / tile.tn);
+  }
+  Tensor wp = raw ? Tensor() : short_c ? weights_by_output_1x1(g, w) : pack_taps(g, pr, w, bias, dgrad, tile.tm);
   // vec4 stores: whole rows of 4-aligned columns in every chunk's binding. Measured 1.06-1.7x
   // faster on the 1x1 and flat-K kernels, 0.7-0.9x on the flat-tap (3x3) kernel, which keeps
   // float stores.
   const bool vec_out = !taps_legacy() && !vecout_legacy() && (one_tap || pr.exact_c) && pr.Q % 4 == 0 &&
                        bind(out).off % 4 == 0;
   gpu::Kernel& k =
+      short_c ? dev.kernels().get("conv2d/cpu_direct_short_m" + std::to_string(tile.tm) + "_n" + std::to_string(tile.tn) +
+                                  "_c" + std::to_string(kShortC)) :
       dev.kernels().get(std::string("conv2d/cpu_direct_") +
                         (vec_out ? "v" : "") +
                         (taps_legacy() ? "" : pr.exact_c ? "k_" : raw ? (dgrad ? "rd_" : "ra_") : one_tap ? "a_" : "f_") +
@@ -456,6 +509,11 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
   const bool part_t = !vec_part && !taps_legacy() && !wcols_legacy() && dev.profile().int64 && !store64_legacy() &&
                       g.K % 4 == 0 && tile.tk % 4 == 0 && !detail::env_switch("HEATNET_CONV_PART_T_LEGACY");
   gpu::Kernel* kt = part_t ? &dev.kernels().get(pre + "t64" + tname) : nullptr;
+  // 1x1 slices of 8 column-vec4 pairs (1x1 2048->2048 @8x8 at batch 1): the loop
+  // turned round, each channel's sums through the whole slice (cpu_wgrad_short, the same bits as
+  // kw); HEATNET_CONV_WSHORT_LEGACY=1 keeps kw.
+  const bool short_ok = kw && g.R == 1 && g.S == 1 && q4 % 2 == 0 && !round10_legacy() &&
+                        !detail::env_switch("HEATNET_CONV_WSHORT_LEGACY");
   const uint32_t gx = lane_k ? ceil_div(cgroups * kblocks, kLanes) : ceil_div(cgroups, kLanes);
   const uint32_t gy = lane_k ? 1 : u32(kblocks);
   const int64_t rows = std::min(chunk, g.N) * g.P;
@@ -468,6 +526,17 @@ bool taps_grad_weight(const Geometry& g, const Tensor& dy, const Tensor& x, cons
             TapPush push = pr.push();
             push.N = u32(nb), push.off0 = yb.off, push.off1 = xs.b.off, push.off2 = out_off;
             push.split_rows = ceil_div(nb * g.P, sp);
+            const int64_t steps = push.split_rows * q4 / 2;
+            const ShortTile st = short_tile(steps);
+            if (short_ok && st.tk && !transposed && out_off % 8 == 0 && nb * g.P == int64_t(push.split_rows) * sp) {
+              gpu::Kernel& ks = dev.kernels().get("conv2d/cpu_wgrad_short_k" + std::to_string(st.tk) + "_c" +
+                                                  std::to_string(st.tc) + "_s" + std::to_string(steps));
+              dev.stream().dispatch(ks,
+                                    {gpu::texel(yb.span, VK_FORMAT_R32G32B32A32_SFLOAT),
+                                     gpu::texel(xs.b.span, VK_FORMAT_R32G32B32A32_SFLOAT), part.span},
+                                    push, {ceil_div(g.C, st.tc * kLanes), ceil_div(g.K, st.tk), sp});
+              return;
+            }
             gpu::Kernel& kernel = transposed                 ? *kt
                                   : kw && out_off % 8 == 0 ? *kw
                                   : kv && out_off % 4 == 0 ? *kv

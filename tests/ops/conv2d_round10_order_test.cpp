@@ -47,11 +47,12 @@ void check_blocks_x(const ConvShape& s, uint32_t seed) {
 TEST_CASE("conv2d cpu-device direct kernels with channel blocks along x give the older order's bits") {
   // The flat-tap 3x3 kernel (ragged 32- and 16-channel blocks, dilation 2), the stem's flat-K
   // kernel (C = 3, stride 2), 1x1 over the pack and reading raw weights (few cells), several
-  // cell groups (more than 64 cells) and an odd width.
+  // cell groups (more than 64 cells), an odd width, and the short 1x1 grad-input kernel.
   const std::vector<ConvShape> shapes = {
       {2, 8, 32, 32, 40, 3, 3, 1, 1, 1, 1, 1, 1},  {1, 12, 20, 20, 20, 3, 3, 1, 1, 2, 2, 2, 2},
       {2, 3, 24, 24, 24, 7, 7, 2, 2, 3, 3, 1, 1},  {2, 16, 16, 16, 36, 1, 1, 1, 1, 0, 0, 1, 1},
       {1, 32, 4, 4, 40, 1, 1, 1, 1, 0, 0, 1, 1},   {1, 5, 9, 12, 7, 3, 3, 1, 1, 1, 1, 1, 1},
+      {1, 16, 48, 48, 128, 1, 1, 1, 1, 0, 0, 1, 1},  // grad-input over a 128-channel reduction: cpu_direct_short
   };
   uint32_t seed = 2000;
   for (const ConvShape& s : shapes) check_blocks_x(s, seed += 10);
