@@ -28,15 +28,29 @@ layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
 #define HN_OUT(v) (v)
 #endif
 void main() {
+#ifdef ROW_HALVES
+  // Workgroup z = (image, half of the rows), y = a pair of channels (lanes 32-63 the second): a
+  // dispatch's workgroups run image-major and then row-major, as cpu_direct's (n, p) cells with
+  // its channel blocks along x, so each of llvmpipe's threads writes the part of the pack it
+  // then reads, even for one image (same count of workgroups and rows a lane as below).
+  const uint n = gl_WorkGroupID.z >> 1u, half_rows = (pc.Hp + 1u) >> 1u;
+  const uint row_begin = (gl_WorkGroupID.z & 1u) * half_rows, row_end = min(row_begin + half_rows, pc.Hp);
+  const uint c = gl_WorkGroupID.y * 2u + (gl_LocalInvocationID.x >> 5u), chan = n * pc.Cp + c;
+  const uint q4 = gl_WorkGroupID.x * 8u + (gl_LocalInvocationID.x & 7u), phase = (gl_LocalInvocationID.x >> 3u) & 3u;
+  const uint row_step = 4u;
+  if (q4 >= pc.Q4v || c >= pc.Cp) return;
+#else
   const uint q4 = gl_WorkGroupID.x * 8u + (gl_LocalInvocationID.x & 7u), chan = gl_WorkGroupID.z;  // n * Cp + c
+  const uint row_begin = 0u, row_end = pc.Hp, phase = gl_LocalInvocationID.x >> 3u, row_step = 8u;
   if (q4 >= pc.Q4v) return;
   const uint c = chan % pc.Cp, n = chan / pc.Cp;
+#endif
   const bool live = c < pc.C;
   const int w4 = int(pc.W) / 4, first = int(q4) * SW + B0;
   int idx[NL];  // the source vec4s, clamped into the row (their columns outside it are zeroed)
   [[unroll]] for (int i = 0; i < NL; i++) idx[i] = clamp(first + i, 0, w4 - 1);
   const int chan0 = int(pc.off0 / 4u) + int(n * pc.C + min(c, pc.C - 1u)) * int(pc.H) * w4;
-  for (uint row = gl_LocalInvocationID.x >> 3u; row < pc.Hp; row += 8u) {
+  for (uint row = row_begin + phase; row < row_end; row += row_step) {
     const int h = int(row) - pc.ph;
     const bool in_h = live && h >= 0 && h < int(pc.H);
     float f[NL * 4];

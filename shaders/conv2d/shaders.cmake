@@ -47,6 +47,9 @@ foreach(t "1;3;1;1" "1;3;2;2" "2;7;1;3")
   list(GET t 3 pw)
   heatnet_shader(NAME conv2d/pack_shift_taps_w${sw}_s${s}_d${dw}_p${pw}_64 SOURCE pack_shift_taps.comp
                  DEFINES SW=${sw} NS=${s} DW=${dw} PW=${pw} STORE64)
+  # _rh: workgroups image-major, then by halves of the rows (ROW_HALVES), for cpu_direct's order
+  heatnet_shader(NAME conv2d/pack_shift_taps_w${sw}_s${s}_d${dw}_p${pw}_64_rh SOURCE pack_shift_taps.comp
+                 DEFINES SW=${sw} NS=${s} DW=${dw} PW=${pw} STORE64 ROW_HALVES)
 endforeach()
 heatnet_shader(NAME conv2d/pack_taps SOURCE pack_taps.comp)
 heatnet_shader(NAME conv2d/pack_taps_grid SOURCE pack_taps_grid.comp)

@@ -116,8 +116,9 @@ bool round8_legacy() { return round7_legacy() || detail::env_switch("HEATNET_CON
 // round (QPACK, ROWTAPS3: the 3x3 weight pack and grad-weight), for whole-round before/after runs.
 bool round9_legacy() { return round8_legacy() || detail::env_switch("HEATNET_CONV_ROUND9_LEGACY"); }
 // HEATNET_CONV_ROUND10_LEGACY=1 (or an earlier round's switch) sets every switch of the tenth
-// round (BLOCKS_X: cpu_direct's channel blocks along x; TILE3, ROWTAPS_K16: the 3x3 and stem
-// tiles; WSHORT, DSHORT: the 1x1 loops turned round), for whole-round before/after runs.
+// round (BLOCKS_X, PACK_HALVES: cpu_direct's channel blocks along x and a single image's pack by
+// halves of its rows; TILE3, ROWTAPS_K16: the 3x3 and stem tiles; WSHORT, DSHORT: the 1x1 loops
+// turned round), for whole-round before/after runs.
 bool round10_legacy() { return round9_legacy() || detail::env_switch("HEATNET_CONV_ROUND10_LEGACY"); }
 int64_t wgrad_groups_wanted() {
   if (const char* e = std::getenv("HEATNET_WGRAD_GROUPS")) return std::max<int64_t>(1, std::atoll(e));
@@ -194,7 +195,9 @@ struct Packed {
   Tensor keep;  // the pack, when one was made
   Bound b;
 };
-Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) {
+// row_halves: where pack_shift_taps makes the pack, its workgroups image-major and then by halves
+// of the rows (_rh, the same values), the order of cpu_direct's cells with channel blocks along x.
+Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb, bool row_halves = false) {
   gpu::Device& dev = src.storage()->device();
   const int64_t img = pr.C * pr.H * pr.W;
   Bound sb = bind(src, n0 * img, nb * img);
@@ -224,9 +227,10 @@ Packed pack_shift(const Problem& pr, const Tensor& src, int64_t n0, int64_t nb) 
     if (taps) {
       gpu::Kernel& k = dev.kernels().get("conv2d/pack_shift_taps_w" + std::to_string(pr.sw) + "_s" +
                                          std::to_string(pr.S) + "_d" + std::to_string(pr.dw) + "_p" +
-                                         std::to_string(pr.pw) + "_64");
-      dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32G32B32A32_SFLOAT), out.b.span}, push,
-                            {ceil_div(pr.Q4v(), 8), 1, u32(nb * pr.Cp())});
+                                         std::to_string(pr.pw) + "_64" + (row_halves ? "_rh" : ""));
+      const gpu::Groups groups = row_halves ? gpu::Groups{ceil_div(pr.Q4v(), 8), ceil_div(pr.Cp(), 2), u32(2 * nb)}
+                                            : gpu::Groups{ceil_div(pr.Q4v(), 8), 1, u32(nb * pr.Cp())};
+      dev.stream().dispatch(k, {gpu::texel(sb.span, VK_FORMAT_R32G32B32A32_SFLOAT), out.b.span}, push, groups);
       return out;
     }
     gpu::Kernel& k = dev.kernels().get(vec ? std::string(pr.sw == 1 ? "conv2d/pack_shift_vec1" : "conv2d/pack_shift_vec2") + s64
@@ -369,7 +373,12 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
     const int64_t source_elems = nb * src_pack_elems, weight_elems = raw ? 0 : wp.numel();
     const bool blocks_x = !round10_legacy() && !detail::env_switch("HEATNET_CONV_BLOCKS_X_LEGACY") &&
                           cell_groups <= 65535 && source_elems >= weight_elems;
-    Packed xs = pack_shift(pr, src, n0, nb);
+    // ... and, for one image (several already split by image), the source pack made by halves of
+    // its rows: six launch pairs at two threads on two L3s read the stem's b1 forward 1.09x, the
+    // 3x3 b1 rows 0.98-1.04x and the b4 rows (not needing it) 0.96-0.98x.
+    // HEATNET_CONV_PACK_HALVES_LEGACY=1: by planes.
+    const bool halves = blocks_x && nb == 1 && !round10_legacy() && !detail::env_switch("HEATNET_CONV_PACK_HALVES_LEGACY");
+    Packed xs = pack_shift(pr, src, n0, nb, halves);
     Bound ob = bind(out, n0 * out_img, nb * out_img);
     TapPush push = pr.push();
     push.N = u32(nb), push.off0 = xs.b.off, push.off1 = wb.off, push.off2 = ob.off, push.cols = u32(tile.tm / 4);

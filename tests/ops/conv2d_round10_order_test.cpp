@@ -3,7 +3,9 @@
 // the work by image and rows like the pack before it, computes the same sums in the same order:
 // the bits of the older order (HEATNET_CONV_BLOCKS_X_LEGACY=1) for every cpu_direct variant; the
 // flat-tap kernel's m16_n4 tile, the bits of m32_n2 (HEATNET_CONV_TILE3_LEGACY=1): a tile only
-// picks which outputs a lane sums, each in the same order.
+// picks which outputs a lane sums, each in the same order; one image's shifted pack made by halves
+// of its rows (pack_shift_taps _rh) holds the plane-major pass's values
+// (HEATNET_CONV_PACK_HALVES_LEGACY=1), odd channel and row counts included.
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -32,6 +34,7 @@ void check_blocks_x(const ConvShape& s, uint32_t seed) {
   auto forward = [&] { return ops::conv2d(x, w, &b, p, ConvPath::CpuDevice).to_vector<float>(); };
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_BLOCKS_X_LEGACY", forward));
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_TILE3_LEGACY", forward));
+  CHECK(test::same_bits_as_legacy("HEATNET_CONV_PACK_HALVES_LEGACY", forward));
   const std::vector<double> wd = test::to_double(w.to_vector<float>()), bd = test::to_double(b.to_vector<float>());
   CHECK(test::rel_l2(forward(), test::ref_conv_forward(s, test::to_double(x.to_vector<float>()), wd, &bd)) <= 1e-5);
   if (s.sh != 1 || s.sw != 1) return;  // cpu_direct takes grad-input at stride 1 only
@@ -40,6 +43,7 @@ void check_blocks_x(const ConvShape& s, uint32_t seed) {
   };
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_BLOCKS_X_LEGACY", grad_input));
   CHECK(test::same_bits_as_legacy("HEATNET_CONV_TILE3_LEGACY", grad_input));
+  CHECK(test::same_bits_as_legacy("HEATNET_CONV_PACK_HALVES_LEGACY", grad_input));
   CHECK(test::rel_l2(grad_input(), test::ref_conv_grad_input(s, test::to_double(dy.to_vector<float>()), wd)) <= 1e-5);
 }
 }  // namespace
@@ -53,6 +57,7 @@ TEST_CASE("conv2d cpu-device direct kernels with channel blocks along x give the
       {2, 3, 24, 24, 24, 7, 7, 2, 2, 3, 3, 1, 1},  {2, 16, 16, 16, 36, 1, 1, 1, 1, 0, 0, 1, 1},
       {1, 32, 4, 4, 40, 1, 1, 1, 1, 0, 0, 1, 1},   {1, 5, 9, 12, 7, 3, 3, 1, 1, 1, 1, 1, 1},
       {1, 16, 48, 48, 128, 1, 1, 1, 1, 0, 0, 1, 1},  // grad-input over a 128-channel reduction: cpu_direct_short
+      {1, 3, 24, 24, 24, 7, 7, 2, 2, 3, 3, 1, 1},  // the stem, one image: its pack by halves of the rows
   };
   uint32_t seed = 2000;
   for (const ConvShape& s : shapes) check_blocks_x(s, seed += 10);
