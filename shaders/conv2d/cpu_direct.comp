@@ -45,7 +45,8 @@ void main() {
   // flags & 4: channel blocks along x and cell groups along y, so that llvmpipe, which hands
   // each of its threads a contiguous run of a dispatch's workgroups, splits the work by
   // image (or rows) as the pack pass and the layers around it do: a thread then reads the half
-  // of the pack it may itself have written, not all of it, half written on the other core.
+  // of the pack it may itself have written, not all of it, half written on the other core (the
+  // host sets it where the source outweighs the weight pack; the same sums either way).
   const bool blocks_x = (pc.flags & 4u) != 0u;
   const uint block = blocks_x ? gl_WorkGroupID.x : gl_WorkGroupID.y;
   const uint cell = (blocks_x ? gl_WorkGroupID.y : gl_WorkGroupID.x) * 64u + gl_LocalInvocationID.x;  // (n, p, column group)

@@ -37,9 +37,10 @@ DirectTile direct_tile(int64_t K, int64_t q4v, bool exact_c, bool one_tap) {
   // cpu_direct_k_ (the stem): m16_n4 measured 1.25x faster than m32_n2 there.
   if (exact_c && K > 8 && q4v >= 4) return {16, 4};
   // The flat-tap kernel (3x3 and other taps): m16_n4 (the same count of accumulators, 16 x and
-  // 16 weight vec4s a step instead of 8 and 32) measured as fast as m32_n2 with the host quiet
-  // and 1.4-1.5x faster when the host slowed m32_n2 by half (the same bits: a tile only picks
-  // which outputs a lane sums). HEATNET_CONV_TILE3_LEGACY=1 keeps m32_n2.
+  // 16 weight vec4s a step instead of 8 and 32) measured 1.43-1.71x faster than m32_n2 in an hour
+  // when the host ran m32_n2 at two thirds of its speed, at about m32_n2's earlier quiet-host
+  // time (the same bits: a tile only picks which outputs a lane sums). HEATNET_CONV_TILE3_LEGACY=1
+  // keeps m32_n2.
   if (!exact_c && !one_tap && K > 8 && q4v >= 4 && !round10_legacy() && !detail::env_switch("HEATNET_CONV_TILE3_LEGACY"))
     return {16, 4};
   return {K <= 8 ? 8 : K <= 16 ? 16 : 32, q4v >= 2 ? 2 : 1};
@@ -377,7 +378,7 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
     // its rows: six launch pairs at two threads on two L3s read the stem's b1 forward 1.09x, the
     // 3x3 b1 rows 0.98-1.04x and the b4 rows (not needing it) 0.96-0.98x.
     // HEATNET_CONV_PACK_HALVES_LEGACY=1: by planes.
-    const bool halves = blocks_x && nb == 1 && !round10_legacy() && !detail::env_switch("HEATNET_CONV_PACK_HALVES_LEGACY");
+    const bool halves = blocks_x && nb == 1 && !detail::env_switch("HEATNET_CONV_PACK_HALVES_LEGACY");
     Packed xs = pack_shift(pr, src, n0, nb, halves);
     Bound ob = bind(out, n0 * out_img, nb * out_img);
     TapPush push = pr.push();
