@@ -359,7 +359,6 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
   const int64_t biggest = std::max({pr.pack_per_image(), pr.C * pr.H * pr.W, out_img});
   const int64_t chunk = batch_chunk(dev.profile(), pr.N, biggest, (cells + kLanes - 1) / kLanes + 1);
   Bound wb = bind(raw ? w : wp), bb = raw && bias ? bind(*bias) : wb;
-  const int64_t src_pack_elems = pr.identity() ? pr.C * pr.H * pr.W : pr.pack_per_image();  // per image
   for (int64_t n0 = 0; n0 < pr.N; n0 += chunk) {
     const int64_t nb = std::min(chunk, pr.N - n0);
     // Which operand each of llvmpipe's threads keeps to itself. llvmpipe hands each thread one
@@ -371,7 +370,8 @@ bool direct(const Geometry& g, Problem pr, const Tensor& src, const Tensor& w, c
     // reads its own images (or rows) of the source, as the pack pass and the layers before it
     // split, and all of the weights. So the larger of the two is the one kept apart.
     const uint32_t cell_groups = ceil_div(nb * cells, kLanes), blocks = ceil_div(pr.K, tile.tm);
-    const int64_t source_elems = nb * src_pack_elems, weight_elems = raw ? 0 : wp.numel();
+    // (pack_per_image is C*H*W where the source is its own pack)
+    const int64_t source_elems = nb * pr.pack_per_image(), weight_elems = raw ? 0 : wp.numel();
     const bool blocks_x = !round10_legacy() && !detail::env_switch("HEATNET_CONV_BLOCKS_X_LEGACY") &&
                           cell_groups <= 65535 && source_elems >= weight_elems;
     // ... and, for one image (several already split by image), the source pack made by halves of

@@ -23,16 +23,11 @@ bool same_bits(const std::function<std::vector<float>()>& run) { return same_bit
 }  // namespace
 
 TEST_CASE("central difference along y streamed keeps its bits") {
-  const Shape shapes[] = {{1, 3, 37, 132}, {2, 1, 70, 68}, {1, 2, 9, 4}, {1, 1, 1, 8}, {1, 1, 2, 4}, {2, 3, 256, 64}};
-  uint32_t seed = 13100;
-  for (int chunks : {0, 1})
-    for (const Shape& s : shapes)
-      for (ops::Border b : {ops::Border::Zero, ops::Border::Replicate, ops::Border::Reflect101}) {
-        INFO("shape " << shape_string(s) << " border " << int(b) << " small chunks " << chunks);
-        SmallChunks small(chunks ? uint64_t(s[1] * s[2] * s[3]) : 0);  // one sample a window
-        Tensor x = Tensor::from<float>(s, random_floats(size_t(shape_numel(s)), seed++));
-        CHECK(same_bits([&] { return ops::central_difference(x, ops::Axis::Y, b).to_vector<float>(); }));
-      }
+  check_filter_keeps_bits("HEATNET_MEM13_LEGACY",
+                          {{1, 3, 37, 132}, {2, 1, 70, 68}, {1, 2, 9, 4}, {1, 1, 1, 8}, {1, 1, 2, 4}, {2, 3, 256, 64}},
+                          13100, [](const Tensor& x, ops::Border b) {
+                            return ops::central_difference(x, ops::Axis::Y, b).to_vector<float>();
+                          });
 }
 
 TEST_CASE("the exact x2 resize forward with two quads a lane keeps its bits") {
